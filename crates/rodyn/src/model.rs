@@ -1,0 +1,233 @@
+//! The robot model: an immutable kinematic tree of 1-DOF joints with the rigid bodies they move.
+//!
+//! Joint `i` (0-based here; q_{i+1} in the lecture and in CSV headers) moves body `i`. Its
+//! `parent` is the body it is mounted on (`None`: the fixed base). Parents always come before
+//! their children, so a forward loop over the joints visits the tree from the root outwards.
+//!
+//! Frames: the joint frame of joint i sits at `placement` in its parent's body frame (q = 0).
+//! The joint moves about (revolute) or along (prismatic) the unit vector `axis` of that frame, and
+//! body i's frame is the joint frame after that motion:
+//! ⁰T_i = ⁰T_parent · placement_i · motion_i(q_i). Body i's inertia is expressed in that frame.
+
+use crate::error::{Error, Result};
+use crate::inertia::Inertia;
+use crate::pose::Pose;
+use nalgebra::{DVector, Vector3};
+
+/// What a joint does.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum JointType {
+    /// Rotary: q is an angle (rad), τ a torque (N·m).
+    Revolute,
+    /// Linear: q is a displacement (m), τ a force (N).
+    Prismatic,
+}
+
+impl JointType {
+    pub fn name(self) -> &'static str {
+        match self {
+            JointType::Revolute => "revolute",
+            JointType::Prismatic => "prismatic",
+        }
+    }
+}
+
+/// A one-degree-of-freedom joint.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Joint {
+    pub name: String,
+    pub kind: JointType,
+    /// Unit vector, in the joint frame.
+    pub axis: Vector3<f64>,
+    /// Index of the parent body, `None` for the fixed base.
+    pub parent: Option<usize>,
+    /// Pose of the joint frame in the parent body frame at q = 0.
+    pub placement: Pose,
+    /// Position limits (rad or m), when the model gives them.
+    pub limits: Option<(f64, f64)>,
+    /// A URDF `continuous` joint: a revolute joint without limits (one coordinate, the angle).
+    pub continuous: bool,
+    /// The joint this one mimics in the URDF; rodyn (like Pinocchio) treats it as independent.
+    pub mimic: Option<String>,
+}
+
+impl Joint {
+    /// The motion of the joint, as a pose of the moved frame in the joint frame.
+    pub fn motion(&self, q: f64) -> Pose {
+        match self.kind {
+            JointType::Revolute => Pose::rotation(&self.axis, q),
+            JointType::Prismatic => Pose::new(nalgebra::Matrix3::identity(), self.axis * q),
+        }
+    }
+}
+
+/// An immutable robot model. Build it with [`Model::new`], which checks it.
+#[derive(Clone, Debug)]
+pub struct Model {
+    name: String,
+    joints: Vec<Joint>,
+    bodies: Vec<Inertia>,
+    gravity: Vector3<f64>,
+    /// Children of each body, and of the base (`children[n]`).
+    children: Vec<Vec<usize>>,
+    warnings: Vec<String>,
+    notes: Vec<String>,
+}
+
+impl Model {
+    /// Checks the tree (parents before children), the axes (non-zero, normalised here), the
+    /// inertias (see [`Inertia::validate`]) and the gravity vector.
+    pub fn new(name: impl Into<String>, mut joints: Vec<Joint>, bodies: Vec<Inertia>, gravity: Vector3<f64>) -> Result<Model> {
+        let name = name.into();
+        if joints.len() != bodies.len() {
+            return Err(Error::invalid(
+                &name,
+                "bodies",
+                format!("{} joints but {} bodies", joints.len(), bodies.len()),
+            ));
+        }
+        if gravity.iter().any(|g| !g.is_finite()) {
+            return Err(Error::invalid(&name, "gravity", format!("must be finite, got {:?}", gravity.as_slice())));
+        }
+        let n = joints.len();
+        let mut children = vec![Vec::new(); n + 1];
+        let mut warnings = Vec::new();
+        for (i, j) in joints.iter_mut().enumerate() {
+            let loc = format!("{name}: joint `{}`", j.name);
+            if let Some(p) = j.parent {
+                if p >= i {
+                    return Err(Error::invalid(loc, "parent", format!("parent body {p} must come before joint {i}")));
+                }
+            }
+            let norm = j.axis.norm();
+            if !(norm.is_finite() && norm > 1e-12) {
+                return Err(Error::invalid(loc, "axis", format!("must be a non-zero finite vector, got {:?}", j.axis.as_slice())));
+            }
+            j.axis /= norm;
+            let p = &j.placement;
+            if p.rot.iter().chain(p.trans.iter()).any(|v| !v.is_finite()) {
+                return Err(Error::invalid(loc, "origin", "must be finite"));
+            }
+            if let Some((lo, hi)) = j.limits {
+                if !(lo <= hi) {
+                    return Err(Error::invalid(loc, "limits", format!("lower {lo} must not exceed upper {hi}")));
+                }
+            }
+            children[j.parent.unwrap_or(n)].push(i);
+        }
+        for (b, j) in bodies.iter().zip(&joints) {
+            if let Some(w) = b.validate(&format!("{name}: body of joint `{}`", j.name))? {
+                warnings.push(w);
+            }
+        }
+        Ok(Model {
+            name,
+            joints,
+            bodies,
+            gravity,
+            children,
+            warnings,
+            notes: Vec::new(),
+        })
+    }
+
+    /// Number of degrees of freedom.
+    #[inline]
+    pub fn nv(&self) -> usize {
+        self.joints.len()
+    }
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+    pub fn joints(&self) -> &[Joint] {
+        &self.joints
+    }
+    pub fn bodies(&self) -> &[Inertia] {
+        &self.bodies
+    }
+    /// Gravity acceleration in the base frame, m/s².
+    pub fn gravity(&self) -> Vector3<f64> {
+        self.gravity
+    }
+    #[inline]
+    pub fn parent(&self, i: usize) -> Option<usize> {
+        self.joints[i].parent
+    }
+    /// The bodies mounted on body `i` (`None`: on the base).
+    pub fn children(&self, i: Option<usize>) -> &[usize] {
+        &self.children[i.unwrap_or(self.nv())]
+    }
+    /// Is joint `k` on the path from the base to body `j` (k = j included)?
+    pub fn is_ancestor(&self, k: usize, j: usize) -> bool {
+        let mut b = Some(j);
+        while let Some(i) = b {
+            if i == k {
+                return true;
+            }
+            if i < k {
+                return false;
+            }
+            b = self.joints[i].parent;
+        }
+        false
+    }
+    /// Non-fatal findings of loading (e.g. inertias that break the triangle inequality).
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
+    }
+    /// Remarks for `rodyn info` (e.g. mimic joints treated as independent).
+    pub fn notes(&self) -> &[String] {
+        &self.notes
+    }
+    pub fn push_note(&mut self, note: impl Into<String>) {
+        self.notes.push(note.into());
+    }
+    pub fn push_warning(&mut self, w: impl Into<String>) {
+        self.warnings.push(w.into());
+    }
+    /// The same robot under another gravity vector (m/s², base frame).
+    pub fn with_gravity(mut self, g: Vector3<f64>) -> Result<Model> {
+        if g.iter().any(|v| !v.is_finite()) {
+            return Err(Error::invalid(&self.name, "gravity", format!("must be finite, got {:?}", g.as_slice())));
+        }
+        self.gravity = g;
+        Ok(self)
+    }
+    pub fn with_name(mut self, name: impl Into<String>) -> Model {
+        self.name = name.into();
+        self
+    }
+
+    /// Checks that a joint-space vector has n finite entries.
+    pub fn check_vector(&self, what: &str, v: &[f64]) -> Result<()> {
+        if v.len() != self.nv() {
+            return Err(Error::input(
+                what,
+                format!("expected {} values (one per joint), got {}", self.nv(), v.len()),
+            ));
+        }
+        if let Some((i, x)) = v.iter().enumerate().find(|(_, x)| !x.is_finite()) {
+            return Err(Error::input(what, format!("value {} is not finite: {x}", i + 1)));
+        }
+        Ok(())
+    }
+
+    /// Pose of every body in the base frame.
+    pub fn forward_kinematics(&self, q: &[f64]) -> Vec<Pose> {
+        let mut out: Vec<Pose> = Vec::with_capacity(self.nv());
+        for (i, j) in self.joints.iter().enumerate() {
+            let local = j.placement.compose(&j.motion(q[i]));
+            let pose = match j.parent {
+                Some(p) => out[p].compose(&local),
+                None => local,
+            };
+            out.push(pose);
+        }
+        out
+    }
+
+    /// A zero joint-space vector.
+    pub fn zeros(&self) -> DVector<f64> {
+        DVector::zeros(self.nv())
+    }
+}
