@@ -17,3 +17,6 @@ pub use inertia::{Axis, Inertia, Shape};
 pub use model::{Joint, JointType, Model};
 pub use pose::Pose;
 pub use scalar::Real;
+pub mod lagrange_euler;
+pub mod dh;
+// pub mod bundled; (enabled once urdf.rs lands)

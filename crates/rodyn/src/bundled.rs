@@ -1,0 +1,95 @@
+//! Models shipped inside rodyn, usable by name without any file, and [`load_model`], which
+//! takes either such a name or a path to a `.urdf` or `.toml` (DH) file.
+
+use crate::error::{Error, Result};
+use crate::model::Model;
+use std::path::Path;
+
+/// A model bundled with rodyn.
+pub struct Bundled {
+    pub name: &'static str,
+    pub description: &'static str,
+    source: Source,
+}
+
+enum Source {
+    Dh(&'static str),
+    Urdf(&'static str),
+}
+
+macro_rules! model_file {
+    ($path:literal) => {
+        include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/", $path))
+    };
+}
+
+/// Every bundled model.
+pub const MODELS: &[Bundled] = &[
+    Bundled {
+        name: "two-link",
+        description: "the lecture's planar 2R arm, cylindrical links (standard DH)",
+        source: Source::Dh(model_file!("two-link.toml")),
+    },
+    Bundled {
+        name: "scara",
+        description: "a SCARA arm, revolute-revolute-prismatic-revolute (standard DH)",
+        source: Source::Dh(model_file!("scara.toml")),
+    },
+    Bundled {
+        name: "ur5",
+        description: "Universal Robots UR5, 6R (URDF, example-robot-data 6.0.0)",
+        source: Source::Urdf(model_file!("urdf/ur5_robot.urdf")),
+    },
+    Bundled {
+        name: "panda",
+        description: "Franka Emika Panda, 7R + 2 prismatic fingers, a tree (URDF, example-robot-data 6.0.0)",
+        source: Source::Urdf(model_file!("urdf/panda.urdf")),
+    },
+    Bundled {
+        name: "kinova",
+        description: "Kinova arm, 6 joints of which 3 continuous (URDF, example-robot-data 6.0.0)",
+        source: Source::Urdf(model_file!("urdf/kinova.urdf")),
+    },
+    Bundled {
+        name: "finger-edu",
+        description: "ODRI finger_edu, 3R with an axis along −x (URDF, example-robot-data 6.0.0)",
+        source: Source::Urdf(model_file!("urdf/finger_edu.urdf")),
+    },
+    Bundled {
+        name: "double-pendulum",
+        description: "double pendulum, 2 continuous joints (URDF, example-robot-data 6.0.0)",
+        source: Source::Urdf(model_file!("urdf/double_pendulum_continuous.urdf")),
+    },
+];
+
+/// The bundled model called `name`, if there is one.
+pub fn bundled(name: &str) -> Option<Result<Model>> {
+    let b = MODELS.iter().find(|b| b.name == name)?;
+    let location = format!("bundled model `{name}`");
+    Some(match b.source {
+        Source::Dh(text) => crate::dh::load_dh_str(text, &location, name),
+        Source::Urdf(text) => crate::urdf::load_urdf_str(text, &location),
+    })
+}
+
+/// A bundled model by name, or a model file: `.urdf` (URDF) or `.toml` (DH table).
+pub fn load_model(spec: &str) -> Result<Model> {
+    if let Some(m) = bundled(spec) {
+        return m;
+    }
+    let path = Path::new(spec);
+    match path.extension().and_then(|e| e.to_str()) {
+        Some("urdf") | Some("URDF") | Some("xml") => crate::urdf::load_urdf_file(path),
+        Some("toml") => crate::dh::load_dh_file(path),
+        _ => {
+            let names: Vec<&str> = MODELS.iter().map(|b| b.name).collect();
+            Err(Error::input(
+                format!("model `{spec}`"),
+                format!(
+                    "not a bundled model ({}) nor a path to a .urdf or .toml file",
+                    names.join(", ")
+                ),
+            ))
+        }
+    }
+}

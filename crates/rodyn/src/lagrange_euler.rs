@@ -1,0 +1,408 @@
+//! The Lagrange–Euler formulation, in the lecture's notation.
+//!
+//! For link i with homogeneous transform ⁰T_i (base ← link i) and pseudo-inertia
+//! J_i = ∫ ʳr ʳrᵀ dm (see [`crate::Inertia::pseudo_inertia`]):
+//!
+//! * U_ij = ∂⁰T_i/∂q_j = ⁰T_{j−1} Q_j ʲ⁻¹T_i when joint j moves link i, else 0;
+//! * U_ijk = ∂U_ij/∂q_k;
+//! * D_ic = Σ_j Tr(U_jc J_j U_jiᵀ)                  (inertia term)
+//! * h_icd = Σ_j Tr(U_jcd J_j U_jiᵀ)                (Coriolis and centrifugal term)
+//! * C_i = Σ_j −m_j g U_ji r̄_j                      (gravity term)
+//! * τ_i = Σ_c D_ic q̈_c + Σ_c Σ_d h_icd q̇_c q̇_d + C_i.
+//!
+//! "⁰T_{j−1}" is the frame in which joint j moves (its joint frame) and Q_j its constant
+//! derivative operator (rotary about the unit axis a: [â 0; 0 0], â the cross-product matrix;
+//! linear along a: [0 a; 0 0]); for the lecture's DH joints a = z, so Q_j has Q[0][1] = −1,
+//! Q[1][0] = 1 (rotary) or Q[2][3] = 1 (linear). The sums over j run over the links that joint
+//! i (and c, d) move: for a chain j ≥ max(i, c, d); for a tree, the links downstream of all of
+//! them. A term whose joint does not move the link is zero and is skipped.
+//!
+//! Products are reused rather than recomputed (see each step), which keeps the engine fast:
+//! Δ_j = ⁰T_{j−1} Q_j (⁰T_{j−1})⁻¹ is the derivative operator of joint j in base coordinates, so
+//! U_ij = Δ_j ⁰T_i and U_ijk = Δ_a Δ_b ⁰T_i with a the joint nearer the base of the two.
+//!
+//! The code is generic over the scalar ([`Real`]): `f64` gives numbers, a symbolic type gives
+//! closed-form expressions from the same lines.
+
+use crate::model::{JointType, Model};
+use crate::scalar::Real;
+use nalgebra::{DMatrix, DVector, Matrix4, Vector4};
+
+/// The reusable workspace of the Lagrange–Euler engine: the model's constants converted to the
+/// scalar `S`, and every intermediate of one evaluation. Nothing is allocated per call.
+#[derive(Clone, Debug)]
+pub struct LeData<S: Real = f64> {
+    n: usize,
+    parent: Vec<Option<usize>>,
+    /// `moves[j * n + i]`: joint j is on the path from the base to link i (j = i included).
+    moves: Vec<bool>,
+    /// Pose of joint frame j in its parent link's frame (q = 0), 4×4.
+    placement: Vec<Matrix4<S>>,
+    kind: Vec<JointType>,
+    axis: Vec<[f64; 3]>,
+    /// Q_j, the joint's derivative operator in its own frame.
+    q_op: Vec<Matrix4<S>>,
+    /// J_i, pseudo-inertia of link i in its frame.
+    pub pseudo_inertia: Vec<Matrix4<S>>,
+    /// m_i.
+    pub mass: Vec<S>,
+    /// r̄_i, centre of mass of link i in its frame (homogeneous).
+    pub rbar: Vec<Vector4<S>>,
+    /// g = (gx, gy, gz, 0), base frame.
+    pub g: Vector4<S>,
+
+    /// ⁰T_i.
+    pub t: Vec<Matrix4<S>>,
+    /// Δ_j = ⁰T_{j−1} Q_j (⁰T_{j−1})⁻¹.
+    pub delta: Vec<Matrix4<S>>,
+    /// U_ij at `u[i * n + j]` (zero where joint j does not move link i).
+    pub u: Vec<Matrix4<S>>,
+    /// U_ij J_i at `uj[i * n + j]`, shared by D and h.
+    uj: Vec<Matrix4<S>>,
+    /// Σ_c U_ic q̇_c = ⁰Ṫ_i, and Ω_i = Σ_c Δ_c q̇_c (so ⁰Ṫ_i = Ω_i ⁰T_i).
+    omega: Vec<Matrix4<S>>,
+    /// A_i = Σ_c Σ_d U_icd q̇_c q̇_d (= ⁰T̈_i at q̈ = 0), as B_i with A_i = B_i ⁰T_i.
+    b: Vec<Matrix4<S>>,
+    /// D (n×n), symmetric.
+    pub d: DMatrix<S>,
+    /// h_i = Σ_c Σ_d h_icd q̇_c q̇_d.
+    pub h: DVector<S>,
+    /// C_i (the lecture's gravity term).
+    pub c: DVector<S>,
+    /// τ.
+    pub tau: DVector<S>,
+}
+
+/// tr(A Bᵀ) = Σ_kl A_kl B_kl.
+#[inline]
+fn trace_abt<S: Real>(a: &Matrix4<S>, b: &Matrix4<S>) -> S {
+    let mut s = S::zero();
+    for (x, y) in a.iter().zip(b.iter()) {
+        s += x.clone() * y.clone();
+    }
+    s
+}
+
+/// Σ cᵢ xᵢ, skipping zero coefficients and not multiplying by ±1 (keeps symbolic output clean).
+fn combine<S: Real>(terms: &[(f64, &S)]) -> S {
+    let mut acc: Option<S> = None;
+    for &(c, x) in terms {
+        if c == 0.0 {
+            continue;
+        }
+        let term = if c == 1.0 {
+            x.clone()
+        } else if c == -1.0 {
+            -x.clone()
+        } else {
+            S::from_f64(c) * x.clone()
+        };
+        acc = Some(match acc {
+            None => term,
+            Some(a) => a + term,
+        });
+    }
+    acc.unwrap_or_else(S::zero)
+}
+
+fn to_s<S: Real>(m: &nalgebra::Matrix4<f64>) -> Matrix4<S> {
+    Matrix4::from_fn(|r, c| S::from_f64(m[(r, c)]))
+}
+
+/// The homogeneous transform of a joint's motion by q: a rotation about or a translation
+/// along the unit axis a. Rotation by Rodrigues: R = cos q 1 + sin q â + (1 − cos q) a aᵀ.
+fn joint_motion<S: Real>(kind: JointType, a: &[f64; 3], q: &S) -> Matrix4<S> {
+    let mut m = Matrix4::<S>::identity();
+    match kind {
+        JointType::Revolute => {
+            let (s, c) = (q.sin(), q.cos());
+            let vers = S::one() - c.clone();
+            // â (cross-product matrix) entries.
+            let hat = [[0.0, -a[2], a[1]], [a[2], 0.0, -a[0]], [-a[1], a[0], 0.0]];
+            for r in 0..3 {
+                for k in 0..3 {
+                    let delta = if r == k { 1.0 } else { 0.0 };
+                    // cos δ_rk + sin â_rk + (1 − cos) a_r a_k, with exact axis-aligned terms.
+                    let outer = a[r] * a[k];
+                    m[(r, k)] = if delta == 1.0 && outer == 1.0 {
+                        S::one()
+                    } else {
+                        combine(&[(delta, &c), (hat[r][k], &s), (outer, &vers)])
+                    };
+                }
+            }
+        }
+        JointType::Prismatic => {
+            for r in 0..3 {
+                m[(r, 3)] = combine(&[(a[r], q)]);
+            }
+        }
+    }
+    m
+}
+
+/// Inverse of a rigid homogeneous transform: [Rᵀ, −Rᵀp; 0, 1].
+fn rigid_inverse<S: Real>(t: &Matrix4<S>) -> Matrix4<S> {
+    let mut inv = Matrix4::<S>::identity();
+    for r in 0..3 {
+        for c in 0..3 {
+            inv[(r, c)] = t[(c, r)].clone();
+        }
+    }
+    for r in 0..3 {
+        let mut s = S::zero();
+        for k in 0..3 {
+            s -= t[(k, r)].clone() * t[(k, 3)].clone();
+        }
+        inv[(r, 3)] = s;
+    }
+    inv
+}
+
+impl<S: Real> LeData<S> {
+    /// The workspace for `model`: converts the model's constants to `S`.
+    pub fn new(model: &Model) -> Self {
+        let n = model.nv();
+        let mut moves = vec![false; n * n];
+        for j in 0..n {
+            for i in 0..n {
+                moves[j * n + i] = model.is_ancestor(j, i);
+            }
+        }
+        let joints = model.joints();
+        let q_op = joints
+            .iter()
+            .map(|jt| {
+                let a = jt.axis;
+                let mut q = nalgebra::Matrix4::<f64>::zeros();
+                match jt.kind {
+                    JointType::Revolute => {
+                        q[(0, 1)] = -a[2];
+                        q[(0, 2)] = a[1];
+                        q[(1, 0)] = a[2];
+                        q[(1, 2)] = -a[0];
+                        q[(2, 0)] = -a[1];
+                        q[(2, 1)] = a[0];
+                    }
+                    JointType::Prismatic => {
+                        q[(0, 3)] = a[0];
+                        q[(1, 3)] = a[1];
+                        q[(2, 3)] = a[2];
+                    }
+                }
+                to_s(&q)
+            })
+            .collect();
+        let bodies = model.bodies();
+        let g = model.gravity();
+        let z4 = Matrix4::<S>::zeros();
+        LeData {
+            n,
+            parent: joints.iter().map(|j| j.parent).collect(),
+            moves,
+            placement: joints.iter().map(|j| to_s(&j.placement.to_homogeneous())).collect(),
+            kind: joints.iter().map(|j| j.kind).collect(),
+            axis: joints.iter().map(|j| [j.axis[0], j.axis[1], j.axis[2]]).collect(),
+            q_op,
+            pseudo_inertia: bodies.iter().map(|b| to_s(&b.pseudo_inertia())).collect(),
+            mass: bodies.iter().map(|b| S::from_f64(b.mass)).collect(),
+            rbar: bodies
+                .iter()
+                .map(|b| Vector4::new(S::from_f64(b.com[0]), S::from_f64(b.com[1]), S::from_f64(b.com[2]), S::one()))
+                .collect(),
+            g: Vector4::new(S::from_f64(g[0]), S::from_f64(g[1]), S::from_f64(g[2]), S::zero()),
+            t: vec![z4.clone(); n],
+            delta: vec![z4.clone(); n],
+            u: vec![z4.clone(); n * n],
+            uj: vec![z4.clone(); n * n],
+            omega: vec![z4.clone(); n],
+            b: vec![z4; n],
+            d: DMatrix::zeros(n, n),
+            h: DVector::zeros(n),
+            c: DVector::zeros(n),
+            tau: DVector::zeros(n),
+        }
+    }
+
+    /// Number of joints.
+    pub fn n(&self) -> usize {
+        self.n
+    }
+
+    /// Does joint j move link i (j on the path from the base to i)?
+    #[inline]
+    pub fn moves(&self, j: usize, i: usize) -> bool {
+        self.moves[j * self.n + i]
+    }
+
+    /// U_ij = ∂⁰T_i/∂q_j (after [`kinematics`]).
+    pub fn u_ij(&self, i: usize, j: usize) -> &Matrix4<S> {
+        &self.u[i * self.n + j]
+    }
+
+    /// U_ijk = ∂U_ij/∂q_k = Δ_a Δ_b ⁰T_i, a the one of j, k nearer the base (after [`kinematics`]).
+    pub fn u_ijk(&self, i: usize, j: usize, k: usize) -> Matrix4<S> {
+        if !(self.moves(j, i) && self.moves(k, i)) {
+            return Matrix4::zeros();
+        }
+        let (a, b) = if self.moves(k, j) { (k, j) } else { (j, k) };
+        &self.delta[a] * &self.delta[b] * &self.t[i]
+    }
+
+    /// h_icd = Σ_j Tr(U_jcd J_j U_jiᵀ), term by term as the lecture writes it (after [`kinematics`]).
+    pub fn h_icd(&self, i: usize, c: usize, d: usize) -> S {
+        let mut s = S::zero();
+        for j in 0..self.n {
+            if self.moves(i, j) && self.moves(c, j) && self.moves(d, j) {
+                s += trace_abt(&self.u_ijk(j, c, d), &self.uj[j * self.n + i]);
+            }
+        }
+        s
+    }
+}
+
+/// ⁰T_i, Δ_j, U_ij and U_ij J_i for the joint positions `q`.
+pub fn kinematics<S: Real>(data: &mut LeData<S>, q: &[S]) {
+    let n = data.n;
+    assert_eq!(q.len(), n, "q must have one entry per joint");
+    for i in 0..n {
+        // ⁰T_{i−1} (the joint frame), then ⁰T_i = ⁰T_{i−1} · motion(q_i).
+        let joint_frame = match data.parent[i] {
+            Some(p) => &data.t[p] * &data.placement[i],
+            None => data.placement[i].clone(),
+        };
+        data.delta[i] = &joint_frame * &data.q_op[i] * rigid_inverse(&joint_frame);
+        data.t[i] = joint_frame * joint_motion(data.kind[i], &data.axis[i], &q[i]);
+    }
+    for i in 0..n {
+        for j in 0..n {
+            let k = i * n + j;
+            if data.moves[j * n + i] {
+                data.u[k] = &data.delta[j] * &data.t[i];
+                data.uj[k] = &data.u[k] * &data.pseudo_inertia[i];
+            } else {
+                data.u[k].fill(S::zero());
+                data.uj[k].fill(S::zero());
+            }
+        }
+    }
+}
+
+/// D_ic = Σ_j Tr(U_jc J_j U_jiᵀ), filling both halves (D is symmetric). Needs [`kinematics`].
+pub fn inertia_term<S: Real>(data: &mut LeData<S>) -> &DMatrix<S> {
+    let n = data.n;
+    for i in 0..n {
+        for c in 0..=i {
+            let mut s = S::zero();
+            for j in i.max(c)..n {
+                if data.moves[i * n + j] && data.moves[c * n + j] {
+                    // Tr(U_jc J_j U_jiᵀ) = Tr(U_jc (U_ji J_j)ᵀ), J_j symmetric.
+                    s += trace_abt(&data.u[j * n + c], &data.uj[j * n + i]);
+                }
+            }
+            data.d[(i, c)] = s.clone();
+            data.d[(c, i)] = s;
+        }
+    }
+    &data.d
+}
+
+/// h_i = Σ_c Σ_d h_icd q̇_c q̇_d = Σ_j Tr(A_j J_j U_jiᵀ), with A_j = Σ_c Σ_d U_jcd q̇_c q̇_d.
+///
+/// A_j is summed once per link instead of once per (i, c, d): with Ω_j = Σ_c Δ_c q̇_c over the
+/// joints that move link j, the pairs (c, d) of those joints give
+/// Σ_cd q̇_c q̇_d Δ_a Δ_b = B_j with B_j = B_parent + q̇_j (2 Ω_parent + q̇_j Δ_j) Δ_j, and
+/// A_j = B_j ⁰T_j. [`LeData::h_icd`] gives the individual h_icd. Needs [`kinematics`].
+pub fn coriolis_centrifugal_term<'a, S: Real>(data: &'a mut LeData<S>, qd: &[S]) -> &'a DVector<S> {
+    let n = data.n;
+    assert_eq!(qd.len(), n, "qd must have one entry per joint");
+    for j in 0..n {
+        let dq = Matrix4::<S>::from_fn(|r, c| data.delta[j][(r, c)].clone() * qd[j].clone());
+        let (omega, b) = match data.parent[j] {
+            Some(p) => {
+                let two_omega = &data.omega[p] + &data.omega[p];
+                (&data.omega[p] + &dq, &data.b[p] + (two_omega + &dq) * &dq)
+            }
+            None => (dq.clone(), &dq * &dq),
+        };
+        data.omega[j] = omega;
+        data.b[j] = b;
+    }
+    for i in 0..n {
+        let mut s = S::zero();
+        for j in i..n {
+            if data.moves[i * n + j] {
+                let a_j = &data.b[j] * &data.t[j];
+                s += trace_abt(&a_j, &data.uj[j * n + i]);
+            }
+        }
+        data.h[i] = s;
+    }
+    &data.h
+}
+
+/// C_i = Σ_j −m_j g U_ji r̄_j. Needs [`kinematics`].
+pub fn gravity_term<S: Real>(data: &mut LeData<S>) -> &DVector<S> {
+    let n = data.n;
+    for i in 0..n {
+        let mut s = S::zero();
+        for j in i..n {
+            if data.moves[i * n + j] {
+                let v = &data.u[j * n + i] * &data.rbar[j];
+                s -= data.mass[j].clone() * data.g.dot(&v);
+            }
+        }
+        data.c[i] = s;
+    }
+    &data.c
+}
+
+/// All three terms and τ_i = Σ_c D_ic q̈_c + h_i + C_i.
+pub fn inverse_dynamics<'a, S: Real>(data: &'a mut LeData<S>, q: &[S], qd: &[S], qdd: &[S]) -> &'a DVector<S> {
+    assert_eq!(qdd.len(), data.n, "qdd must have one entry per joint");
+    kinematics(data, q);
+    inertia_term(data);
+    coriolis_centrifugal_term(data, qd);
+    gravity_term(data);
+    for i in 0..data.n {
+        let mut s = data.h[i].clone() + data.c[i].clone();
+        for c in 0..data.n {
+            s += data.d[(i, c)].clone() * qdd[c].clone();
+        }
+        data.tau[i] = s;
+    }
+    &data.tau
+}
+
+/// The mass matrix D(q) alone.
+pub fn mass_matrix<'a, S: Real>(data: &'a mut LeData<S>, q: &[S]) -> &'a DMatrix<S> {
+    kinematics(data, q);
+    inertia_term(data)
+}
+
+/// K = Σ_i ½ Tr(⁰Ṫ_i J_i ⁰Ṫ_iᵀ), ⁰Ṫ_i = Σ_a U_ia q̇_a (= ½ Σ_i Σ_a Σ_b Tr(U_ia J_i U_ibᵀ) q̇_a q̇_b).
+/// Needs [`kinematics`].
+pub fn kinetic_energy<S: Real>(data: &LeData<S>, qd: &[S]) -> S {
+    let n = data.n;
+    let mut k = S::zero();
+    for i in 0..n {
+        let mut tdot = Matrix4::<S>::zeros();
+        for a in 0..=i {
+            if data.moves[a * n + i] {
+                tdot += &data.u[i * n + a] * qd[a].clone();
+            }
+        }
+        k += trace_abt(&(&tdot * &data.pseudo_inertia[i]), &tdot);
+    }
+    k * S::from_f64(0.5)
+}
+
+/// P = Σ_i −m_i g ⁰T_i r̄_i (zero at the base origin). Needs [`kinematics`].
+pub fn potential_energy<S: Real>(data: &LeData<S>) -> S {
+    let mut p = S::zero();
+    for i in 0..data.n {
+        let r0 = &data.t[i] * &data.rbar[i];
+        p -= data.mass[i].clone() * data.g.dot(&r0);
+    }
+    p
+}
