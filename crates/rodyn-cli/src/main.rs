@@ -1,1 +1,335 @@
-fn main(){}
+//! `rodyn`: robot dynamics from the command line.
+
+mod batch;
+mod bench;
+mod compute;
+mod output;
+
+use anyhow::{Context, Result};
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use compute::{Block, Quantity, Workspace};
+use rodyn::Model;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+const MODEL_HELP: &str = "A bundled model name (see `rodyn models`) or a path to a .urdf or .toml (DH) file";
+
+#[derive(Parser)]
+#[command(
+    name = "rodyn",
+    version,
+    about = "Robot dynamics: inverse and forward dynamics, mass matrix, Coriolis, gravity and energies of serial and tree manipulators",
+    long_about = "Robot dynamics of fixed-base manipulators with revolute and prismatic joints, from URDF files, \
+                  DH tables (TOML) or bundled models.\n\nUnits are SI throughout: q in rad (revolute) or m (prismatic), \
+                  q̇ in rad/s or m/s, q̈ in rad/s² or m/s², τ in N·m or N, energies in J, gravity in m/s².\n\
+                  Vectors are comma-separated, one value per joint in the order `rodyn info MODEL` prints: --q -0.35,1.2"
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Args, Clone)]
+struct ModelArgs {
+    #[arg(help = MODEL_HELP)]
+    model: String,
+    /// Gravity in the base frame, m/s² (default: the model's; URDF (0,0,-9.81))
+    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true, value_parser = parse_gravity)]
+    gravity: Option<[f64; 3]>,
+    /// Print one JSON object instead of text
+    #[arg(long)]
+    json: bool,
+}
+
+#[derive(Args, Clone)]
+struct StateArgs {
+    /// Joint positions, rad or m
+    #[arg(long, value_name = "Q1,..,QN", allow_hyphen_values = true, value_parser = parse_vector)]
+    q: Option<Values>,
+    /// Joint velocities, rad/s or m/s
+    #[arg(long, value_name = "QD1,..,QDN", allow_hyphen_values = true, value_parser = parse_vector)]
+    qd: Option<Values>,
+    /// Joint accelerations, rad/s² or m/s²
+    #[arg(long, value_name = "QDD1,..,QDDN", allow_hyphen_values = true, value_parser = parse_vector)]
+    qdd: Option<Values>,
+    /// Joint torques/forces, N·m or N
+    #[arg(long, value_name = "TAU1,..,TAUN", allow_hyphen_values = true, value_parser = parse_vector)]
+    tau: Option<Values>,
+    /// Batch mode: a CSV with a header line; columns q1..qn, qd1..qdn, qdd1..qddn, tau1..taun
+    /// found by name (only those the command needs; extra columns are ignored)
+    #[arg(long, value_name = "IN.csv", conflicts_with_all = ["q", "qd", "qdd", "tau"])]
+    states: Option<PathBuf>,
+    /// Batch output file (default: stdout). Written whole or not at all.
+    #[arg(long, short, value_name = "OUT.csv", requires = "states")]
+    output: Option<PathBuf>,
+}
+
+#[derive(Copy, Clone, ValueEnum, PartialEq, Eq, Debug)]
+enum InverseAlgo {
+    /// Recursive Newton–Euler, O(n)
+    Rnea,
+    /// The lecture's Lagrange–Euler formulation
+    LagrangeEuler,
+}
+
+#[derive(Copy, Clone, ValueEnum, PartialEq, Eq, Debug)]
+enum ForwardAlgo {
+    /// Articulated-body algorithm, O(n)
+    Aba,
+    /// Mass matrix (CRBA) and its Cholesky factorisation
+    Cholesky,
+}
+
+#[derive(Copy, Clone, ValueEnum, PartialEq, Eq, Debug)]
+enum MassAlgo {
+    /// Composite-rigid-body algorithm
+    Crba,
+    /// The lecture's D_ic = Σ_j Tr(U_jc J_j U_jiᵀ)
+    LagrangeEuler,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// List the bundled models
+    Models {
+        #[arg(long)]
+        json: bool,
+    },
+    /// Degrees of freedom, joints in order (type, axis, limits) and link masses
+    Info {
+        #[command(flatten)]
+        m: ModelArgs,
+    },
+    /// Inverse dynamics: τ from q, q̇, q̈ (or a CSV of states)
+    Inverse {
+        #[command(flatten)]
+        m: ModelArgs,
+        #[command(flatten)]
+        s: StateArgs,
+        #[arg(long, value_enum, default_value = "rnea")]
+        algo: InverseAlgo,
+    },
+    /// Forward dynamics: q̈ from q, q̇, τ (or a CSV of states)
+    Forward {
+        #[command(flatten)]
+        m: ModelArgs,
+        #[command(flatten)]
+        s: StateArgs,
+        #[arg(long, value_enum, default_value = "aba")]
+        algo: ForwardAlgo,
+    },
+    /// The lecture's breakdown τ = D q̈ + h + C with D, h, C, K and P (q̈ defaults to 0)
+    Terms {
+        #[command(flatten)]
+        m: ModelArgs,
+        #[command(flatten)]
+        s: StateArgs,
+    },
+    /// Joint-space mass matrix D(q) (the lecture's inertia term)
+    MassMatrix {
+        #[command(flatten)]
+        m: ModelArgs,
+        #[command(flatten)]
+        s: StateArgs,
+        #[arg(long, value_enum, default_value = "crba")]
+        algo: MassAlgo,
+    },
+    /// Coriolis matrix C(q, q̇), with C q̇ the Coriolis and centrifugal torques
+    Coriolis {
+        #[command(flatten)]
+        m: ModelArgs,
+        #[command(flatten)]
+        s: StateArgs,
+    },
+    /// Gravity torques g(q) (the lecture's C vector)
+    Gravity {
+        #[command(flatten)]
+        m: ModelArgs,
+        #[command(flatten)]
+        s: StateArgs,
+    },
+    /// Kinetic and potential energy (J), zero potential at the base origin
+    Energy {
+        #[command(flatten)]
+        m: ModelArgs,
+        #[command(flatten)]
+        s: StateArgs,
+    },
+    /// Time every algorithm on the given (or 1000 random) states: median ns per call
+    Bench {
+        #[command(flatten)]
+        m: ModelArgs,
+        /// States CSV (q, qd, qdd, tau columns); default: 1000 random states
+        #[arg(long, value_name = "IN.csv")]
+        states: Option<PathBuf>,
+        /// Repetitions (the median is reported)
+        #[arg(long, default_value_t = 10)]
+        reps: usize,
+        /// Minimum CPU time of one repetition, ms
+        #[arg(long, default_value_t = 50)]
+        min_rep_ms: u64,
+        /// Only these algorithms (comma-separated: rnea,crba,aba,gravity,nle,coriolis,cholesky,lagrange_euler)
+        #[arg(long, value_delimiter = ',')]
+        only: Vec<String>,
+    },
+}
+
+/// A comma-separated list of joint values.
+#[derive(Clone, Debug)]
+struct Values(Vec<f64>);
+
+fn parse_vector(s: &str) -> Result<Values, String> {
+    parse_numbers(s).map(Values)
+}
+
+fn parse_numbers(s: &str) -> Result<Vec<f64>, String> {
+    s.split(',')
+        .map(|t| {
+            let t = t.trim();
+            let x: f64 = t.parse().map_err(|_| format!("`{t}` is not a number"))?;
+            if x.is_finite() {
+                Ok(x)
+            } else {
+                Err(format!("`{t}` is not a finite number"))
+            }
+        })
+        .collect()
+}
+
+fn parse_gravity(s: &str) -> Result<[f64; 3], String> {
+    let v = parse_numbers(s)?;
+    <[f64; 3]>::try_from(v.as_slice()).map_err(|_| format!("expected 3 values x,y,z (m/s²), got {}", v.len()))
+}
+
+fn load(m: &ModelArgs) -> Result<Model> {
+    let mut model = rodyn::bundled::load_model(&m.model)?;
+    if let Some(g) = m.gravity {
+        model = model.with_gravity(g.into())?;
+    }
+    for w in model.warnings() {
+        eprintln!("warning: {w}");
+    }
+    Ok(model)
+}
+
+/// The single state the command needs, each vector checked against the model.
+fn single_state(model: &Model, s: &StateArgs, blocks: &[Block], defaults_zero: &[Block]) -> Result<Vec<f64>> {
+    let mut flat = Vec::with_capacity(blocks.len() * model.nv());
+    for b in blocks {
+        let v = match b {
+            Block::Q => &s.q,
+            Block::Qd => &s.qd,
+            Block::Qdd => &s.qdd,
+            Block::Tau => &s.tau,
+        };
+        let v = match v {
+            Some(v) => v.0.clone(),
+            None if defaults_zero.contains(b) => vec![0.0; model.nv()],
+            None => anyhow::bail!(
+                "missing --{} (or --states IN.csv): {} values for {}",
+                b.flag(),
+                model.nv(),
+                model.name()
+            ),
+        };
+        model.check_vector(&format!("--{}", b.flag()), &v)?;
+        flat.extend(v);
+    }
+    Ok(flat)
+}
+
+/// A command that maps states to one quantity, singly or in batch.
+fn run_quantity(m: &ModelArgs, s: &StateArgs, quantity: Quantity) -> Result<()> {
+    let model = load(m)?;
+    let blocks = quantity.inputs();
+    if let Some(path) = &s.states {
+        return batch::run(&model, quantity, path, s.output.as_deref());
+    }
+    let extra: Vec<&str> = [
+        (Block::Q, &s.q),
+        (Block::Qd, &s.qd),
+        (Block::Qdd, &s.qdd),
+        (Block::Tau, &s.tau),
+    ]
+    .iter()
+    .filter(|(b, v)| v.is_some() && !blocks.contains(b))
+    .map(|(b, _)| b.flag())
+    .collect();
+    if !extra.is_empty() {
+        eprintln!("note: ignoring --{} (not used by this command)", extra.join(", --"));
+    }
+    let input = single_state(&model, s, blocks, &[])?;
+    let mut ws = Workspace::new(&model);
+    let mut out = vec![0.0; quantity.output_len(model.nv())];
+    quantity
+        .eval(&model, &mut ws, &input, &mut out)
+        .map_err(|e| anyhow::anyhow!(e))?;
+    output::print_quantity(&model, quantity, &out, m.json);
+    Ok(())
+}
+
+fn run(cli: Cli) -> Result<()> {
+    match cli.command {
+        Command::Models { json } => output::print_models(json),
+        Command::Info { m } => {
+            let model = load(&m)?;
+            output::print_info(&model, m.json);
+        }
+        Command::Inverse { m, s, algo } => run_quantity(
+            &m,
+            &s,
+            Quantity::Inverse {
+                lagrange_euler: algo == InverseAlgo::LagrangeEuler,
+            },
+        )?,
+        Command::Forward { m, s, algo } => run_quantity(
+            &m,
+            &s,
+            Quantity::Forward {
+                cholesky: algo == ForwardAlgo::Cholesky,
+            },
+        )?,
+        Command::MassMatrix { m, s, algo } => run_quantity(
+            &m,
+            &s,
+            Quantity::MassMatrix {
+                lagrange_euler: algo == MassAlgo::LagrangeEuler,
+            },
+        )?,
+        Command::Coriolis { m, s } => run_quantity(&m, &s, Quantity::Coriolis)?,
+        Command::Gravity { m, s } => run_quantity(&m, &s, Quantity::Gravity)?,
+        Command::Energy { m, s } => run_quantity(&m, &s, Quantity::Energy)?,
+        Command::Terms { m, s } => {
+            anyhow::ensure!(
+                s.states.is_none(),
+                "`terms` takes one state (--q, --qd, --qdd), not --states"
+            );
+            let model = load(&m)?;
+            let input = single_state(&model, &s, &[Block::Q, Block::Qd, Block::Qdd], &[Block::Qdd])?;
+            output::print_terms(&model, &input, m.json);
+        }
+        Command::Bench {
+            m,
+            states,
+            reps,
+            min_rep_ms,
+            only,
+        } => {
+            let model = load(&m)?;
+            bench::run(&model, states.as_deref(), reps, min_rep_ms, &only, m.json)
+                .with_context(|| format!("bench {}", m.model))?;
+        }
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

@@ -110,10 +110,18 @@ pub fn load_dh_str(text: &str, location: &str, default_name: &str) -> Result<Mod
     };
     let gravity = Vector3::from(file.gravity.unwrap_or([0.0, 0.0, -9.81]));
     if gravity.iter().any(|g| !g.is_finite()) {
-        return Err(Error::invalid(location, "gravity", format!("must be finite, got {:?}", gravity.as_slice())));
+        return Err(Error::invalid(
+            location,
+            "gravity",
+            format!("must be finite, got {:?}", gravity.as_slice()),
+        ));
     }
     if file.links.is_empty() {
-        return Err(Error::invalid(location, "links", "at least one [[links]] entry is needed"));
+        return Err(Error::invalid(
+            location,
+            "links",
+            "at least one [[links]] entry is needed",
+        ));
     }
     let mut rows = Vec::with_capacity(file.links.len());
     for (i, l) in file.links.iter().enumerate() {
@@ -142,7 +150,11 @@ fn parse_link(l: &DhLink, i: usize, loc: &str) -> Result<DhRow> {
         }
     }
     if !(l.mass.is_finite() && l.mass >= 0.0) {
-        return Err(Error::invalid(loc, "mass", format!("must be finite and ≥ 0 kg, got {}", l.mass)));
+        return Err(Error::invalid(
+            loc,
+            "mass",
+            format!("must be finite and ≥ 0 kg, got {}", l.mass),
+        ));
     }
     let inertia = match (&l.shape, &l.com, &l.inertia) {
         (Some(shape), None, None) => {
@@ -171,7 +183,11 @@ fn parse_link(l: &DhLink, i: usize, loc: &str) -> Result<DhRow> {
     let limits = match l.qlim {
         Some([lo, hi]) => {
             if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
-                return Err(Error::invalid(loc, "qlim", format!("must be [lower, upper] with lower ≤ upper, got [{lo}, {hi}]")));
+                return Err(Error::invalid(
+                    loc,
+                    "qlim",
+                    format!("must be [lower, upper] with lower ≤ upper, got [{lo}, {hi}]"),
+                ));
             }
             Some((lo, hi))
         }
@@ -220,9 +236,13 @@ fn parse_inertia(v: &toml::Value, loc: &str) -> Result<Matrix3<f64>> {
 }
 
 fn parse_shape(v: &toml::Value, loc: &str) -> Result<Shape> {
-    let table = v
-        .as_table()
-        .ok_or_else(|| Error::invalid(loc, "shape", format!("must be a table such as {{ kind = \"rod\", length = 1.0, axis = \"-x\" }}, got {v}")))?;
+    let table = v.as_table().ok_or_else(|| {
+        Error::invalid(
+            loc,
+            "shape",
+            format!("must be a table such as {{ kind = \"rod\", length = 1.0, axis = \"-x\" }}, got {v}"),
+        )
+    })?;
     let get = |key: &str| -> Result<f64> {
         let x = table
             .get(key)
@@ -235,10 +255,13 @@ fn parse_shape(v: &toml::Value, loc: &str) -> Result<Shape> {
         .get("kind")
         .and_then(|k| k.as_str())
         .ok_or_else(|| Error::invalid(loc, "shape.kind", "must be \"cylinder\", \"box\" or \"rod\""))?;
-    let axis_str = table
-        .get("axis")
-        .and_then(|a| a.as_str())
-        .ok_or_else(|| Error::invalid(loc, "shape.axis", "must be one of \"x\", \"-x\", \"y\", \"-y\", \"z\", \"-z\""))?;
+    let axis_str = table.get("axis").and_then(|a| a.as_str()).ok_or_else(|| {
+        Error::invalid(
+            loc,
+            "shape.axis",
+            "must be one of \"x\", \"-x\", \"y\", \"-y\", \"z\", \"-z\"",
+        )
+    })?;
     let axis = Axis::parse(axis_str).ok_or_else(|| {
         Error::invalid(
             loc,
@@ -259,7 +282,11 @@ fn parse_shape(v: &toml::Value, loc: &str) -> Result<Shape> {
         }
     };
     if let Some(extra) = table.keys().find(|k| !allowed.contains(&k.as_str())) {
-        return Err(Error::invalid(loc, format!("shape.{extra}"), format!("is not a field of a {kind} shape (fields: {})", allowed.join(", "))));
+        return Err(Error::invalid(
+            loc,
+            format!("shape.{extra}"),
+            format!("is not a field of a {kind} shape (fields: {})", allowed.join(", ")),
+        ));
     }
     Ok(match kind {
         "cylinder" => Shape::Cylinder {

@@ -221,11 +221,19 @@ impl Inertia {
         }
         let i = &self.inertia;
         if i.iter().any(|v| !v.is_finite()) {
-            return Err(Error::invalid(location, "inertia", format!("must be finite, got {}", fmt_tensor(i))));
+            return Err(Error::invalid(
+                location,
+                "inertia",
+                format!("must be finite, got {}", fmt_tensor(i)),
+            ));
         }
         let scale = i.abs().max().max(1e-300);
         if (i - i.transpose()).abs().max() > 1e-9 * scale {
-            return Err(Error::invalid(location, "inertia", format!("must be symmetric, got {}", fmt_tensor(i))));
+            return Err(Error::invalid(
+                location,
+                "inertia",
+                format!("must be symmetric, got {}", fmt_tensor(i)),
+            ));
         }
         let eig = SymmetricEigen::new(*i).eigenvalues;
         let tol = 1e-9 * scale;

@@ -208,7 +208,14 @@ impl<S: Real> LeData<S> {
             mass: bodies.iter().map(|b| S::from_f64(b.mass)).collect(),
             rbar: bodies
                 .iter()
-                .map(|b| Vector4::new(S::from_f64(b.com[0]), S::from_f64(b.com[1]), S::from_f64(b.com[2]), S::one()))
+                .map(|b| {
+                    Vector4::new(
+                        S::from_f64(b.com[0]),
+                        S::from_f64(b.com[1]),
+                        S::from_f64(b.com[2]),
+                        S::one(),
+                    )
+                })
                 .collect(),
             g: Vector4::new(S::from_f64(g[0]), S::from_f64(g[1]), S::from_f64(g[2]), S::zero()),
             t: vec![z4.clone(); n],

@@ -11,6 +11,7 @@ pub mod inertia;
 pub mod model;
 pub mod pose;
 pub mod scalar;
+pub mod urdf;
 
 pub use error::{Error, Result};
 pub use inertia::{Axis, Inertia, Shape};
@@ -19,4 +20,8 @@ pub use pose::Pose;
 pub use scalar::Real;
 pub mod lagrange_euler;
 pub mod dh;
-// pub mod bundled; (enabled once urdf.rs lands)
+pub mod bundled;
+pub mod algorithms;
+pub mod data;
+pub mod spatial;
+pub use data::Data;

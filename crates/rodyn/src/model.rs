@@ -77,7 +77,12 @@ pub struct Model {
 impl Model {
     /// Checks the tree (parents before children), the axes (non-zero, normalised here), the
     /// inertias (see [`Inertia::validate`]) and the gravity vector.
-    pub fn new(name: impl Into<String>, mut joints: Vec<Joint>, bodies: Vec<Inertia>, gravity: Vector3<f64>) -> Result<Model> {
+    pub fn new(
+        name: impl Into<String>,
+        mut joints: Vec<Joint>,
+        bodies: Vec<Inertia>,
+        gravity: Vector3<f64>,
+    ) -> Result<Model> {
         let name = name.into();
         if joints.len() != bodies.len() {
             return Err(Error::invalid(
@@ -87,7 +92,11 @@ impl Model {
             ));
         }
         if gravity.iter().any(|g| !g.is_finite()) {
-            return Err(Error::invalid(&name, "gravity", format!("must be finite, got {:?}", gravity.as_slice())));
+            return Err(Error::invalid(
+                &name,
+                "gravity",
+                format!("must be finite, got {:?}", gravity.as_slice()),
+            ));
         }
         let n = joints.len();
         let mut children = vec![Vec::new(); n + 1];
@@ -96,12 +105,20 @@ impl Model {
             let loc = format!("{name}: joint `{}`", j.name);
             if let Some(p) = j.parent {
                 if p >= i {
-                    return Err(Error::invalid(loc, "parent", format!("parent body {p} must come before joint {i}")));
+                    return Err(Error::invalid(
+                        loc,
+                        "parent",
+                        format!("parent body {p} must come before joint {i}"),
+                    ));
                 }
             }
             let norm = j.axis.norm();
             if !(norm.is_finite() && norm > 1e-12) {
-                return Err(Error::invalid(loc, "axis", format!("must be a non-zero finite vector, got {:?}", j.axis.as_slice())));
+                return Err(Error::invalid(
+                    loc,
+                    "axis",
+                    format!("must be a non-zero finite vector, got {:?}", j.axis.as_slice()),
+                ));
             }
             j.axis /= norm;
             let p = &j.placement;
@@ -110,7 +127,11 @@ impl Model {
             }
             if let Some((lo, hi)) = j.limits {
                 if !(lo <= hi) {
-                    return Err(Error::invalid(loc, "limits", format!("lower {lo} must not exceed upper {hi}")));
+                    return Err(Error::invalid(
+                        loc,
+                        "limits",
+                        format!("lower {lo} must not exceed upper {hi}"),
+                    ));
                 }
             }
             children[j.parent.unwrap_or(n)].push(i);
@@ -188,7 +209,11 @@ impl Model {
     /// The same robot under another gravity vector (m/s², base frame).
     pub fn with_gravity(mut self, g: Vector3<f64>) -> Result<Model> {
         if g.iter().any(|v| !v.is_finite()) {
-            return Err(Error::invalid(&self.name, "gravity", format!("must be finite, got {:?}", g.as_slice())));
+            return Err(Error::invalid(
+                &self.name,
+                "gravity",
+                format!("must be finite, got {:?}", g.as_slice()),
+            ));
         }
         self.gravity = g;
         Ok(self)

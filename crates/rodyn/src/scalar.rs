@@ -10,13 +10,7 @@ use std::ops::Neg;
 /// A field-like scalar: ring operations, constants from `f64`, and the two transcendental
 /// functions a joint transform needs.
 pub trait Real:
-    nalgebra::Scalar
-    + Zero
-    + One
-    + ClosedAddAssign
-    + ClosedSubAssign
-    + ClosedMulAssign
-    + Neg<Output = Self>
+    nalgebra::Scalar + Zero + One + ClosedAddAssign + ClosedSubAssign + ClosedMulAssign + Neg<Output = Self>
 {
     /// A constant (a model parameter such as a mass or a length).
     fn from_f64(x: f64) -> Self;

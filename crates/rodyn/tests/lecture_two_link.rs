@@ -2,9 +2,9 @@
 //! `shared/lecture/README.md` (errata applied), for many states and parameter sets, for
 //! cylindrical links (Case 2) and the slender limit r → 0.
 
+use rand::{rngs::StdRng, Rng, SeedableRng};
 use rodyn::dh::load_dh_str;
 use rodyn::lagrange_euler::{self as le, LeData};
-use rand::{rngs::StdRng, Rng, SeedableRng};
 
 #[derive(Clone, Copy, Debug)]
 struct Arm {
@@ -113,21 +113,54 @@ fn check_arm(p: &Arm, toml: &str, rng: &mut StdRng, states: usize) {
         let want = closed_tau(p, q, qd, qdd);
         let cf = closed_form(p, q);
         for i in 0..2 {
-            assert!(close(tau[i], want[i], 1e-12), "tau{} {} vs closed form {} for {p:?} q={q:?}", i + 1, tau[i], want[i]);
-            assert!(close(data.c[i], cf.c[i], 1e-12), "C{} {} vs {}", i + 1, data.c[i], cf.c[i]);
+            assert!(
+                close(tau[i], want[i], 1e-12),
+                "tau{} {} vs closed form {} for {p:?} q={q:?}",
+                i + 1,
+                tau[i],
+                want[i]
+            );
+            assert!(
+                close(data.c[i], cf.c[i], 1e-12),
+                "C{} {} vs {}",
+                i + 1,
+                data.c[i],
+                cf.c[i]
+            );
             for c in 0..2 {
-                assert!(close(data.d[(i, c)], cf.d[i][c], 1e-12), "D{}{} {} vs {}", i + 1, c + 1, data.d[(i, c)], cf.d[i][c]);
+                assert!(
+                    close(data.d[(i, c)], cf.d[i][c], 1e-12),
+                    "D{}{} {} vs {}",
+                    i + 1,
+                    c + 1,
+                    data.d[(i, c)],
+                    cf.d[i][c]
+                );
                 for d in 0..2 {
                     let h = data.h_icd(i, c, d);
-                    assert!(close(h, cf.h[i][c][d], 1e-12), "h{}{}{} {h} vs {}", i + 1, c + 1, d + 1, cf.h[i][c][d]);
+                    assert!(
+                        close(h, cf.h[i][c][d], 1e-12),
+                        "h{}{}{} {h} vs {}",
+                        i + 1,
+                        c + 1,
+                        d + 1,
+                        cf.h[i][c][d]
+                    );
                 }
             }
-            let hv: f64 = cf.h[i].iter().enumerate().map(|(c, row)| row.iter().enumerate().map(|(d, h)| h * qd[c] * qd[d]).sum::<f64>()).sum();
+            let hv: f64 = cf.h[i]
+                .iter()
+                .enumerate()
+                .map(|(c, row)| row.iter().enumerate().map(|(d, h)| h * qd[c] * qd[d]).sum::<f64>())
+                .sum();
             assert!(close(data.h[i], hv, 1e-12), "h{} {} vs {hv}", i + 1, data.h[i]);
         }
         // K = ½ q̇ᵀ D q̇ and P from the COM heights: y1 = L1/2 s1, y2 = L1 s1 + L2/2 s12.
         let k = le::kinetic_energy(&data, &qd);
-        let kf = 0.5 * (0..2).map(|i| (0..2).map(|c| cf.d[i][c] * qd[i] * qd[c]).sum::<f64>()).sum::<f64>();
+        let kf = 0.5
+            * (0..2)
+                .map(|i| (0..2).map(|c| cf.d[i][c] * qd[i] * qd[c]).sum::<f64>())
+                .sum::<f64>();
         assert!(close(k, kf, 1e-12), "K {k} vs {kf}");
         let (s1, s12) = (q[0].sin(), (q[0] + q[1]).sin());
         let pf = p.g * (p.m1 * p.l1 / 2.0 * s1 + p.m2 * (p.l1 * s1 + p.l2 / 2.0 * s12));
@@ -153,7 +186,9 @@ fn cylinders_match_the_closed_form() {
     for _ in 0..40 {
         let r = rng.gen_range(0.001..0.3);
         let arm = random_arm(&mut rng, r);
-        let toml = toml_for(&arm, |l| format!("{{ kind = \"cylinder\", radius = {r}, length = {l}, axis = \"-x\" }}"));
+        let toml = toml_for(&arm, |l| {
+            format!("{{ kind = \"cylinder\", radius = {r}, length = {l}, axis = \"-x\" }}")
+        });
         check_arm(&arm, &toml, &mut rng, 25);
     }
 }
@@ -166,7 +201,9 @@ fn slender_links_match_the_closed_form_at_r_zero() {
         // The rod is the exact limit; a thin cylinder tends to it.
         let rod = toml_for(&arm, |l| format!("{{ kind = \"rod\", length = {l}, axis = \"-x\" }}"));
         check_arm(&arm, &rod, &mut rng, 25);
-        let thin = toml_for(&arm, |l| format!("{{ kind = \"cylinder\", radius = 1e-9, length = {l}, axis = \"-x\" }}"));
+        let thin = toml_for(&arm, |l| {
+            format!("{{ kind = \"cylinder\", radius = 1e-9, length = {l}, axis = \"-x\" }}")
+        });
         check_arm(&arm, &thin, &mut rng, 5);
     }
 }
@@ -178,7 +215,10 @@ fn explicit_com_and_inertia_match_the_shape() {
     let arm = random_arm(&mut rng, 0.07);
     let link = |m: f64, l: f64| {
         let (ixx, iyy) = (m * arm.r * arm.r / 2.0, m * l * l / 12.0 + m * arm.r * arm.r / 4.0);
-        format!("com = [{}, 0.0, 0.0]\ninertia = [[{ixx}, 0.0, 0.0], [0.0, {iyy}, 0.0], [0.0, 0.0, {iyy}]]", -l / 2.0)
+        format!(
+            "com = [{}, 0.0, 0.0]\ninertia = [[{ixx}, 0.0, 0.0], [0.0, {iyy}, 0.0], [0.0, 0.0, {iyy}]]",
+            -l / 2.0
+        )
     };
     let toml = format!(
         "convention = \"standard\"\ngravity = [0.0, {}, 0.0]\n[[links]]\njoint = \"revolute\"\na = {}\nalpha = 0.0\nd = 0.0\ntheta = 0.0\nmass = {}\n{}\n[[links]]\njoint = \"revolute\"\na = {}\nalpha = 0.0\nd = 0.0\ntheta = 0.0\nmass = {}\n{}\n",

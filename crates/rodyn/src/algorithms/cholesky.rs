@@ -1,0 +1,112 @@
+//! Forward dynamics and M⁻¹ by Featherstone's tree-sparse LTDL factorization M = Lᵀ D L
+//! (L unit lower-triangular with the sparsity of the tree: L_ij ≠ 0 only for j an ancestor of
+//! i; no fill-in because parents come before children). RBDA §6.5:
+//!
+//! ```text
+//! for k = n … 1:
+//!     i = λ(k)
+//!     while i ≠ 0:
+//!         a = H_ki / H_kk
+//!         j = i;  while j ≠ 0:  H_ij −= a H_kj;  j = λ(j)
+//!         H_ki = a;  i = λ(i)
+//! ```
+//!
+//! leaves D on the diagonal of H and L below it. Solving M x = b is then Lᵀ y = b (from the
+//! leaves in), z = D⁻¹ y, L x = z (from the base out), each O(Σ depth).
+
+use super::crba::crba;
+use super::nle::nonlinear_effects;
+use crate::data::{CanonicalJoint, Data};
+use crate::model::Model;
+use nalgebra::{DMatrix, DVector};
+
+/// Overwrites the lower triangle of `h` (a copy of M) with its LTDL factors.
+fn ltdl(joints: &[CanonicalJoint], h: &mut DMatrix<f64>) {
+    let n = h.nrows();
+    for k in (1..=n).rev() {
+        let hkk = h[(k - 1, k - 1)];
+        let mut i = joints[k].parent;
+        while i != 0 {
+            let a = h[(k - 1, i - 1)] / hkk;
+            let mut j = i;
+            while j != 0 {
+                h[(i - 1, j - 1)] -= a * h[(k - 1, j - 1)];
+                j = joints[j].parent;
+            }
+            h[(k - 1, i - 1)] = a;
+            i = joints[i].parent;
+        }
+    }
+}
+
+/// Solves M x = b in place (`x` holds b on entry) given the LTDL factors in `h`.
+fn ltdl_solve(joints: &[CanonicalJoint], h: &DMatrix<f64>, x: &mut [f64]) {
+    let n = h.nrows();
+    // Lᵀ y = b.
+    for i in (1..=n).rev() {
+        let xi = x[i - 1];
+        let mut j = joints[i].parent;
+        while j != 0 {
+            x[j - 1] -= h[(i - 1, j - 1)] * xi;
+            j = joints[j].parent;
+        }
+    }
+    // D z = y.
+    for i in 0..n {
+        x[i] /= h[(i, i)];
+    }
+    // L x = z.
+    for i in 1..=n {
+        let mut j = joints[i].parent;
+        let mut s = x[i - 1];
+        while j != 0 {
+            s -= h[(i - 1, j - 1)] * x[j - 1];
+            j = joints[j].parent;
+        }
+        x[i - 1] = s;
+    }
+}
+
+/// Forward dynamics q̈ = M⁻¹ (τ − nle) from [`crba`], [`nonlinear_effects`] and the LTDL
+/// factorization, into `data.qdd` (also leaves M in `data.m` and nle in `data.nle`).
+pub fn forward_dynamics_cholesky<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+) -> &'a DVector<f64> {
+    debug_assert_eq!(tau.len(), model.nv());
+    crba(model, data, q);
+    nonlinear_effects(model, data, q, qd);
+    let Data {
+        joints,
+        m,
+        nle,
+        ldl,
+        qdd,
+        ..
+    } = data;
+    ldl.copy_from(m);
+    ltdl(joints, ldl);
+    for (k, x) in qdd.iter_mut().enumerate() {
+        *x = tau[k] - nle[k];
+    }
+    ltdl_solve(joints, ldl, qdd.as_mut_slice());
+    qdd
+}
+
+/// The inverse mass matrix M(q)⁻¹ (symmetric), into `data.minv` (also leaves M in `data.m`).
+pub fn mass_matrix_inverse<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64> {
+    crba(model, data, q);
+    let Data {
+        joints, m, ldl, minv, ..
+    } = data;
+    ldl.copy_from(m);
+    ltdl(joints, ldl);
+    minv.fill_with_identity();
+    for mut col in minv.column_iter_mut() {
+        ltdl_solve(joints, ldl, col.as_mut_slice());
+    }
+    minv
+}

@@ -1,0 +1,46 @@
+//! Featherstone's recursive dynamics algorithms, O(n) (O(n·depth) for the mass matrix), in the
+//! style of Pinocchio's API: free functions that write into a preallocated [`Data`] and return
+//! a reference to the result. Nothing allocates once the `Data` exists.
+//!
+//! | function | computes | into |
+//! |---|---|---|
+//! | [`rnea`] | τ = M(q) q̈ + C(q, q̇) q̇ + g(q) (inverse dynamics) | `data.tau` |
+//! | [`rnea_with_forces`] | the same with external forces on the bodies | `data.tau` |
+//! | [`gravity`] | g(q) | `data.g` |
+//! | [`nonlinear_effects`] | C(q, q̇) q̇ + g(q) | `data.nle` |
+//! | [`crba`] | M(q), full symmetric | `data.m` |
+//! | [`coriolis_matrix`] | C(q, q̇), Christoffel-consistent (Ṁ − 2C skew) | `data.coriolis` |
+//! | [`aba`] | q̈ = M⁻¹ (τ − C q̇ − g) (forward dynamics) | `data.qdd` |
+//! | [`forward_dynamics_cholesky`] | the same by M's tree-sparse LTDL factorization | `data.qdd` |
+//! | [`mass_matrix_inverse`] | M(q)⁻¹ | `data.minv` |
+//! | [`kinetic_energy`], [`potential_energy`] | ½ q̇ᵀ M q̇, −Σ mᵢ gᵀ cᵢ | return value |
+//!
+//! **Inputs** q, q̇, q̈, τ are slices of length nv, in model joint order. The functions assume
+//! it (checked by `debug_assert!` only): validate untrusted inputs first, e.g. with
+//! [`Model::check_vector`](crate::Model::check_vector). `data` must come from
+//! [`Data::new`] of the same model.
+//!
+//! **Frames**: the recursions run in body (local) frames, like Pinocchio's `LOCAL` convention,
+//! except the Coriolis matrix, which runs in the base frame (composite quantities are then plain
+//! sums). Gravity enters as a fictitious upward acceleration of the base, a₀ = −g.
+
+mod aba;
+mod cholesky;
+pub(crate) mod coriolis;
+mod crba;
+mod energy;
+mod gravity;
+mod kinematics;
+mod nle;
+mod rnea;
+
+pub use crate::data::Data;
+pub use crate::spatial::Force;
+pub use aba::aba;
+pub use cholesky::{forward_dynamics_cholesky, mass_matrix_inverse};
+pub use coriolis::coriolis_matrix;
+pub use crba::crba;
+pub use energy::{kinetic_energy, potential_energy};
+pub use gravity::gravity;
+pub use nle::nonlinear_effects;
+pub use rnea::{rnea, rnea_with_forces};

@@ -1,0 +1,119 @@
+//! Rigid-body spatial inertia in compact form.
+
+use super::{ArticulatedInertia, Force, Motion, Transform};
+use crate::inertia::Inertia;
+use nalgebra::{Matrix3, Vector3};
+use std::ops::{Add, AddAssign};
+
+/// The spatial inertia of a rigid body (or of a rigid assembly) in some frame, in compact form:
+/// mass m, first moment h = m·c (c: centre of mass) and rotational inertia `i` about the frame
+/// origin, `i = I_c + m (|c|² 1 − c cᵀ)`. As a 6×6 matrix it is [[i, h̃], [h̃ᵀ, m 1]].
+///
+/// Composite inertias (sums) stay exact in this form, zero masses included (no division).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpatialInertia {
+    pub mass: f64,
+    pub h: Vector3<f64>,
+    pub i: Matrix3<f64>,
+}
+
+impl Default for SpatialInertia {
+    fn default() -> Self {
+        SpatialInertia::zero()
+    }
+}
+
+impl SpatialInertia {
+    #[inline(always)]
+    pub fn zero() -> SpatialInertia {
+        SpatialInertia {
+            mass: 0.0,
+            h: Vector3::zeros(),
+            i: Matrix3::zeros(),
+        }
+    }
+
+    /// From mass, centre of mass and inertia tensor about the centre of mass (same frame).
+    pub fn from_inertia(b: &Inertia) -> SpatialInertia {
+        let c = b.com;
+        SpatialInertia {
+            mass: b.mass,
+            h: c * b.mass,
+            i: b.inertia + (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * b.mass,
+        }
+    }
+
+    /// `I · m`: the momentum of a body moving with the spatial velocity m,
+    /// (i w + h × v, m v − h × w).
+    #[inline(always)]
+    pub fn mul_motion(&self, m: &Motion) -> Force {
+        Force::new(
+            self.i * m.w + self.h.cross(&m.v),
+            m.v * self.mass - self.h.cross(&m.w),
+        )
+    }
+
+    /// ½ mᵀ I m: the kinetic energy at the spatial velocity m.
+    #[inline(always)]
+    pub fn kinetic_energy(&self, m: &Motion) -> f64 {
+        0.5 * m.dot(&self.mul_motion(m))
+    }
+
+    /// The same inertia in the coordinates of frame A, given `x` = ᴬT_B with `self` in frame B
+    /// (Featherstone's ᴬX_B* I ᴮX_A):
+    /// h' = E h + m r, i' = E i Eᵀ + (m r·r + 2 r·Eh) 1 − (m r rᵀ + r (Eh)ᵀ + (Eh) rᵀ).
+    #[inline(always)]
+    pub fn transformed(&self, x: &Transform) -> SpatialInertia {
+        let r = &x.trans;
+        let hr = x.rot * self.h;
+        let rot_i = x.rot * self.i * x.rot.transpose();
+        let mr = r * self.mass;
+        let d = mr.dot(r) + 2.0 * r.dot(&hr);
+        let sym = mr * r.transpose() + r * hr.transpose() + hr * r.transpose();
+        SpatialInertia {
+            mass: self.mass,
+            h: hr + mr,
+            i: rot_i - sym + Matrix3::from_diagonal_element(d),
+        }
+    }
+
+    /// The centre of mass (the origin for a massless body).
+    pub fn com(&self) -> Vector3<f64> {
+        if self.mass > 0.0 {
+            self.h / self.mass
+        } else {
+            Vector3::zeros()
+        }
+    }
+
+    /// The dense 6×6 matrix blocks, as an articulated-body inertia.
+    #[inline(always)]
+    pub fn to_articulated(&self) -> ArticulatedInertia {
+        ArticulatedInertia {
+            a: self.i,
+            b: self.h.cross_matrix(),
+            c: Matrix3::from_diagonal_element(self.mass),
+        }
+    }
+}
+
+impl Add for SpatialInertia {
+    type Output = SpatialInertia;
+    #[inline(always)]
+    fn add(self, o: SpatialInertia) -> SpatialInertia {
+        SpatialInertia {
+            mass: self.mass + o.mass,
+            h: self.h + o.h,
+            i: self.i + o.i,
+        }
+    }
+}
+
+impl AddAssign for SpatialInertia {
+    #[inline(always)]
+    fn add_assign(&mut self, o: SpatialInertia) {
+        self.mass += o.mass;
+        self.h += o.h;
+        self.i += o.i;
+    }
+}

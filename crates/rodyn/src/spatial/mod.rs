@@ -1,0 +1,28 @@
+//! Spatial (6-D) algebra in Featherstone's sense, on stack types, in compact forms.
+//!
+//! * [`Motion`]: a spatial motion vector (angular part `w`, linear part `v`, the velocity of the
+//!   body-fixed point at the frame origin): velocities, accelerations, joint motion subspaces.
+//! * [`Force`]: a spatial force vector (moment `n` about the frame origin, force `f`).
+//! * [`Transform`]: a Plücker transform stored as a rotation and a translation (the pose of a
+//!   child frame in its parent), applied with 3×3 operations — never as a dense 6×6 matrix.
+//! * [`SpatialInertia`]: a rigid-body inertia in compact form (mass, first moment m·c, rotational
+//!   inertia about the frame origin).
+//! * [`ArticulatedInertia`]: a symmetric 6×6 inertia in 3×3 blocks (articulated-body inertias of
+//!   the ABA).
+//!
+//! Conventions (those of Pinocchio and of Featherstone's spatial_v2): a 6-vector is
+//! (angular; linear); `X = Transform { rot: R, trans: p }` is the pose of frame B in frame A
+//! (`x_A = R x_B + p`); [`Transform::act_motion`] and [`Transform::act_force`] map B
+//! coordinates to A coordinates, the `act_inv_*` functions map A coordinates to B coordinates.
+
+mod articulated;
+mod force;
+mod inertia;
+mod motion;
+mod transform;
+
+pub use articulated::ArticulatedInertia;
+pub use force::Force;
+pub use inertia::SpatialInertia;
+pub use motion::Motion;
+pub use transform::Transform;

@@ -1,0 +1,901 @@
+//! Loading a [`Model`] from a URDF robot description (parsed with the `urdf-rs` crate).
+//!
+//! What is read, and how (the same conventions as Pinocchio's `buildModelFromUrdf` with a fixed
+//! base, so that the models agree number for number with the Pinocchio fixtures):
+//!
+//! * **Joints**: `revolute`, `continuous` (a revolute joint with `continuous = true` and no
+//!   limits), `prismatic` and `fixed`. Any other type (`floating`, `planar`, `spherical`, ...) is
+//!   an [`Error::UnsupportedJoint`] naming the joint.
+//! * **Joint order**: the movable joints in depth-first order from the root link, the child
+//!   joints of each link visited in byte-wise lexicographic order of their names (urdfdom keeps
+//!   them in a name-sorted map), whatever their order in the file. Fixed joints are traversed in
+//!   the same order, so the movable joints below a fixed joint appear at its place.
+//! * **Fixed joints** are not degrees of freedom: the child link is welded to the nearest moving
+//!   parent body (its inertia is moved into that body's frame and combined), and a moving joint
+//!   mounted on it gets its placement composed through the fixed joints. Links welded to the root
+//!   link (the root included) belong to the fixed base and carry no dynamics: they are dropped.
+//! * **Axes** are taken as written (normalised); the URDF default axis is (1, 0, 0).
+//! * **Limits**: `<limit lower upper>` of revolute and prismatic joints; continuous joints have
+//!   none (a `<limit>` on them is ignored).
+//! * **`<mimic>`** is ignored, as Pinocchio does by default: the joint is an independent degree
+//!   of freedom; [`Joint::mimic`] records the mimicked joint and the model gets a note.
+//! * **Inertia**: `<inertial>` with its `<origin xyz rpy>` (the tensor is about the centre of mass,
+//!   in the inertial frame; it is rotated into the link frame). A link without `<inertial>` is
+//!   massless. Meshes and every other element (visual, collision, transmission, gazebo, ...)
+//!   are ignored.
+//! * **Gravity** (0, 0, −9.81) m/s² in the base frame.
+//!
+//! Every error names the file (or the bundled name given as `location`) and the link or joint.
+
+use crate::error::{Error, Result};
+use crate::inertia::Inertia;
+use crate::model::{Joint, JointType, Model};
+use crate::pose::Pose;
+use nalgebra::Vector3;
+use std::collections::{BTreeMap, HashMap};
+use std::path::Path;
+
+/// Loads a URDF file. The model is named after the `<robot name>`; errors name the file.
+pub fn load_urdf_file(path: &Path) -> Result<Model> {
+    let bytes = std::fs::read(path).map_err(|source| Error::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let location = path.display().to_string();
+    let xml = String::from_utf8(bytes).map_err(|e| Error::Parse {
+        location: location.clone(),
+        message: format!("not a UTF-8 text file ({e})"),
+    })?;
+    load_urdf_str(&xml, &location)
+}
+
+/// Loads a URDF document from a string. `location` (a file path or a bundled model's name)
+/// prefixes every error message.
+pub fn load_urdf_str(xml: &str, location: &str) -> Result<Model> {
+    let robot = parse(xml, location)?;
+    build(&robot, location)
+}
+
+/// Gravity of every URDF model, m/s², base frame.
+const GRAVITY: [f64; 3] = [0.0, 0.0, -9.81];
+
+fn parse(xml: &str, location: &str) -> Result<urdf_rs::Robot> {
+    // urdf-rs is not known to panic, but this loader promises not to panic on any input.
+    let parsed = std::panic::catch_unwind(|| urdf_rs::read_from_string(xml));
+    match parsed {
+        Ok(Ok(robot)) => Ok(robot),
+        Ok(Err(e)) => {
+            // urdf-rs rejects unknown joint types with a serde message that names no joint:
+            // find the joint ourselves to give the documented error.
+            if let Some((joint, kind)) = find_unknown_joint_type(xml) {
+                return Err(Error::UnsupportedJoint {
+                    location: location.to_string(),
+                    joint,
+                    kind,
+                });
+            }
+            Err(Error::Parse {
+                location: location.to_string(),
+                message: format!("not a valid URDF document: {e}"),
+            })
+        }
+        Err(_) => Err(Error::Parse {
+            location: location.to_string(),
+            message: "not a valid URDF document (the URDF parser failed)".to_string(),
+        }),
+    }
+}
+
+/// Joint types urdf-rs knows.
+const KNOWN_JOINT_TYPES: [&str; 7] = [
+    "revolute",
+    "continuous",
+    "prismatic",
+    "fixed",
+    "floating",
+    "planar",
+    "spherical",
+];
+
+/// A `<joint name=.. type=..>` tag whose type urdf-rs does not know (comments skipped).
+/// Only used to explain a parse failure, so a rough scan is enough.
+fn find_unknown_joint_type(xml: &str) -> Option<(String, String)> {
+    let mut rest = xml;
+    loop {
+        let tag = rest.find('<')?;
+        rest = &rest[tag..];
+        if let Some(after) = rest.strip_prefix("<!--") {
+            rest = &after[after.find("-->")? + 3..];
+            continue;
+        }
+        let end = rest.find('>')?;
+        let body = &rest[1..end];
+        rest = &rest[end..];
+        let Some(attrs) = body.strip_prefix("joint") else {
+            continue;
+        };
+        if !attrs.starts_with(|c: char| c.is_whitespace()) {
+            continue;
+        }
+        if let Some(kind) = attribute(attrs, "type") {
+            if !KNOWN_JOINT_TYPES.contains(&kind) {
+                let name = attribute(attrs, "name").unwrap_or("?");
+                return Some((name.to_string(), kind.to_string()));
+            }
+        }
+    }
+}
+
+/// The value of `name="..."` (or `'...'`) in a tag's attribute text.
+fn attribute<'a>(attrs: &'a str, name: &str) -> Option<&'a str> {
+    let mut rest = attrs;
+    while let Some(i) = rest.find(name) {
+        let before_ok = i == 0 || rest[..i].ends_with(|c: char| c.is_whitespace());
+        let after = rest[i + name.len()..].trim_start();
+        rest = &rest[i + name.len()..];
+        if !before_ok {
+            continue;
+        }
+        let Some(value) = after.strip_prefix('=') else {
+            continue;
+        };
+        let value = value.trim_start();
+        let quote = value.chars().next()?;
+        if quote != '"' && quote != '\'' {
+            continue;
+        }
+        let value = &value[1..];
+        return value.find(quote).map(|e| &value[..e]);
+    }
+    None
+}
+
+fn finite3(v: &[f64; 3]) -> bool {
+    v.iter().all(|x| x.is_finite())
+}
+
+/// The pose of a URDF `<origin>`, checked to be finite.
+fn origin_pose(o: &urdf_rs::Pose, location: &str, field: &str) -> Result<Pose> {
+    if !finite3(&o.xyz) || !finite3(&o.rpy) {
+        return Err(Error::invalid(
+            location,
+            field,
+            format!(
+                "xyz and rpy must be finite, got xyz {:?} rpy {:?}",
+                o.xyz.0, o.rpy.0
+            ),
+        ));
+    }
+    Ok(Pose::from_xyz_rpy(o.xyz.0, o.rpy.0))
+}
+
+/// The link's mass properties in the link frame (checked).
+fn link_inertia(link: &urdf_rs::Link, location: &str) -> Result<Inertia> {
+    let loc = format!("{location}: link `{}`", link.name);
+    let inertial = &link.inertial;
+    let origin = origin_pose(&inertial.origin, &loc, "inertial.origin")?;
+    let t = &inertial.inertia;
+    let local = Inertia::new(
+        inertial.mass.value,
+        Vector3::zeros(),
+        Inertia::tensor(t.ixx, t.iyy, t.izz, t.ixy, t.iyz, t.ixz),
+    );
+    // Errors only: the warnings (triangle inequality) are reported once per body by Model::new.
+    local.validate(&loc)?;
+    Ok(local.transformed(&origin))
+}
+
+/// Two bodies welded together; unlike [`Inertia::combined`], keeps the rotational inertia of
+/// massless parts (their parallel-axis terms vanish).
+fn weld(a: &Inertia, b: &Inertia) -> Inertia {
+    if a.mass + b.mass == 0.0 {
+        Inertia::new(0.0, a.com, a.inertia + b.inertia)
+    } else {
+        a.combined(b)
+    }
+}
+
+/// Where a link ends up: the body it is welded to (`None`: the fixed base) and the pose of
+/// the link frame in that body's frame.
+#[derive(Clone, Copy)]
+struct Attachment {
+    body: Option<usize>,
+    pose: Pose,
+}
+
+fn build(robot: &urdf_rs::Robot, location: &str) -> Result<Model> {
+    if robot.links.is_empty() {
+        return Err(Error::invalid(location, "link", "the robot has no <link>"));
+    }
+
+    // Links by name, each checked once.
+    let mut link_index: HashMap<&str, usize> = HashMap::with_capacity(robot.links.len());
+    for (i, l) in robot.links.iter().enumerate() {
+        if link_index.insert(l.name.as_str(), i).is_some() {
+            return Err(Error::invalid(
+                format!("{location}: link `{}`", l.name),
+                "name",
+                "two links have this name",
+            ));
+        }
+    }
+    let link_inertias = robot
+        .links
+        .iter()
+        .map(|l| link_inertia(l, location))
+        .collect::<Result<Vec<_>>>()?;
+
+    // Joints: names unique, links exist, one parent joint per link; child joints per link in
+    // name order.
+    let mut joint_names: HashMap<&str, usize> = HashMap::with_capacity(robot.joints.len());
+    let mut parent_joint: Vec<Option<usize>> = vec![None; robot.links.len()];
+    let mut child_joints: Vec<BTreeMap<&str, usize>> = vec![BTreeMap::new(); robot.links.len()];
+    let mut joint_child = Vec::with_capacity(robot.joints.len());
+    for (ji, j) in robot.joints.iter().enumerate() {
+        let loc = format!("{location}: joint `{}`", j.name);
+        if joint_names.insert(j.name.as_str(), ji).is_some() {
+            return Err(Error::invalid(loc, "name", "two joints have this name"));
+        }
+        match j.joint_type {
+            urdf_rs::JointType::Revolute
+            | urdf_rs::JointType::Continuous
+            | urdf_rs::JointType::Prismatic
+            | urdf_rs::JointType::Fixed => {}
+            urdf_rs::JointType::Floating
+            | urdf_rs::JointType::Planar
+            | urdf_rs::JointType::Spherical => {
+                return Err(Error::UnsupportedJoint {
+                    location: location.to_string(),
+                    joint: j.name.clone(),
+                    kind: urdf_type_name(&j.joint_type).to_string(),
+                });
+            }
+        }
+        let parent = *link_index.get(j.parent.link.as_str()).ok_or_else(|| {
+            Error::invalid(
+                &loc,
+                "parent",
+                format!("link `{}` does not exist", j.parent.link),
+            )
+        })?;
+        let child = *link_index.get(j.child.link.as_str()).ok_or_else(|| {
+            Error::invalid(
+                &loc,
+                "child",
+                format!("link `{}` does not exist", j.child.link),
+            )
+        })?;
+        if let Some(other) = parent_joint[child] {
+            return Err(Error::invalid(
+                loc,
+                "child",
+                format!(
+                    "link `{}` is already the child of joint `{}` (a link has at most one parent joint)",
+                    j.child.link, robot.joints[other].name
+                ),
+            ));
+        }
+        parent_joint[child] = Some(ji);
+        child_joints[parent].insert(j.name.as_str(), ji);
+        joint_child.push(child);
+    }
+
+    // Exactly one root link.
+    let roots: Vec<usize> = (0..robot.links.len())
+        .filter(|&l| parent_joint[l].is_none())
+        .collect();
+    let root = match roots.as_slice() {
+        [r] => *r,
+        [] => {
+            return Err(Error::invalid(
+                location,
+                "link",
+                "no root link: every link is the child of a joint (the joints form a loop)",
+            ))
+        }
+        many => {
+            let names: Vec<String> = many
+                .iter()
+                .take(5)
+                .map(|&l| format!("`{}`", robot.links[l].name))
+                .collect();
+            let more = if many.len() > 5 { ", ..." } else { "" };
+            return Err(Error::invalid(
+                location,
+                "link",
+                format!(
+                    "{} root links (links that are the child of no joint): {}{more}; exactly one is needed",
+                    many.len(),
+                    names.join(", ")
+                ),
+            ));
+        }
+    };
+
+    // Depth-first traversal from the root (explicit stack: no recursion limit on long chains).
+    let mut attach: Vec<Option<Attachment>> = vec![None; robot.links.len()];
+    attach[root] = Some(Attachment {
+        body: None,
+        pose: Pose::identity(),
+    });
+    let mut joints: Vec<Joint> = Vec::new();
+    let mut bodies: Vec<Inertia> = Vec::new();
+    let mut notes: Vec<String> = Vec::new();
+    let mut warnings: Vec<String> = Vec::new();
+    let mut stack: Vec<usize> = child_joints[root].values().rev().copied().collect();
+    while let Some(ji) = stack.pop() {
+        let j = &robot.joints[ji];
+        let loc = format!("{location}: joint `{}`", j.name);
+        let parent_link = link_index[j.parent.link.as_str()];
+        let child = joint_child[ji];
+        // Parents are attached before their child joints are pushed.
+        let Some(up) = attach[parent_link] else {
+            return Err(Error::invalid(
+                loc,
+                "parent",
+                "internal error: parent link not attached",
+            ));
+        };
+        let origin = origin_pose(&j.origin, &loc, "origin")?;
+        let placement = up.pose.compose(&origin);
+        let here = match j.joint_type {
+            urdf_rs::JointType::Fixed => Attachment {
+                body: up.body,
+                pose: placement,
+            },
+            _ => {
+                let (kind, continuous) = match j.joint_type {
+                    urdf_rs::JointType::Prismatic => (JointType::Prismatic, false),
+                    urdf_rs::JointType::Continuous => (JointType::Revolute, true),
+                    _ => (JointType::Revolute, false),
+                };
+                let limits = if continuous {
+                    None
+                } else if j.limit == urdf_rs::JointLimit::default() {
+                    warnings.push(format!(
+                        "{loc}: {} joint without <limit>: loaded without position limits",
+                        urdf_type_name(&j.joint_type)
+                    ));
+                    None
+                } else if j.limit.lower.is_infinite() && j.limit.upper.is_infinite() {
+                    None
+                } else {
+                    Some((j.limit.lower, j.limit.upper))
+                };
+                let mimic = j.mimic.as_ref().map(|m| m.joint.clone());
+                if let Some(m) = &j.mimic {
+                    let mut how = Vec::new();
+                    if let Some(k) = m.multiplier {
+                        how.push(format!("multiplier {k}"));
+                    }
+                    if let Some(o) = m.offset {
+                        how.push(format!("offset {o}"));
+                    }
+                    let how = if how.is_empty() {
+                        String::new()
+                    } else {
+                        format!(" ({})", how.join(", "))
+                    };
+                    notes.push(format!(
+                        "joint `{}` mimics joint `{}`{how} in the URDF: treated as an independent joint, \
+                         as Pinocchio does by default",
+                        j.name, m.joint
+                    ));
+                }
+                let axis = Vector3::from(j.axis.xyz.0);
+                joints.push(Joint {
+                    name: j.name.clone(),
+                    kind,
+                    axis,
+                    parent: up.body,
+                    placement,
+                    limits,
+                    continuous,
+                    mimic,
+                });
+                bodies.push(Inertia::zero());
+                Attachment {
+                    body: Some(joints.len() - 1),
+                    pose: Pose::identity(),
+                }
+            }
+        };
+        if let Some(b) = here.body {
+            let part = link_inertias[child].transformed(&here.pose);
+            bodies[b] = weld(&bodies[b], &part);
+        }
+        attach[child] = Some(here);
+        stack.extend(child_joints[child].values().rev().copied());
+    }
+
+    // Links the traversal did not reach hang in a loop of joints away from the root.
+    if let Some(l) = (0..robot.links.len()).find(|&l| attach[l].is_none()) {
+        return Err(Error::invalid(
+            format!("{location}: link `{}`", robot.links[l].name),
+            "parent",
+            format!(
+                "not connected to the root link `{}` (its joints form a loop)",
+                robot.links[root].name
+            ),
+        ));
+    }
+
+    // Model::new reports errors and warnings under the name it is given: the location.
+    let mut model = Model::new(location, joints, bodies, Vector3::from(GRAVITY))?;
+    let name = if robot.name.is_empty() {
+        location
+    } else {
+        robot.name.as_str()
+    };
+    model = model.with_name(name);
+    for w in warnings {
+        model.push_warning(w);
+    }
+    for n in notes {
+        model.push_note(n);
+    }
+    Ok(model)
+}
+
+fn urdf_type_name(t: &urdf_rs::JointType) -> &'static str {
+    match t {
+        urdf_rs::JointType::Revolute => "revolute",
+        urdf_rs::JointType::Continuous => "continuous",
+        urdf_rs::JointType::Prismatic => "prismatic",
+        urdf_rs::JointType::Fixed => "fixed",
+        urdf_rs::JointType::Floating => "floating",
+        urdf_rs::JointType::Planar => "planar",
+        urdf_rs::JointType::Spherical => "spherical",
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Matrix3;
+
+    const INERTIAL: &str = r#"<inertial><mass value="1"/><inertia ixx="0.1" iyy="0.1" izz="0.1" ixy="0" iyz="0" ixz="0"/></inertial>"#;
+
+    fn link(name: &str) -> String {
+        format!(r#"<link name="{name}">{INERTIAL}</link>"#)
+    }
+
+    fn joint(name: &str, kind: &str, parent: &str, child: &str) -> String {
+        format!(
+            r#"<joint name="{name}" type="{kind}"><parent link="{parent}"/><child link="{child}"/>
+               <axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#
+        )
+    }
+
+    fn robot(parts: &[String]) -> String {
+        format!(
+            r#"<?xml version="1.0"?><robot name="test">{}</robot>"#,
+            parts.concat()
+        )
+    }
+
+    fn names(m: &Model) -> Vec<&str> {
+        m.joints().iter().map(|j| j.name.as_str()).collect()
+    }
+
+    fn close(a: &Matrix3<f64>, b: &Matrix3<f64>, tol: f64) -> bool {
+        (a - b).abs().max() <= tol
+    }
+
+    #[test]
+    fn joint_order_is_depth_first_by_name() {
+        // The README example: children of the base declared as zeta, j2, j10, B; j10 has a child.
+        let xml = robot(&[
+            link("base"),
+            link("lz"),
+            link("l2"),
+            link("l10"),
+            link("lB"),
+            link("lc"),
+            joint("zeta", "revolute", "base", "lz"),
+            joint("j2", "revolute", "base", "l2"),
+            joint("j10", "revolute", "base", "l10"),
+            joint("B", "revolute", "base", "lB"),
+            joint("a_child_of_j10", "revolute", "l10", "lc"),
+        ]);
+        let m = load_urdf_str(&xml, "inline").unwrap();
+        assert_eq!(names(&m), ["B", "j10", "a_child_of_j10", "j2", "zeta"]);
+        let parent_names: Vec<Option<&str>> = m
+            .joints()
+            .iter()
+            .map(|j| j.parent.map(|p| m.joints()[p].name.as_str()))
+            .collect();
+        assert_eq!(parent_names, [None, None, Some("j10"), None, None]);
+        assert_eq!(m.name(), "test");
+        assert_eq!(m.gravity(), Vector3::new(0.0, 0.0, -9.81));
+    }
+
+    #[test]
+    fn fixed_subtree_keeps_its_place_in_the_order() {
+        // base -> (a_fixed: fixed) -> m -> (z: revolute); base -> (b: revolute)
+        let xml = robot(&[
+            link("base"),
+            link("m"),
+            link("lz"),
+            link("lb"),
+            joint("b", "revolute", "base", "lb"),
+            joint("z", "revolute", "m", "lz"),
+            joint("a_fixed", "fixed", "base", "m"),
+        ]);
+        let m = load_urdf_str(&xml, "inline").unwrap();
+        assert_eq!(names(&m), ["z", "b"]);
+        assert_eq!(m.joints()[0].parent, None);
+    }
+
+    #[test]
+    fn fixed_joints_are_merged() {
+        // j1 moves link a (1 kg at x = 0.1, diagonal tensor); a fixed joint (translation
+        // (0, 0, 0.5), yaw 90°) welds link b (2 kg, com (0.2, 0, 0) in b, diagonal
+        // tensor (1, 2, 3)) to a; a second fixed joint welds c (massless) to b; j2 hangs on c.
+        let xml = r#"<robot name="merge">
+          <link name="base"><inertial><mass value="50"/><inertia ixx="1" iyy="1" izz="1" ixy="0" iyz="0" ixz="0"/></inertial></link>
+          <link name="a"><inertial><origin xyz="0.1 0 0"/><mass value="1"/>
+            <inertia ixx="0.01" iyy="0.02" izz="0.03" ixy="0" iyz="0" ixz="0"/></inertial></link>
+          <link name="b"><inertial><origin xyz="0.2 0 0"/><mass value="2"/>
+            <inertia ixx="1" iyy="2" izz="3" ixy="0" iyz="0" ixz="0"/></inertial></link>
+          <link name="c"/>
+          <link name="d"><inertial><mass value="1"/><inertia ixx="0.1" iyy="0.1" izz="0.1" ixy="0" iyz="0" ixz="0"/></inertial></link>
+          <joint name="j1" type="revolute"><parent link="base"/><child link="a"/><origin xyz="0 0 1"/>
+            <axis xyz="0 0 1"/><limit lower="-3" upper="3" effort="1" velocity="1"/></joint>
+          <joint name="weld_b" type="fixed"><parent link="a"/><child link="b"/>
+            <origin xyz="0 0 0.5" rpy="0 0 1.5707963267948966"/></joint>
+          <joint name="weld_c" type="fixed"><parent link="b"/><child link="c"/><origin xyz="0.3 0 0"/></joint>
+          <joint name="j2" type="prismatic"><parent link="c"/><child link="d"/><origin xyz="0 0 0.1"/>
+            <axis xyz="1 0 0"/><limit lower="0" upper="0.5" effort="1" velocity="1"/></joint>
+        </robot>"#;
+        let m = load_urdf_str(xml, "inline").unwrap();
+        assert_eq!(names(&m), ["j1", "j2"]);
+        // Hand computation: b's com in a's frame: Rz(90°)·(0.2, 0, 0) + (0, 0, 0.5) = (0, 0.2, 0.5);
+        // b's tensor in a's axes: diag(2, 1, 3) (x and y swapped).
+        let body = m.bodies()[0];
+        assert!((body.mass - 3.0).abs() < 1e-15);
+        let com = Vector3::new(0.1 / 3.0, 0.4 / 3.0, 1.0 / 3.0);
+        assert!((body.com - com).norm() < 1e-12, "{:?}", body.com);
+        // Parallel axis: m (|d|² 1 − d dᵀ), d = each com minus the combined com.
+        let pa = |mass: f64, d: Vector3<f64>| {
+            (Matrix3::identity() * d.norm_squared() - d * d.transpose()) * mass
+        };
+        let expected = Matrix3::from_diagonal(&Vector3::new(0.01, 0.02, 0.03))
+            + pa(1.0, Vector3::new(0.1, 0.0, 0.0) - com)
+            + Matrix3::from_diagonal(&Vector3::new(2.0, 1.0, 3.0))
+            + pa(2.0, Vector3::new(0.0, 0.2, 0.5) - com);
+        assert!(close(&body.inertia, &expected, 1e-12), "{}", body.inertia);
+        // j2's placement goes through both fixed joints: Rz(90°) then (0.3, 0, 0) then (0, 0, 0.1).
+        let j2 = &m.joints()[1];
+        assert_eq!(j2.parent, Some(0));
+        assert!((j2.placement.trans - Vector3::new(0.0, 0.3, 0.6)).norm() < 1e-12);
+        let rz = Matrix3::new(0.0, -1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0);
+        assert!(close(&j2.placement.rot, &rz, 1e-12));
+        assert_eq!(j2.limits, Some((0.0, 0.5)));
+        assert_eq!(j2.kind, JointType::Prismatic);
+        // The base link (50 kg) is not part of any body.
+        let total: f64 = m.bodies().iter().map(|b| b.mass).sum();
+        assert!((total - 4.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn links_welded_to_the_root_are_dropped() {
+        let xml = robot(&[
+            link("world"),
+            link("base"),
+            link("l1"),
+            joint("world_joint", "fixed", "world", "base"),
+            r#"<joint name="j1" type="revolute"><parent link="base"/><child link="l1"/>
+               <origin xyz="1 2 3" rpy="0.1 0.2 0.3"/><axis xyz="0 0 1"/>
+               <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>"#
+                .to_string(),
+        ]);
+        let xml = xml.replace(
+            r#"<joint name="world_joint" type="fixed">"#,
+            r#"<joint name="world_joint" type="fixed"><origin xyz="0 0 0.5"/>"#,
+        );
+        let m = load_urdf_str(&xml, "inline").unwrap();
+        assert_eq!(names(&m), ["j1"]);
+        assert_eq!(m.bodies()[0].mass, 1.0);
+        let expected = Pose::translation(0.0, 0.0, 0.5)
+            .compose(&Pose::from_xyz_rpy([1.0, 2.0, 3.0], [0.1, 0.2, 0.3]));
+        assert!((m.joints()[0].placement.trans - expected.trans).norm() < 1e-12);
+        assert!(close(&m.joints()[0].placement.rot, &expected.rot, 1e-12));
+    }
+
+    #[test]
+    fn inertial_origin_rpy_is_honoured() {
+        // Tensor diag(1, 2, 3) in an inertial frame rotated by yaw 90° and placed at (0, 0, 0.1).
+        let xml = r#"<robot name="r"><link name="base"/>
+          <link name="a"><inertial><origin xyz="0 0 0.1" rpy="0 0 1.5707963267948966"/><mass value="2"/>
+            <inertia ixx="1" iyy="2" izz="3" ixy="0" iyz="0" ixz="0"/></inertial></link>
+          <joint name="j" type="continuous"><parent link="base"/><child link="a"/><axis xyz="0 0 1"/>
+            <limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"#;
+        let m = load_urdf_str(xml, "inline").unwrap();
+        let b = m.bodies()[0];
+        assert!((b.com - Vector3::new(0.0, 0.0, 0.1)).norm() < 1e-15);
+        assert!(close(
+            &b.inertia,
+            &Matrix3::from_diagonal(&Vector3::new(2.0, 1.0, 3.0)),
+            1e-12
+        ));
+        let j = &m.joints()[0];
+        assert!(j.continuous);
+        assert_eq!(j.kind, JointType::Revolute);
+        assert_eq!(j.limits, None);
+    }
+
+    #[test]
+    fn axis_as_written_and_default() {
+        let xml = r#"<robot name="r"><link name="base"/><link name="a"/><link name="b"/>
+          <joint name="j1" type="revolute"><parent link="base"/><child link="a"/><axis xyz="0 -3 4"/>
+            <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+          <joint name="j2" type="revolute"><parent link="a"/><child link="b"/>
+            <limit lower="-1" upper="1" effort="1" velocity="1"/></joint></robot>"#;
+        let m = load_urdf_str(xml, "inline").unwrap();
+        assert!((m.joints()[0].axis - Vector3::new(0.0, -0.6, 0.8)).norm() < 1e-15);
+        assert_eq!(m.joints()[1].axis, Vector3::x());
+        // Massless links without <inertial>.
+        assert!(m.bodies().iter().all(|b| b.mass == 0.0));
+        // A rotation about the written axis.
+        let fk = m.forward_kinematics(&[0.5, 0.0]);
+        let expected = Pose::rotation(&Vector3::new(0.0, -0.6, 0.8), 0.5);
+        assert!(close(&fk[0].rot, &expected.rot, 1e-15));
+    }
+
+    #[test]
+    fn zero_axis_is_an_error_naming_the_joint() {
+        let xml = robot(&[
+            link("base"),
+            link("a"),
+            joint("bad_axis", "revolute", "base", "a"),
+        ])
+        .replace(r#"<axis xyz="0 0 1"/>"#, r#"<axis xyz="0 0 0"/>"#);
+        let e = load_urdf_str(&xml, "zero.urdf").unwrap_err().to_string();
+        assert!(
+            e.contains("zero.urdf") && e.contains("bad_axis") && e.contains("axis"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn unsupported_joint_names_the_joint() {
+        for kind in ["floating", "planar", "spherical", "ball"] {
+            let xml = robot(&[
+                link("base"),
+                link("a"),
+                joint("the_joint", kind, "base", "a"),
+            ]);
+            match load_urdf_str(&xml, "robot.urdf") {
+                Err(Error::UnsupportedJoint {
+                    location,
+                    joint,
+                    kind: k,
+                }) => {
+                    assert_eq!(location, "robot.urdf");
+                    assert_eq!(joint, "the_joint");
+                    assert_eq!(k, kind);
+                }
+                other => panic!("{kind}: expected UnsupportedJoint, got {other:?}"),
+            }
+        }
+    }
+
+    #[test]
+    fn malformed_xml_is_a_parse_error_naming_the_file() {
+        for xml in [
+            "",
+            "not xml at all",
+            "<robot name=\"r\"><link name=\"a\"></robot>",
+            "<robot name=\"r\"><link name=\"a\"><inertial><mass value=\"x\"/></inertial></link></robot>",
+            "<?xml version=\"1.0\"?><robot",
+        ] {
+            match load_urdf_str(xml, "broken.urdf") {
+                Err(e @ Error::Parse { .. }) => assert!(e.to_string().starts_with("broken.urdf: "), "{e}"),
+                other => panic!("{xml:?}: expected a parse error, got {other:?}"),
+            }
+        }
+    }
+
+    #[test]
+    fn missing_file_is_an_io_error_naming_the_file() {
+        let p = Path::new("/nonexistent/dir/robot.urdf");
+        match load_urdf_file(p) {
+            Err(e @ Error::Io { .. }) => {
+                assert!(e.to_string().contains("/nonexistent/dir/robot.urdf"), "{e}")
+            }
+            other => panic!("expected an Io error, got {other:?}"),
+        }
+    }
+
+    #[test]
+    fn mimic_is_independent_with_a_note() {
+        let xml = robot(&[
+            link("base"),
+            link("a"),
+            link("b"),
+            joint("leader", "prismatic", "base", "a"),
+            joint("follower", "prismatic", "base", "b").replace(
+                "</joint>",
+                r#"<mimic joint="leader" multiplier="-1" offset="0.5"/></joint>"#,
+            ),
+        ]);
+        let m = load_urdf_str(&xml, "inline").unwrap();
+        assert_eq!(names(&m), ["follower", "leader"]);
+        assert_eq!(m.joints()[0].mimic.as_deref(), Some("leader"));
+        assert_eq!(m.joints()[1].mimic, None);
+        assert_eq!(m.notes().len(), 1);
+        let note = &m.notes()[0];
+        assert!(
+            note.contains("follower") && note.contains("leader") && note.contains("independent"),
+            "{note}"
+        );
+        assert!(note.contains("Pinocchio"), "{note}");
+    }
+
+    #[test]
+    fn structure_errors() {
+        let cases: Vec<(String, &[&str])> = vec![
+            // two roots
+            (robot(&[link("a"), link("b")]), &["2 root links", "`a`", "`b`"]),
+            // missing child link
+            (robot(&[link("a"), joint("j", "revolute", "a", "nope")]), &["joint `j`", "nope"]),
+            // missing parent link
+            (robot(&[link("a"), joint("j", "revolute", "nope", "a")]), &["joint `j`", "nope"]),
+            // a link with two parents
+            (
+                robot(&[
+                    link("a"),
+                    link("b"),
+                    joint("j1", "revolute", "a", "b"),
+                    joint("j2", "revolute", "a", "b"),
+                ]),
+                &["j2", "`b`", "j1"],
+            ),
+            // a loop away from the root
+            (
+                robot(&[
+                    link("a"),
+                    link("b"),
+                    link("c"),
+                    joint("j1", "revolute", "b", "c"),
+                    joint("j2", "revolute", "c", "b"),
+                ]),
+                &["not connected", "root link `a`"],
+            ),
+            // everything in a loop
+            (
+                robot(&[link("a"), link("b"), joint("j1", "revolute", "a", "b"), joint("j2", "revolute", "b", "a")]),
+                &["no root link"],
+            ),
+            // duplicate names
+            (robot(&[link("a"), link("a")]), &["link `a`", "two links"]),
+            (
+                robot(&[
+                    link("a"),
+                    link("b"),
+                    link("c"),
+                    joint("j", "revolute", "a", "b"),
+                    joint("j", "revolute", "b", "c"),
+                ]),
+                &["joint `j`", "two joints"],
+            ),
+            // no links
+            (robot(&[]), &["no <link>"]),
+            // negative mass
+            (
+                robot(&[
+                    link("a"),
+                    r#"<link name="heavy"><inertial><mass value="-1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" iyz="0" ixz="0"/></inertial></link>"#.to_string(),
+                    joint("j", "revolute", "a", "heavy"),
+                ]),
+                &["link `heavy`", "mass"],
+            ),
+            // non-PSD tensor
+            (
+                robot(&[
+                    link("a"),
+                    r#"<link name="odd"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="-1" ixy="0" iyz="0" ixz="0"/></inertial></link>"#.to_string(),
+                    joint("j", "revolute", "a", "odd"),
+                ]),
+                &["link `odd`", "inertia"],
+            ),
+            // lower > upper
+            (
+                robot(&[link("a"), link("b"), joint("jl", "revolute", "a", "b").replace(r#"lower="-1""#, r#"lower="2""#)]),
+                &["jl", "limits"],
+            ),
+            // non-finite origin
+            (
+                robot(&[link("a"), link("b"), joint("jo", "fixed", "a", "b").replace("<axis", r#"<origin xyz="0 inf 0"/><axis"#)]),
+                &["jo", "origin"],
+            ),
+        ];
+        for (xml, needles) in cases {
+            let e = load_urdf_str(&xml, "bad.urdf").expect_err(&xml).to_string();
+            assert!(e.starts_with("bad.urdf"), "{e}");
+            for n in needles {
+                assert!(e.contains(n), "`{n}` not in: {e}");
+            }
+        }
+    }
+
+    #[test]
+    fn limits() {
+        let xml = robot(&[
+            link("base"),
+            link("a"),
+            link("b"),
+            link("c"),
+            joint("r", "revolute", "base", "a")
+                .replace(r#"lower="-1" upper="1""#, r#"lower="-0.5" upper="2""#),
+            joint("s", "continuous", "base", "b"),
+            r#"<joint name="t" type="revolute"><parent link="base"/><child link="c"/></joint>"#
+                .to_string(),
+        ]);
+        let m = load_urdf_str(&xml, "inline").unwrap();
+        assert_eq!(names(&m), ["r", "s", "t"]);
+        assert_eq!(m.joints()[0].limits, Some((-0.5, 2.0)));
+        assert!(!m.joints()[0].continuous);
+        assert_eq!(m.joints()[1].limits, None);
+        assert!(m.joints()[1].continuous);
+        assert_eq!(m.joints()[2].limits, None);
+        assert!(
+            m.warnings()
+                .iter()
+                .any(|w| w.contains("`t`") && w.contains("<limit>")),
+            "{:?}",
+            m.warnings()
+        );
+    }
+
+    #[test]
+    fn single_link_robot_has_no_joints() {
+        let m = load_urdf_str(&robot(&[link("only")]), "inline").unwrap();
+        assert_eq!(m.nv(), 0);
+    }
+
+    #[test]
+    fn no_panic_on_garbage() {
+        let base = robot(&[
+            link("base"),
+            link("a"),
+            link("b"),
+            joint("j1", "revolute", "base", "a"),
+            joint("j2", "fixed", "a", "b"),
+        ]);
+        // Every prefix and a few byte-level corruptions must give Ok or Err, never a panic.
+        let chars: Vec<(usize, char)> = base.char_indices().collect();
+        for (i, _) in chars.iter().step_by(3) {
+            let _ = load_urdf_str(&base[..*i], "garbage");
+            let mut s = base.clone();
+            s.replace_range(*i..*i + 1, "\u{e9}");
+            let _ = load_urdf_str(&s, "garbage");
+        }
+        for s in [
+            "<",
+            "<<>>",
+            "<robot/>",
+            "<robot name='x'><joint/></robot>",
+            "<!--",
+            "<joint type=",
+            "\u{0}\u{feff}",
+        ] {
+            let _ = load_urdf_str(s, "garbage");
+            let _ = find_unknown_joint_type(s);
+        }
+    }
+
+    #[test]
+    fn attribute_scan() {
+        assert_eq!(attribute(r#" name="a" type='ball'"#, "type"), Some("ball"));
+        assert_eq!(attribute(r#" xtype="x" type = "b""#, "type"), Some("b"));
+        assert_eq!(attribute(r#" name="a""#, "type"), None);
+        assert_eq!(
+            find_unknown_joint_type(
+                r#"<!-- <joint name="c" type="weird"> --><joint name="j" type="ball">"#
+            ),
+            Some(("j".to_string(), "ball".to_string()))
+        );
+    }
+}
