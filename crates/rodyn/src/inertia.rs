@@ -279,3 +279,165 @@ fn fmt_tensor(i: &Matrix3<f64>) -> String {
         i[(0, 2)]
     )
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Matrix4;
+
+    fn close4(a: &Matrix4<f64>, b: &Matrix4<f64>) {
+        assert!((a - b).abs().max() < 1e-14, "{a}\nvs\n{b}");
+    }
+
+    /// The lecture's Case 1: a × b cross-section, length l along −y.
+    #[test]
+    fn box_along_minus_y_is_the_lectures_case_1() {
+        let (m, a, b, l) = (2.5, 0.1, 0.06, 0.8);
+        let shape = Shape::Box {
+            width: a,
+            height: b,
+            length: l,
+            axis: Axis::NegY,
+        };
+        let i = shape.inertia(m);
+        assert_eq!(i.com, Vector3::new(0.0, -l / 2.0, 0.0));
+        // About the frame origin: Ixx = m(l²/3 + b²/12), Iyy = m(a² + b²)/12, Izz = m(l²/3 + a²/12).
+        let io = i.inertia_about_origin();
+        let want = Vector3::new(
+            m * (l * l / 3.0 + b * b / 12.0),
+            m * (a * a + b * b) / 12.0,
+            m * (l * l / 3.0 + a * a / 12.0),
+        );
+        assert!((io.diagonal() - want).abs().max() < 1e-14);
+        #[rustfmt::skip]
+        let j = Matrix4::new(
+            m * a * a / 12.0, 0.0, 0.0, 0.0,
+            0.0, m * l * l / 3.0, 0.0, -m * l / 2.0,
+            0.0, 0.0, m * b * b / 12.0, 0.0,
+            0.0, -m * l / 2.0, 0.0, m,
+        );
+        close4(&i.pseudo_inertia(), &j);
+    }
+
+    /// The lecture's Case 2: radius r, length l along −x.
+    #[test]
+    fn cylinder_along_minus_x_is_the_lectures_case_2() {
+        let (m, r, l) = (1.7, 0.04, 0.9);
+        let i = Shape::Cylinder {
+            radius: r,
+            length: l,
+            axis: Axis::NegX,
+        }
+        .inertia(m);
+        let io = i.inertia_about_origin();
+        assert!((io[(0, 0)] - m * r * r / 2.0).abs() < 1e-15);
+        assert!((io[(1, 1)] - (m * l * l / 3.0 + m * r * r / 4.0)).abs() < 1e-15);
+        assert!((io[(2, 2)] - (m * l * l / 3.0 + m * r * r / 4.0)).abs() < 1e-15);
+        // Parallel-axis theorem back to the COM: Izz_c = m l²/12 + m r²/4.
+        assert!((i.inertia[(2, 2)] - (m * l * l / 12.0 + m * r * r / 4.0)).abs() < 1e-15);
+        #[rustfmt::skip]
+        let j = Matrix4::new(
+            m * l * l / 3.0, 0.0, 0.0, -m * l / 2.0,
+            0.0, m * r * r / 4.0, 0.0, 0.0,
+            0.0, 0.0, m * r * r / 4.0, 0.0,
+            -m * l / 2.0, 0.0, 0.0, m,
+        );
+        close4(&i.pseudo_inertia(), &j);
+    }
+
+    #[test]
+    fn rod_is_the_slender_limit_of_both_shapes() {
+        let (m, l) = (3.0, 1.2);
+        for axis in [Axis::PosX, Axis::NegX, Axis::PosY, Axis::NegY, Axis::PosZ, Axis::NegZ] {
+            let rod = Shape::Rod { length: l, axis }.inertia(m).pseudo_inertia();
+            let cyl = Shape::Cylinder {
+                radius: 1e-9,
+                length: l,
+                axis,
+            }
+            .inertia(m)
+            .pseudo_inertia();
+            let bx = Shape::Box {
+                width: 1e-9,
+                height: 1e-9,
+                length: l,
+                axis,
+            }
+            .inertia(m)
+            .pseudo_inertia();
+            assert!((rod - cyl).abs().max() < 1e-15 && (rod - bx).abs().max() < 1e-15);
+            let (k, sign) = axis.index_sign();
+            assert!((rod[(k, k)] - m * l * l / 3.0).abs() < 1e-14);
+            assert!((rod[(k, 3)] - sign * m * l / 2.0).abs() < 1e-14);
+        }
+    }
+
+    #[test]
+    fn pseudo_inertia_is_the_second_moment_of_point_masses() {
+        // J = Σ m r rᵀ for point masses, built through combined() and the parallel-axis theorem.
+        let pts = [
+            (1.0, Vector3::new(0.3, -0.2, 0.5)),
+            (2.0, Vector3::new(-0.1, 0.4, 0.0)),
+            (0.5, Vector3::new(0.0, 0.0, -0.7)),
+        ];
+        let mut body = Inertia::zero();
+        let mut want = Matrix4::zeros();
+        for (m, p) in pts {
+            body = body.combined(&Inertia::point(m, p));
+            let r = nalgebra::Vector4::new(p.x, p.y, p.z, 1.0);
+            want += r * r.transpose() * m;
+        }
+        close4(&body.pseudo_inertia(), &want);
+        // Off-diagonal of J is +∫xy dm while the tensor has −∫xy dm.
+        let io = body.inertia_about_origin();
+        assert!((io[(0, 1)] + want[(0, 1)]).abs() < 1e-14);
+    }
+
+    #[test]
+    fn transformed_keeps_the_pseudo_inertia_covariant() {
+        let body = Inertia::new(
+            1.5,
+            Vector3::new(0.1, 0.2, -0.3),
+            Inertia::tensor(0.02, 0.03, 0.04, 0.001, -0.002, 0.003),
+        );
+        let pose = Pose::from_xyz_rpy([0.4, -0.5, 0.6], [0.3, -0.7, 1.1]);
+        let t = pose.to_homogeneous();
+        close4(
+            &body.transformed(&pose).pseudo_inertia(),
+            &(t * body.pseudo_inertia() * t.transpose()),
+        );
+    }
+
+    #[test]
+    fn validation() {
+        let ok = Inertia::new(1.0, Vector3::zeros(), Matrix3::identity());
+        assert!(ok.validate("x").unwrap().is_none());
+        let neg = Inertia { mass: -1.0, ..ok };
+        assert!(neg.validate("x").unwrap_err().to_string().contains("mass"));
+        let nan = Inertia { mass: f64::NAN, ..ok };
+        assert!(nan.validate("x").is_err());
+        let npsd = Inertia::new(
+            1.0,
+            Vector3::zeros(),
+            Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, -0.1)),
+        );
+        assert!(npsd
+            .validate("x")
+            .unwrap_err()
+            .to_string()
+            .contains("positive semi-definite"));
+        let tri = Inertia::new(
+            1.0,
+            Vector3::zeros(),
+            Matrix3::from_diagonal(&Vector3::new(1.0, 1.0, 2.5)),
+        );
+        assert!(tri.validate("x").unwrap().unwrap().contains("triangle inequality"));
+        let bad = Shape::Box {
+            width: 0.0,
+            height: 1.0,
+            length: 1.0,
+            axis: Axis::PosX,
+        };
+        assert!(bad.validate("x").unwrap_err().to_string().contains("shape.width"));
+    }
+}

@@ -70,7 +70,7 @@ pub fn coriolis_matrix<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f
         ..
     } = data;
     if !*is_chain {
-        cm.fill(0.0);
+        cm.as_mut_slice().fill(0.0);
     }
 
     // Forward: poses, S, velocities, Ṡ, inertias and B blocks, all in the base frame.

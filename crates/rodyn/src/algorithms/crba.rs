@@ -42,7 +42,7 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
     } = data;
     if !*is_chain {
         // Entries of joints on different branches are zero and written by nobody below.
-        m.fill(0.0);
+        m.as_mut_slice().fill(0.0);
     }
 
     for i in 1..=n {

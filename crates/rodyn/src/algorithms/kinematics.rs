@@ -9,7 +9,7 @@ use crate::spatial::{Force, Motion, Transform};
 pub(crate) fn joint_transform(j: &CanonicalJoint, q: f64) -> Transform {
     match j.kind {
         JointType::Revolute => {
-            let (s, c) = q.sin_cos();
+            let (s, c) = super::sincos::sin_cos(q);
             j.placement.then_rot_z(c, s)
         }
         JointType::Prismatic => j.placement.then_trans_z(q),

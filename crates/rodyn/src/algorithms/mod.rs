@@ -33,6 +33,7 @@ mod gravity;
 mod kinematics;
 mod nle;
 mod rnea;
+mod sincos;
 
 pub use crate::data::Data;
 pub use crate::spatial::Force;

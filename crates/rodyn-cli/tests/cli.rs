@@ -1,0 +1,430 @@
+//! The `rodyn` binary end to end: results, batch files, and every kind of bad input (clear
+//! message naming the file/field/value, non-zero exit, no output file left behind).
+
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn rodyn(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_rodyn")).args(args).output().expect("run rodyn")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// Runs and expects success; returns stdout.
+fn ok(args: &[&str]) -> String {
+    let o = rodyn(args);
+    assert!(o.status.success(), "rodyn {args:?} failed: {}", stderr(&o));
+    stdout(&o)
+}
+
+/// Runs and expects a clean failure (exit 1, or 2 for a usage error caught by the argument
+/// parser; no panic) whose message contains every `needle`.
+fn fails(args: &[&str], needles: &[&str]) -> String {
+    let o = rodyn(args);
+    let err = stderr(&o);
+    assert!(
+        matches!(o.status.code(), Some(1) | Some(2)),
+        "rodyn {args:?} should fail with exit 1 or 2; stderr: {err}"
+    );
+    assert!(!err.contains("panicked"), "rodyn {args:?} panicked: {err}");
+    for n in needles {
+        assert!(err.contains(n), "rodyn {args:?}: error should mention `{n}`, got: {err}");
+    }
+    err
+}
+
+fn json(args: &[&str]) -> Value {
+    serde_json::from_str(&ok(args)).expect("valid JSON")
+}
+
+fn floats(v: &Value) -> Vec<f64> {
+    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+/// Files in `dir` other than `keep`.
+fn others(dir: &Path, keep: &[&Path]) -> Vec<PathBuf> {
+    std::fs::read_dir(dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| !keep.iter().any(|k| k == p))
+        .collect()
+}
+
+fn s(p: &Path) -> &str {
+    p.to_str().unwrap()
+}
+
+/// The lecture's closed form for the bundled two-link arm (m1 2, m2 1.2, L1 1, L2 0.7, r 0.05).
+fn two_link_tau(q: [f64; 2], qd: [f64; 2], qdd: [f64; 2]) -> [f64; 2] {
+    let (m1, m2, l1, l2, r, g): (f64, f64, f64, f64, f64, f64) = (2.0, 1.2, 1.0, 0.7, 0.05, 9.81);
+    let (c1, c2, s2, c12) = (q[0].cos(), q[1].cos(), q[1].sin(), (q[0] + q[1]).cos());
+    let d11 = (m1 / 3.0 + m2) * l1 * l1 + m2 * l2 * l2 / 3.0 + m2 * l1 * l2 * c2 + (m1 + m2) * r * r / 4.0;
+    let d12 = m2 * l2 * l2 / 3.0 + m2 * r * r / 4.0 + m2 * l1 * l2 * c2 / 2.0;
+    let d22 = m2 * l2 * l2 / 3.0 + m2 * r * r / 4.0;
+    let k = 0.5 * m2 * l1 * l2 * s2;
+    [
+        d11 * qdd[0] + d12 * qdd[1] - 2.0 * k * qd[0] * qd[1] - k * qd[1] * qd[1]
+            + (m1 / 2.0 + m2) * g * l1 * c1
+            + 0.5 * m2 * g * l2 * c12,
+        d12 * qdd[0] + d22 * qdd[1] + k * qd[0] * qd[0] + 0.5 * m2 * g * l2 * c12,
+    ]
+}
+
+fn close(a: &[f64], b: &[f64], tol: f64) {
+    assert_eq!(a.len(), b.len());
+    for (x, y) in a.iter().zip(b) {
+        assert!((x - y).abs() <= tol * (1.0 + y.abs()), "{a:?} vs {b:?}");
+    }
+}
+
+// ---------------------------------------------------------------- results
+
+#[test]
+fn inverse_matches_the_lecture_and_accepts_negative_values() {
+    let (q, qd, qdd) = ([-0.35, 1.2], [0.4, -0.7], [1.1, -0.2]);
+    let want = two_link_tau(q, qd, qdd);
+    for algo in ["rnea", "lagrange-euler"] {
+        let v = json(&[
+            "inverse", "two-link", "--q", "-0.35,1.2", "--qd", "0.4,-0.7", "--qdd", "1.1,-0.2", "--algo", algo, "--json",
+        ]);
+        close(&floats(&v["tau"]), &want, 1e-12);
+        assert_eq!(v["joints"][0], "shoulder");
+    }
+    // `--q=-0.35,1.2` spelling too, and text output.
+    let text = ok(&["inverse", "two-link", "--q=-0.35,1.2", "--qd=0.4,-0.7", "--qdd=1.1,-0.2"]);
+    assert!(text.contains("shoulder") && text.contains("N·m"), "{text}");
+}
+
+#[test]
+fn terms_gives_the_lecture_breakdown() {
+    let v = json(&["terms", "two-link", "--q", "0.3,-0.5", "--qd", "1,0.5", "--qdd", "0.1,0.2", "--json"]);
+    for key in ["D", "h", "C", "tau", "kinetic_energy", "potential_energy", "joints"] {
+        assert!(v.get(key).is_some(), "terms --json lacks `{key}`: {v}");
+    }
+    close(&floats(&v["tau"]), &two_link_tau([0.3, -0.5], [1.0, 0.5], [0.1, 0.2]), 1e-12);
+    let d: Vec<Vec<f64>> = v["D"].as_array().unwrap().iter().map(floats).collect();
+    assert_eq!(d[0][1], d[1][0]);
+    // τ = D q̈ + h + C, from the printed parts.
+    let (h, c, tau) = (floats(&v["h"]), floats(&v["C"]), floats(&v["tau"]));
+    for i in 0..2 {
+        close(&[d[i][0] * 0.1 + d[i][1] * 0.2 + h[i] + c[i]], &[tau[i]], 1e-12);
+    }
+    let text = ok(&["terms", "two-link", "--q", "0.3,-0.5", "--qd", "1,0.5"]);
+    for part in ["D (inertia term", "h (Coriolis and centrifugal term", "C (gravity term", "kinetic energy", "potential energy"] {
+        assert!(text.contains(part), "terms output lacks {part}: {text}");
+    }
+}
+
+#[test]
+fn forward_inverts_inverse_and_both_forward_algorithms_agree() {
+    let q = "0.1,-0.4,0.7,-1.2,0.3,0.9";
+    let qd = "0.5,-0.1,0.2,0.3,-0.6,0.1";
+    let tau = "1.0,-20.0,-5.0,0.3,0.1,-0.05";
+    let aba = floats(&json(&["forward", "ur5", "--q", q, "--qd", qd, "--tau", tau, "--json"])["qdd"]);
+    let chol = floats(&json(&["forward", "ur5", "--q", q, "--qd", qd, "--tau", tau, "--algo", "cholesky", "--json"])["qdd"]);
+    close(&aba, &chol, 1e-10);
+    let qdd: Vec<String> = aba.iter().map(|x| x.to_string()).collect();
+    let back = floats(&json(&["inverse", "ur5", "--q", q, "--qd", qd, "--qdd", &qdd.join(","), "--json"])["tau"]);
+    close(&back, &[1.0, -20.0, -5.0, 0.3, 0.1, -0.05], 1e-9);
+}
+
+#[test]
+fn mass_matrix_energy_coriolis_and_gravity() {
+    let q = "0.2,-0.3,0.4,0.1";
+    let d1 = json(&["mass-matrix", "scara", "--q", q, "--json"]);
+    let d2 = json(&["mass-matrix", "scara", "--q", q, "--algo", "lagrange-euler", "--json"]);
+    let (a, b): (Vec<f64>, Vec<f64>) = (
+        d1["D"].as_array().unwrap().iter().flat_map(floats).collect(),
+        d2["D"].as_array().unwrap().iter().flat_map(floats).collect(),
+    );
+    close(&a, &b, 1e-12);
+    let e = json(&["energy", "scara", "--q", q, "--qd", "1,0,0,0", "--json"]);
+    // K = ½ D11 q̇1².
+    close(&[e["kinetic_energy"].as_f64().unwrap()], &[0.5 * a[0]], 1e-12);
+    assert!(e["potential_energy"].is_f64());
+    let c = json(&["coriolis", "scara", "--q", q, "--qd", "1,0.5,0.1,0", "--json"]);
+    assert_eq!(c["coriolis"].as_array().unwrap().len(), 4);
+    let g = json(&["gravity", "two-link", "--q", "0,0", "--json"]);
+    // Arm horizontal: C1 = (m1/2 + m2) g L1 + ½ m2 g L2, C2 = ½ m2 g L2.
+    close(&floats(&g["C"]), &[(1.0 + 1.2) * 9.81 + 0.5 * 1.2 * 9.81 * 0.7, 0.5 * 1.2 * 9.81 * 0.7], 1e-12);
+}
+
+#[test]
+fn gravity_override() {
+    let g = json(&["gravity", "two-link", "--q", "0,0", "--gravity", "0,0,-9.81", "--json"]);
+    close(&floats(&g["C"]), &[0.0, 0.0], 1e-12);
+    let g = json(&["gravity", "two-link", "--q", "0,0", "--gravity=0,-1,0", "--json"]);
+    close(&floats(&g["C"]), &[2.2 + 0.42, 0.42], 1e-12);
+}
+
+#[test]
+fn models_and_info() {
+    let m = ok(&["models"]);
+    for name in ["two-link", "ur5", "panda", "kinova", "finger-edu", "double-pendulum", "scara"] {
+        assert!(m.contains(name), "models lacks {name}");
+    }
+    let info = json(&["info", "panda", "--json"]);
+    assert_eq!(info["dof"], 9);
+    assert_eq!(info["joints"][8]["name"], "panda_finger_joint2");
+    assert_eq!(info["joints"][8]["mimic"], "panda_finger_joint1");
+    let text = ok(&["info", "kinova"]);
+    assert!(text.contains("continuous") && text.contains("dof      6"), "{text}");
+    let text = ok(&["info", "panda"]);
+    assert!(text.contains("independent joint"), "mimic note missing: {text}");
+}
+
+// ---------------------------------------------------------------- batches
+
+const STATES: &str = "q1,q2,extra,qd1,qd2,qdd1,qdd2,tau1,tau2\n\
+                      0.1,0.2,99,0.3,0.4,0.5,0.6,7,8\n\
+                      -0.35,1.2,99,0.4,-0.7,1.1,-0.2,7,8\n\
+                      1.5,-2.5,99,-1,2,0,0,7,8\n";
+
+#[test]
+fn batch_inverse_to_file_and_stdout() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = write(dir.path(), "in.csv", STATES);
+    let out = dir.path().join("out.csv");
+    ok(&["inverse", "two-link", "--states", s(&input), "--output", s(&out)]);
+    let text = std::fs::read_to_string(&out).unwrap();
+    let mut lines = text.lines();
+    assert_eq!(lines.next(), Some("tau1,tau2"));
+    let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|x| x.parse().unwrap()).collect()).collect();
+    let states = [
+        ([0.1, 0.2], [0.3, 0.4], [0.5, 0.6]),
+        ([-0.35, 1.2], [0.4, -0.7], [1.1, -0.2]),
+        ([1.5, -2.5], [-1.0, 2.0], [0.0, 0.0]),
+    ];
+    assert_eq!(rows.len(), 3);
+    for (row, (q, qd, qdd)) in rows.iter().zip(states) {
+        close(row, &two_link_tau(q, qd, qdd), 1e-12);
+    }
+    assert!(others(dir.path(), &[&input, &out]).is_empty(), "temporary files left behind");
+    // Without --output: the same CSV on stdout.
+    assert_eq!(ok(&["inverse", "two-link", "--states", s(&input)]), text);
+}
+
+#[test]
+fn batch_keeps_row_order_over_many_chunks() {
+    // More rows than one parallel chunk; each row's τ must land in its own row.
+    let dir = tempfile::tempdir().unwrap();
+    let mut csv = String::from("q1,q2,qd1,qd2,qdd1,qdd2\n");
+    for k in 0..40_000 {
+        let x = k as f64 * 1e-4;
+        csv += &format!("{x},{},0,0,0,0\n", -x);
+    }
+    let input = write(dir.path(), "in.csv", &csv);
+    let out = ok(&["gravity", "two-link", "--states", s(&input)]);
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines.len(), 40_001);
+    for k in [0usize, 1, 16_383, 16_384, 16_385, 39_999] {
+        let x = k as f64 * 1e-4;
+        let v: Vec<f64> = lines[k + 1].split(',').map(|t| t.parse().unwrap()).collect();
+        let c12 = (x - x).cos();
+        let want = [(1.0 + 1.2) * 9.81 * x.cos() + 0.5 * 1.2 * 9.81 * 0.7 * c12, 0.5 * 1.2 * 9.81 * 0.7 * c12];
+        close(&v, &want, 1e-12);
+    }
+}
+
+#[test]
+fn batch_forward_mass_matrix_and_energy_headers() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = write(dir.path(), "in.csv", STATES);
+    let fwd = ok(&["forward", "two-link", "--states", s(&input)]);
+    assert!(fwd.starts_with("qdd1,qdd2\n") && fwd.lines().count() == 4, "{fwd}");
+    let m = ok(&["mass-matrix", "two-link", "--states", s(&input)]);
+    assert!(m.starts_with("m1_1,m1_2,m2_1,m2_2\n"), "{m}");
+    let e = ok(&["energy", "two-link", "--states", s(&input)]);
+    assert!(e.starts_with("kinetic,potential\n"), "{e}");
+    let c = ok(&["coriolis", "two-link", "--states", s(&input)]);
+    assert!(c.starts_with("c1_1,c1_2,c2_1,c2_2\n"), "{c}");
+}
+
+#[test]
+fn bench_json_reports_every_algorithm() {
+    let v = json(&["bench", "two-link", "--json", "--reps", "3", "--min-rep-ms", "1"]);
+    for a in ["rnea", "crba", "aba", "gravity", "nle", "coriolis", "cholesky", "lagrange_euler"] {
+        let ns = v[a]["median_ns"].as_f64().unwrap_or(-1.0);
+        assert!(ns > 0.0, "bench lacks {a}: {v}");
+    }
+}
+
+// ---------------------------------------------------------------- bad input
+
+#[test]
+fn missing_model_file() {
+    fails(&["info", "/nonexistent/robot.urdf"], &["/nonexistent/robot.urdf"]);
+    fails(&["info", "/nonexistent/robot.toml"], &["/nonexistent/robot.toml"]);
+    fails(&["info", "no-such-robot"], &["no-such-robot", "two-link"]);
+}
+
+#[test]
+fn malformed_urdf() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(dir.path(), "bad.urdf", "<robot name=\"x\"><link name=\"a\"></robot>");
+    fails(&["info", s(&p)], &["bad.urdf"]);
+}
+
+#[test]
+fn unsupported_joint() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(
+        dir.path(),
+        "float.urdf",
+        r#"<robot name="x"><link name="a"/><link name="b"/>
+           <joint name="free_joint" type="floating"><parent link="a"/><child link="b"/></joint></robot>"#,
+    );
+    fails(&["info", s(&p)], &["float.urdf", "unsupported joint type", "free_joint", "floating"]);
+    let t = write(
+        dir.path(),
+        "ball.toml",
+        "convention = \"standard\"\n[[links]]\njoint = \"spherical\"\na = 1.0\nalpha = 0.0\nd = 0.0\ntheta = 0.0\nmass = 1.0\n",
+    );
+    fails(&["info", s(&t)], &["ball.toml", "links[0]", "unsupported joint type", "spherical"]);
+}
+
+fn dh_link(extra: &str) -> String {
+    format!("convention = \"standard\"\n[[links]]\njoint = \"revolute\"\na = 1.0\nalpha = 0.0\nd = 0.0\ntheta = 0.0\n{extra}\n")
+}
+
+#[test]
+fn malformed_toml() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(dir.path(), "bad.toml", "convention = \"standard\"\n[[links]\njoint = ");
+    fails(&["info", s(&p)], &["bad.toml"]);
+    let p = write(dir.path(), "typo.toml", &dh_link("mass = 1.0\nmas = 2.0"));
+    fails(&["info", s(&p)], &["typo.toml", "mas"]);
+    let p = write(dir.path(), "conv.toml", &dh_link("mass = 1.0").replace("standard", "craig"));
+    fails(&["info", s(&p)], &["conv.toml", "convention", "craig"]);
+    let p = write(dir.path(), "missing.toml", "convention = \"standard\"\n[[links]]\njoint = \"revolute\"\na = 1.0\nmass = 1.0\n");
+    fails(&["info", s(&p)], &["missing.toml", "alpha"]);
+}
+
+#[test]
+fn negative_mass() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(dir.path(), "neg.toml", &dh_link("mass = -2.0"));
+    fails(&["info", s(&p)], &["neg.toml", "links[0]", "mass", "-2"]);
+    let u = write(
+        dir.path(),
+        "neg.urdf",
+        r#"<robot name="x"><link name="a"/><link name="b"><inertial><mass value="-1"/>
+           <inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+           <joint name="j" type="continuous"><parent link="a"/><child link="b"/></joint></robot>"#,
+    );
+    fails(&["info", s(&u)], &["neg.urdf", "mass", "-1"]);
+}
+
+#[test]
+fn non_physical_inertia() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(dir.path(), "npsd.toml", &dh_link("mass = 1.0\ninertia = [1.0, 1.0, -1.0, 0.0, 0.0, 0.0]"));
+    fails(&["info", s(&p)], &["npsd.toml", "links[0]", "inertia", "positive semi-definite"]);
+    let p = write(
+        dir.path(),
+        "asym.toml",
+        &dh_link("mass = 1.0\ninertia = [[1.0, 0.5, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]"),
+    );
+    fails(&["info", s(&p)], &["asym.toml", "inertia", "symmetric"]);
+    let p = write(dir.path(), "short.toml", &dh_link("mass = 1.0\ninertia = [1.0, 1.0]"));
+    fails(&["info", s(&p)], &["short.toml", "inertia"]);
+    let p = write(
+        dir.path(),
+        "shape.toml",
+        &dh_link("mass = 1.0\nshape = { kind = \"cylinder\", radius = -0.1, length = 1.0, axis = \"-x\" }"),
+    );
+    fails(&["info", s(&p)], &["shape.toml", "shape.radius", "-0.1"]);
+}
+
+#[test]
+fn triangle_inequality_is_a_warning_not_an_error() {
+    // Principal moments 1, 1, 3: 1 + 1 < 3 — impossible, but published tables have such values.
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(dir.path(), "puma.toml", &dh_link("mass = 1.0\ninertia = [1.0, 1.0, 3.0, 0.0, 0.0, 0.0]"));
+    let o = rodyn(&["info", s(&p)]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let err = stderr(&o);
+    assert!(err.contains("warning") && err.contains("triangle inequality"), "{err}");
+}
+
+#[test]
+fn nan_and_wrong_length_vectors() {
+    fails(&["inverse", "two-link", "--q", "0.1,NaN", "--qd", "0,0", "--qdd", "0,0"], &["--q", "NaN", "not a finite number"]);
+    fails(&["inverse", "two-link", "--q", "0.1,inf", "--qd", "0,0", "--qdd", "0,0"], &["--q", "inf", "not a finite number"]);
+    fails(&["inverse", "two-link", "--q", "0.1,abc", "--qd", "0,0", "--qdd", "0,0"], &["--q", "abc", "not a number"]);
+    fails(&["inverse", "two-link", "--q", "0.1,0.2,0.3", "--qd", "0,0", "--qdd", "0,0"], &["--q", "expected 2", "got 3"]);
+    fails(&["inverse", "two-link", "--q", "0.1,0.2", "--qdd", "0,0"], &["--qd"]);
+    fails(&["inverse", "two-link", "--q", "0,0", "--qd", "0,0", "--qdd", "0,0", "--gravity", "0,nan,0"], &["--gravity", "nan"]);
+    fails(&["inverse", "two-link", "--q", "0,0", "--qd", "0,0", "--qdd", "0,0", "--gravity", "0,1"], &["--gravity", "expected 3"]);
+}
+
+/// A batch that fails on row `bad_line` of a long file must leave no output file (and not
+/// touch an existing one).
+fn batch_fails_cleanly(csv: &str, needles: &[&str]) {
+    let dir = tempfile::tempdir().unwrap();
+    let input = write(dir.path(), "states.csv", csv);
+    let out = dir.path().join("out.csv");
+    let mut want: Vec<&str> = vec!["states.csv"];
+    want.extend_from_slice(needles);
+    fails(&["inverse", "two-link", "--states", s(&input), "--output", s(&out)], &want);
+    assert!(!out.exists(), "a failed batch left {}", out.display());
+    assert!(others(dir.path(), &[&input]).is_empty(), "a failed batch left temporary files");
+    // An existing output file is left as it was.
+    std::fs::write(&out, "old").unwrap();
+    fails(&["inverse", "two-link", "--states", s(&input), "--output", s(&out)], &want);
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), "old");
+}
+
+fn long_csv(bad_row: &str) -> String {
+    let mut csv = String::from("q1,q2,qd1,qd2,qdd1,qdd2\n");
+    for _ in 0..30_000 {
+        csv += "0.1,0.2,0.3,0.4,0.5,0.6\n";
+    }
+    csv += bad_row;
+    csv += "\n0.1,0.2,0.3,0.4,0.5,0.6\n";
+    csv
+}
+
+#[test]
+fn csv_with_wrong_number_of_columns() {
+    batch_fails_cleanly(&long_csv("0.1,0.2,0.3"), &["line 30002", "3 fields", "6"]);
+}
+
+#[test]
+fn csv_with_nan() {
+    batch_fails_cleanly(&long_csv("0.1,NaN,0.3,0.4,0.5,0.6"), &["line 30002", "q2", "not finite"]);
+    batch_fails_cleanly(&long_csv("0.1,x,0.3,0.4,0.5,0.6"), &["line 30002", "q2", "not a number"]);
+}
+
+#[test]
+fn csv_missing_columns_and_files() {
+    batch_fails_cleanly("q1,q2,qd1,qd2\n0,0,0,0\n", &["missing columns", "qdd1", "qdd2"]);
+    batch_fails_cleanly("", &["empty"]);
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("out.csv");
+    fails(&["inverse", "two-link", "--states", "/nonexistent/states.csv", "--output", s(&out)], &["/nonexistent/states.csv"]);
+    assert!(!out.exists());
+}
+
+#[test]
+fn help_states_units() {
+    let h = ok(&["--help"]);
+    assert!(h.contains("SI"), "{h}");
+    let h = ok(&["inverse", "--help"]);
+    for part in ["--q", "--states", "--algo", "rad", "N·m"] {
+        assert!(h.contains(part), "inverse --help lacks {part}: {h}");
+    }
+}
