@@ -6,12 +6,12 @@
 //! ```sh
 //! cargo bench -p rodyn --bench scaling
 //! cargo run --release -p scaling-plot                 # bench/results/scaling.png
-//! cargo run --release -p scaling-plot -- --markdown bench/results/scaling.md --fit-min 8
+//! cargo run --release -p scaling-plot -- --markdown bench/results/scaling.md --fit-min 16
 //! ```
 //!
 //! Options: `--criterion DIR` (default `$CARGO_TARGET_DIR/criterion`, else the workspace's
 //! `target/criterion`), `--out FILE.png` (default `bench/results/scaling.png` of the workspace),
-//! `--markdown FILE` (also write the table there), `--fit-min N` (fit over n ≥ N, default 8),
+//! `--markdown FILE` (also write the table there), `--fit-min N` (fit over n ≥ N, default 16),
 //! `--font FILE.ttf` (or `RODYN_PLOT_FONT`; default: DejaVu Sans / Liberation Sans from the usual
 //! system folders, then `fc-match sans-serif`).
 //!
@@ -48,7 +48,7 @@ fn parse_args() -> Result<Args> {
             .join("criterion"),
         out: root.join("bench/results/scaling.png"),
         markdown: None,
-        fit_min: 8,
+        fit_min: 16,
         font: std::env::var_os("RODYN_PLOT_FONT").map(PathBuf::from),
     };
     let mut it = std::env::args().skip(1);
@@ -275,9 +275,12 @@ fn plot(series: &Series, fit_min: usize, out: &Path) -> Result<()> {
     if let Some(dir) = out.parent() {
         std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create", dir.display()))?;
     }
-    let root = BitMapBackend::new(out, (1200, 820)).into_drawing_area();
+    let root = BitMapBackend::new(out, (1200, 860)).into_drawing_area();
     root.fill(&WHITE)?;
-    let mut chart = ChartBuilder::on(&root)
+    let (top, bottom) = root.split_vertically(815);
+    // x is log2(n) on a linear axis, so the ticks fall on the measured n (powers of two).
+    let (x0, x1) = ((nmin as f64).log2(), (nmax as f64).log2());
+    let mut chart = ChartBuilder::on(&top)
         .caption(
             "rodyn: time per call vs joints (random serial chains, thread CPU time)",
             ("sans-serif", 30),
@@ -285,26 +288,18 @@ fn plot(series: &Series, fit_min: usize, out: &Path) -> Result<()> {
         .margin(20)
         .x_label_area_size(70)
         .y_label_area_size(110)
-        .build_cartesian_2d(
-            ((nmin as f64) / 1.2..(nmax as f64) * 1.2).log_scale(),
-            (tmin / 2.0..tmax * 2.0).log_scale(),
-        )?;
-    let ticks: Vec<usize> = {
-        let mut v: Vec<usize> = all.iter().map(|p| p.0).collect();
-        v.sort_unstable();
-        v.dedup();
-        v
-    };
+        .build_cartesian_2d(x0 - 0.25..x1 + 0.25, (tmin / 2.0..tmax * 2.0).log_scale())?;
     chart
         .configure_mesh()
-        .x_desc("n (number of joints, log scale)")
+        .x_desc("n, number of joints (log scale)")
         .y_desc("ns per call (log scale)")
         .label_style(("sans-serif", 22))
         .axis_desc_style(("sans-serif", 24))
+        .x_labels(((x1 - x0).round() as usize + 1) * 4)
         .x_label_formatter(&|x| {
-            let r = x.round() as usize;
-            if ticks.contains(&r) && (x - r as f64).abs() < 1e-6 {
-                r.to_string()
+            let r = x.round();
+            if (x - r).abs() < 1e-9 && r >= x0 - 1e-9 && r <= x1 + 1e-9 {
+                format!("{}", 2f64.powf(r).round() as u64)
             } else {
                 String::new()
             }
@@ -318,14 +313,13 @@ fn plot(series: &Series, fit_min: usize, out: &Path) -> Result<()> {
                 format!("{y:.0} ns")
             }
         })
-        .x_labels(40)
         .y_labels(12)
-        .light_line_style(RGBColor(235, 235, 235))
+        .light_line_style(RGBColor(238, 238, 238))
         .draw()?;
     let colours = [RGBColor(214, 39, 40), RGBColor(31, 119, 180), RGBColor(44, 160, 44), RGBColor(255, 127, 14)];
     for (k, name) in ordered(series).into_iter().enumerate() {
         let colour = if k < colours.len() { colours[k] } else { RGBColor(100, 100, 100) };
-        let pts: Vec<(f64, f64)> = series[name].iter().map(|(&n, &t)| (n as f64, t)).collect();
+        let pts: Vec<(f64, f64)> = series[name].iter().map(|(&n, &t)| ((n as f64).log2(), t)).collect();
         let label = match exponent(&series[name], fit_min) {
             Some(e) => format!("{name}  ~ n^{e:.2}"),
             None => name.clone(),
@@ -343,10 +337,11 @@ fn plot(series: &Series, fit_min: usize, out: &Path) -> Result<()> {
         .background_style(WHITE.mix(0.9))
         .border_style(BLACK)
         .margin(15)
+        .legend_area_size(45)
         .draw()?;
-    root.draw(&Text::new(
-        format!("exponents: least-squares slope of ln t vs ln n over n ≥ {fit_min}"),
-        (130, 790),
+    bottom.draw(&Text::new(
+        format!("exponents: least-squares slope of ln t against ln n over n ≥ {fit_min}"),
+        (130, 5),
         ("sans-serif", 20).into_font().color(&RGBColor(90, 90, 90)),
     ))?;
     root.present().with_context(|| format!("{}: cannot write", out.display()))?;

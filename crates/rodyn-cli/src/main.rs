@@ -42,26 +42,75 @@ struct ModelArgs {
 }
 
 #[derive(Args, Clone)]
-struct StateArgs {
+struct QArg {
     /// Joint positions, rad or m
     #[arg(long, value_name = "Q1,..,QN", allow_hyphen_values = true, value_parser = parse_vector)]
     q: Option<Values>,
+}
+
+#[derive(Args, Clone)]
+struct QdArg {
     /// Joint velocities, rad/s or m/s
     #[arg(long, value_name = "QD1,..,QDN", allow_hyphen_values = true, value_parser = parse_vector)]
     qd: Option<Values>,
+}
+
+#[derive(Args, Clone)]
+struct QddArg {
     /// Joint accelerations, rad/s² or m/s²
     #[arg(long, value_name = "QDD1,..,QDDN", allow_hyphen_values = true, value_parser = parse_vector)]
     qdd: Option<Values>,
-    /// Joint torques/forces, N·m or N
+}
+
+#[derive(Args, Clone)]
+struct TauArg {
+    /// Joint torques (revolute, N·m) or forces (prismatic, N)
     #[arg(long, value_name = "TAU1,..,TAUN", allow_hyphen_values = true, value_parser = parse_vector)]
     tau: Option<Values>,
-    /// Batch mode: a CSV with a header line; columns q1..qn, qd1..qdn, qdd1..qddn, tau1..taun
-    /// found by name (only those the command needs; extra columns are ignored)
-    #[arg(long, value_name = "IN.csv", conflicts_with_all = ["q", "qd", "qdd", "tau"])]
+}
+
+#[derive(Args, Clone)]
+struct BatchArgs {
+    /// Batch mode instead of one state: a CSV with a header line whose columns q1..qn, qd1..qdn,
+    /// qdd1..qddn, tau1..taun are found by name (only those the command needs; others are ignored)
+    #[arg(long, value_name = "IN.csv")]
     states: Option<PathBuf>,
     /// Batch output file (default: stdout). Written whole or not at all.
     #[arg(long, short, value_name = "OUT.csv", requires = "states")]
     output: Option<PathBuf>,
+}
+
+/// The state inputs of a command: one state from flags, or a batch file.
+struct StateArgs {
+    q: Option<Values>,
+    qd: Option<Values>,
+    qdd: Option<Values>,
+    tau: Option<Values>,
+    states: Option<PathBuf>,
+    output: Option<PathBuf>,
+}
+
+impl StateArgs {
+    fn new(
+        q: Option<QArg>,
+        qd: Option<QdArg>,
+        qdd: Option<QddArg>,
+        tau: Option<TauArg>,
+        batch: Option<BatchArgs>,
+    ) -> Self {
+        let batch = batch.unwrap_or(BatchArgs {
+            states: None,
+            output: None,
+        });
+        StateArgs {
+            q: q.and_then(|a| a.q),
+            qd: qd.and_then(|a| a.qd),
+            qdd: qdd.and_then(|a| a.qdd),
+            tau: tau.and_then(|a| a.tau),
+            states: batch.states,
+            output: batch.output,
+        }
+    }
 }
 
 #[derive(Copy, Clone, ValueEnum, PartialEq, Eq, Debug)]
@@ -100,21 +149,33 @@ enum Command {
         #[command(flatten)]
         m: ModelArgs,
     },
-    /// Inverse dynamics: τ from q, q̇, q̈ (or a CSV of states)
+    /// Inverse dynamics: τ (N·m revolute, N prismatic) from q, q̇, q̈ (or a CSV of states)
     Inverse {
         #[command(flatten)]
         m: ModelArgs,
         #[command(flatten)]
-        s: StateArgs,
+        q: QArg,
+        #[command(flatten)]
+        qd: QdArg,
+        #[command(flatten)]
+        qdd: QddArg,
+        #[command(flatten)]
+        b: BatchArgs,
         #[arg(long, value_enum, default_value = "rnea")]
         algo: InverseAlgo,
     },
-    /// Forward dynamics: q̈ from q, q̇, τ (or a CSV of states)
+    /// Forward dynamics: q̈ (rad/s², m/s²) from q, q̇, τ (or a CSV of states)
     Forward {
         #[command(flatten)]
         m: ModelArgs,
         #[command(flatten)]
-        s: StateArgs,
+        q: QArg,
+        #[command(flatten)]
+        qd: QdArg,
+        #[command(flatten)]
+        tau: TauArg,
+        #[command(flatten)]
+        b: BatchArgs,
         #[arg(long, value_enum, default_value = "aba")]
         algo: ForwardAlgo,
     },
@@ -123,14 +184,20 @@ enum Command {
         #[command(flatten)]
         m: ModelArgs,
         #[command(flatten)]
-        s: StateArgs,
+        q: QArg,
+        #[command(flatten)]
+        qd: QdArg,
+        #[command(flatten)]
+        qdd: QddArg,
     },
     /// Joint-space mass matrix D(q) (the lecture's inertia term)
     MassMatrix {
         #[command(flatten)]
         m: ModelArgs,
         #[command(flatten)]
-        s: StateArgs,
+        q: QArg,
+        #[command(flatten)]
+        b: BatchArgs,
         #[arg(long, value_enum, default_value = "crba")]
         algo: MassAlgo,
     },
@@ -139,21 +206,31 @@ enum Command {
         #[command(flatten)]
         m: ModelArgs,
         #[command(flatten)]
-        s: StateArgs,
+        q: QArg,
+        #[command(flatten)]
+        qd: QdArg,
+        #[command(flatten)]
+        b: BatchArgs,
     },
     /// Gravity torques g(q) (the lecture's C vector)
     Gravity {
         #[command(flatten)]
         m: ModelArgs,
         #[command(flatten)]
-        s: StateArgs,
+        q: QArg,
+        #[command(flatten)]
+        b: BatchArgs,
     },
     /// Kinetic and potential energy (J), zero potential at the base origin
     Energy {
         #[command(flatten)]
         m: ModelArgs,
         #[command(flatten)]
-        s: StateArgs,
+        q: QArg,
+        #[command(flatten)]
+        qd: QdArg,
+        #[command(flatten)]
+        b: BatchArgs,
     },
     /// Time every algorithm on the given (or 1000 random) states: median ns per call
     Bench {
@@ -242,21 +319,25 @@ fn single_state(model: &Model, s: &StateArgs, blocks: &[Block], defaults_zero: &
 fn run_quantity(m: &ModelArgs, s: &StateArgs, quantity: Quantity) -> Result<()> {
     let model = load(m)?;
     let blocks = quantity.inputs();
+    if s.states.is_some() {
+        let given: Vec<&str> = [
+            (Block::Q, &s.q),
+            (Block::Qd, &s.qd),
+            (Block::Qdd, &s.qdd),
+            (Block::Tau, &s.tau),
+        ]
+        .iter()
+        .filter(|(_, v)| v.is_some())
+        .map(|(b, _)| b.flag())
+        .collect();
+        anyhow::ensure!(
+            given.is_empty(),
+            "--states cannot be combined with --{}",
+            given.join(", --")
+        );
+    }
     if let Some(path) = &s.states {
         return batch::run(&model, quantity, path, s.output.as_deref());
-    }
-    let extra: Vec<&str> = [
-        (Block::Q, &s.q),
-        (Block::Qd, &s.qd),
-        (Block::Qdd, &s.qdd),
-        (Block::Tau, &s.tau),
-    ]
-    .iter()
-    .filter(|(b, v)| v.is_some() && !blocks.contains(b))
-    .map(|(b, _)| b.flag())
-    .collect();
-    if !extra.is_empty() {
-        eprintln!("note: ignoring --{} (not used by this command)", extra.join(", --"));
     }
     let input = single_state(&model, s, blocks, &[])?;
     let mut ws = Workspace::new(&model);
@@ -275,35 +356,44 @@ fn run(cli: Cli) -> Result<()> {
             let model = load(&m)?;
             output::print_info(&model, m.json);
         }
-        Command::Inverse { m, s, algo } => run_quantity(
+        Command::Inverse { m, q, qd, qdd, b, algo } => run_quantity(
             &m,
-            &s,
+            &StateArgs::new(Some(q), Some(qd), Some(qdd), None, Some(b)),
             Quantity::Inverse {
                 lagrange_euler: algo == InverseAlgo::LagrangeEuler,
             },
         )?,
-        Command::Forward { m, s, algo } => run_quantity(
+        Command::Forward { m, q, qd, tau, b, algo } => run_quantity(
             &m,
-            &s,
+            &StateArgs::new(Some(q), Some(qd), None, Some(tau), Some(b)),
             Quantity::Forward {
                 cholesky: algo == ForwardAlgo::Cholesky,
             },
         )?,
-        Command::MassMatrix { m, s, algo } => run_quantity(
+        Command::MassMatrix { m, q, b, algo } => run_quantity(
             &m,
-            &s,
+            &StateArgs::new(Some(q), None, None, None, Some(b)),
             Quantity::MassMatrix {
                 lagrange_euler: algo == MassAlgo::LagrangeEuler,
             },
         )?,
-        Command::Coriolis { m, s } => run_quantity(&m, &s, Quantity::Coriolis)?,
-        Command::Gravity { m, s } => run_quantity(&m, &s, Quantity::Gravity)?,
-        Command::Energy { m, s } => run_quantity(&m, &s, Quantity::Energy)?,
-        Command::Terms { m, s } => {
-            anyhow::ensure!(
-                s.states.is_none(),
-                "`terms` takes one state (--q, --qd, --qdd), not --states"
-            );
+        Command::Coriolis { m, q, qd, b } => run_quantity(
+            &m,
+            &StateArgs::new(Some(q), Some(qd), None, None, Some(b)),
+            Quantity::Coriolis,
+        )?,
+        Command::Gravity { m, q, b } => run_quantity(
+            &m,
+            &StateArgs::new(Some(q), None, None, None, Some(b)),
+            Quantity::Gravity,
+        )?,
+        Command::Energy { m, q, qd, b } => run_quantity(
+            &m,
+            &StateArgs::new(Some(q), Some(qd), None, None, Some(b)),
+            Quantity::Energy,
+        )?,
+        Command::Terms { m, q, qd, qdd } => {
+            let s = StateArgs::new(Some(q), Some(qd), Some(qdd), None, None);
             let model = load(&m)?;
             let input = single_state(&model, &s, &[Block::Q, Block::Qd, Block::Qdd], &[Block::Qdd])?;
             output::print_terms(&model, &input, m.json);

@@ -6,7 +6,10 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 fn rodyn(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rodyn")).args(args).output().expect("run rodyn")
+    Command::new(env!("CARGO_BIN_EXE_rodyn"))
+        .args(args)
+        .output()
+        .expect("run rodyn")
 }
 
 fn stdout(o: &Output) -> String {
@@ -35,7 +38,10 @@ fn fails(args: &[&str], needles: &[&str]) -> String {
     );
     assert!(!err.contains("panicked"), "rodyn {args:?} panicked: {err}");
     for n in needles {
-        assert!(err.contains(n), "rodyn {args:?}: error should mention `{n}`, got: {err}");
+        assert!(
+            err.contains(n),
+            "rodyn {args:?}: error should mention `{n}`, got: {err}"
+        );
     }
     err
 }
@@ -98,23 +104,45 @@ fn inverse_matches_the_lecture_and_accepts_negative_values() {
     let want = two_link_tau(q, qd, qdd);
     for algo in ["rnea", "lagrange-euler"] {
         let v = json(&[
-            "inverse", "two-link", "--q", "-0.35,1.2", "--qd", "0.4,-0.7", "--qdd", "1.1,-0.2", "--algo", algo, "--json",
+            "inverse",
+            "two-link",
+            "--q",
+            "-0.35,1.2",
+            "--qd",
+            "0.4,-0.7",
+            "--qdd",
+            "1.1,-0.2",
+            "--algo",
+            algo,
+            "--json",
         ]);
         close(&floats(&v["tau"]), &want, 1e-12);
         assert_eq!(v["joints"][0], "shoulder");
     }
     // `--q=-0.35,1.2` spelling too, and text output.
-    let text = ok(&["inverse", "two-link", "--q=-0.35,1.2", "--qd=0.4,-0.7", "--qdd=1.1,-0.2"]);
+    let text = ok(&[
+        "inverse",
+        "two-link",
+        "--q=-0.35,1.2",
+        "--qd=0.4,-0.7",
+        "--qdd=1.1,-0.2",
+    ]);
     assert!(text.contains("shoulder") && text.contains("N·m"), "{text}");
 }
 
 #[test]
 fn terms_gives_the_lecture_breakdown() {
-    let v = json(&["terms", "two-link", "--q", "0.3,-0.5", "--qd", "1,0.5", "--qdd", "0.1,0.2", "--json"]);
+    let v = json(&[
+        "terms", "two-link", "--q", "0.3,-0.5", "--qd", "1,0.5", "--qdd", "0.1,0.2", "--json",
+    ]);
     for key in ["D", "h", "C", "tau", "kinetic_energy", "potential_energy", "joints"] {
         assert!(v.get(key).is_some(), "terms --json lacks `{key}`: {v}");
     }
-    close(&floats(&v["tau"]), &two_link_tau([0.3, -0.5], [1.0, 0.5], [0.1, 0.2]), 1e-12);
+    close(
+        &floats(&v["tau"]),
+        &two_link_tau([0.3, -0.5], [1.0, 0.5], [0.1, 0.2]),
+        1e-12,
+    );
     let d: Vec<Vec<f64>> = v["D"].as_array().unwrap().iter().map(floats).collect();
     assert_eq!(d[0][1], d[1][0]);
     // τ = D q̈ + h + C, from the printed parts.
@@ -123,7 +151,13 @@ fn terms_gives_the_lecture_breakdown() {
         close(&[d[i][0] * 0.1 + d[i][1] * 0.2 + h[i] + c[i]], &[tau[i]], 1e-12);
     }
     let text = ok(&["terms", "two-link", "--q", "0.3,-0.5", "--qd", "1,0.5"]);
-    for part in ["D (inertia term", "h (Coriolis and centrifugal term", "C (gravity term", "kinetic energy", "potential energy"] {
+    for part in [
+        "D (inertia term",
+        "h (Coriolis and centrifugal term",
+        "C (gravity term",
+        "kinetic energy",
+        "potential energy",
+    ] {
         assert!(text.contains(part), "terms output lacks {part}: {text}");
     }
 }
@@ -134,10 +168,26 @@ fn forward_inverts_inverse_and_both_forward_algorithms_agree() {
     let qd = "0.5,-0.1,0.2,0.3,-0.6,0.1";
     let tau = "1.0,-20.0,-5.0,0.3,0.1,-0.05";
     let aba = floats(&json(&["forward", "ur5", "--q", q, "--qd", qd, "--tau", tau, "--json"])["qdd"]);
-    let chol = floats(&json(&["forward", "ur5", "--q", q, "--qd", qd, "--tau", tau, "--algo", "cholesky", "--json"])["qdd"]);
+    let chol = floats(
+        &json(&[
+            "forward", "ur5", "--q", q, "--qd", qd, "--tau", tau, "--algo", "cholesky", "--json",
+        ])["qdd"],
+    );
     close(&aba, &chol, 1e-10);
     let qdd: Vec<String> = aba.iter().map(|x| x.to_string()).collect();
-    let back = floats(&json(&["inverse", "ur5", "--q", q, "--qd", qd, "--qdd", &qdd.join(","), "--json"])["tau"]);
+    let back = floats(
+        &json(&[
+            "inverse",
+            "ur5",
+            "--q",
+            q,
+            "--qd",
+            qd,
+            "--qdd",
+            &qdd.join(","),
+            "--json",
+        ])["tau"],
+    );
     close(&back, &[1.0, -20.0, -5.0, 0.3, 0.1, -0.05], 1e-9);
 }
 
@@ -159,7 +209,11 @@ fn mass_matrix_energy_coriolis_and_gravity() {
     assert_eq!(c["coriolis"].as_array().unwrap().len(), 4);
     let g = json(&["gravity", "two-link", "--q", "0,0", "--json"]);
     // Arm horizontal: C1 = (m1/2 + m2) g L1 + ½ m2 g L2, C2 = ½ m2 g L2.
-    close(&floats(&g["C"]), &[(1.0 + 1.2) * 9.81 + 0.5 * 1.2 * 9.81 * 0.7, 0.5 * 1.2 * 9.81 * 0.7], 1e-12);
+    close(
+        &floats(&g["C"]),
+        &[(1.0 + 1.2) * 9.81 + 0.5 * 1.2 * 9.81 * 0.7, 0.5 * 1.2 * 9.81 * 0.7],
+        1e-12,
+    );
 }
 
 #[test]
@@ -173,7 +227,15 @@ fn gravity_override() {
 #[test]
 fn models_and_info() {
     let m = ok(&["models"]);
-    for name in ["two-link", "ur5", "panda", "kinova", "finger-edu", "double-pendulum", "scara"] {
+    for name in [
+        "two-link",
+        "ur5",
+        "panda",
+        "kinova",
+        "finger-edu",
+        "double-pendulum",
+        "scara",
+    ] {
         assert!(m.contains(name), "models lacks {name}");
     }
     let info = json(&["info", "panda", "--json"]);
@@ -202,7 +264,9 @@ fn batch_inverse_to_file_and_stdout() {
     let text = std::fs::read_to_string(&out).unwrap();
     let mut lines = text.lines();
     assert_eq!(lines.next(), Some("tau1,tau2"));
-    let rows: Vec<Vec<f64>> = lines.map(|l| l.split(',').map(|x| x.parse().unwrap()).collect()).collect();
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
     let states = [
         ([0.1, 0.2], [0.3, 0.4], [0.5, 0.6]),
         ([-0.35, 1.2], [0.4, -0.7], [1.1, -0.2]),
@@ -212,7 +276,10 @@ fn batch_inverse_to_file_and_stdout() {
     for (row, (q, qd, qdd)) in rows.iter().zip(states) {
         close(row, &two_link_tau(q, qd, qdd), 1e-12);
     }
-    assert!(others(dir.path(), &[&input, &out]).is_empty(), "temporary files left behind");
+    assert!(
+        others(dir.path(), &[&input, &out]).is_empty(),
+        "temporary files left behind"
+    );
     // Without --output: the same CSV on stdout.
     assert_eq!(ok(&["inverse", "two-link", "--states", s(&input)]), text);
 }
@@ -234,7 +301,10 @@ fn batch_keeps_row_order_over_many_chunks() {
         let x = k as f64 * 1e-4;
         let v: Vec<f64> = lines[k + 1].split(',').map(|t| t.parse().unwrap()).collect();
         let c12 = (x - x).cos();
-        let want = [(1.0 + 1.2) * 9.81 * x.cos() + 0.5 * 1.2 * 9.81 * 0.7 * c12, 0.5 * 1.2 * 9.81 * 0.7 * c12];
+        let want = [
+            (1.0 + 1.2) * 9.81 * x.cos() + 0.5 * 1.2 * 9.81 * 0.7 * c12,
+            0.5 * 1.2 * 9.81 * 0.7 * c12,
+        ];
         close(&v, &want, 1e-12);
     }
 }
@@ -256,7 +326,16 @@ fn batch_forward_mass_matrix_and_energy_headers() {
 #[test]
 fn bench_json_reports_every_algorithm() {
     let v = json(&["bench", "two-link", "--json", "--reps", "3", "--min-rep-ms", "1"]);
-    for a in ["rnea", "crba", "aba", "gravity", "nle", "coriolis", "cholesky", "lagrange_euler"] {
+    for a in [
+        "rnea",
+        "crba",
+        "aba",
+        "gravity",
+        "nle",
+        "coriolis",
+        "cholesky",
+        "lagrange_euler",
+    ] {
         let ns = v[a]["median_ns"].as_f64().unwrap_or(-1.0);
         assert!(ns > 0.0, "bench lacks {a}: {v}");
     }
@@ -287,13 +366,19 @@ fn unsupported_joint() {
         r#"<robot name="x"><link name="a"/><link name="b"/>
            <joint name="free_joint" type="floating"><parent link="a"/><child link="b"/></joint></robot>"#,
     );
-    fails(&["info", s(&p)], &["float.urdf", "unsupported joint type", "free_joint", "floating"]);
+    fails(
+        &["info", s(&p)],
+        &["float.urdf", "unsupported joint type", "free_joint", "floating"],
+    );
     let t = write(
         dir.path(),
         "ball.toml",
         "convention = \"standard\"\n[[links]]\njoint = \"spherical\"\na = 1.0\nalpha = 0.0\nd = 0.0\ntheta = 0.0\nmass = 1.0\n",
     );
-    fails(&["info", s(&t)], &["ball.toml", "links[0]", "unsupported joint type", "spherical"]);
+    fails(
+        &["info", s(&t)],
+        &["ball.toml", "links[0]", "unsupported joint type", "spherical"],
+    );
 }
 
 fn dh_link(extra: &str) -> String {
@@ -307,9 +392,17 @@ fn malformed_toml() {
     fails(&["info", s(&p)], &["bad.toml"]);
     let p = write(dir.path(), "typo.toml", &dh_link("mass = 1.0\nmas = 2.0"));
     fails(&["info", s(&p)], &["typo.toml", "mas"]);
-    let p = write(dir.path(), "conv.toml", &dh_link("mass = 1.0").replace("standard", "craig"));
+    let p = write(
+        dir.path(),
+        "conv.toml",
+        &dh_link("mass = 1.0").replace("standard", "craig"),
+    );
     fails(&["info", s(&p)], &["conv.toml", "convention", "craig"]);
-    let p = write(dir.path(), "missing.toml", "convention = \"standard\"\n[[links]]\njoint = \"revolute\"\na = 1.0\nmass = 1.0\n");
+    let p = write(
+        dir.path(),
+        "missing.toml",
+        "convention = \"standard\"\n[[links]]\njoint = \"revolute\"\na = 1.0\nmass = 1.0\n",
+    );
     fails(&["info", s(&p)], &["missing.toml", "alpha"]);
 }
 
@@ -331,8 +424,15 @@ fn negative_mass() {
 #[test]
 fn non_physical_inertia() {
     let dir = tempfile::tempdir().unwrap();
-    let p = write(dir.path(), "npsd.toml", &dh_link("mass = 1.0\ninertia = [1.0, 1.0, -1.0, 0.0, 0.0, 0.0]"));
-    fails(&["info", s(&p)], &["npsd.toml", "links[0]", "inertia", "positive semi-definite"]);
+    let p = write(
+        dir.path(),
+        "npsd.toml",
+        &dh_link("mass = 1.0\ninertia = [1.0, 1.0, -1.0, 0.0, 0.0, 0.0]"),
+    );
+    fails(
+        &["info", s(&p)],
+        &["npsd.toml", "links[0]", "inertia", "positive semi-definite"],
+    );
     let p = write(
         dir.path(),
         "asym.toml",
@@ -353,7 +453,11 @@ fn non_physical_inertia() {
 fn triangle_inequality_is_a_warning_not_an_error() {
     // Principal moments 1, 1, 3: 1 + 1 < 3 — impossible, but published tables have such values.
     let dir = tempfile::tempdir().unwrap();
-    let p = write(dir.path(), "puma.toml", &dh_link("mass = 1.0\ninertia = [1.0, 1.0, 3.0, 0.0, 0.0, 0.0]"));
+    let p = write(
+        dir.path(),
+        "puma.toml",
+        &dh_link("mass = 1.0\ninertia = [1.0, 1.0, 3.0, 0.0, 0.0, 0.0]"),
+    );
     let o = rodyn(&["info", s(&p)]);
     assert!(o.status.success(), "{}", stderr(&o));
     let err = stderr(&o);
@@ -362,13 +466,62 @@ fn triangle_inequality_is_a_warning_not_an_error() {
 
 #[test]
 fn nan_and_wrong_length_vectors() {
-    fails(&["inverse", "two-link", "--q", "0.1,NaN", "--qd", "0,0", "--qdd", "0,0"], &["--q", "NaN", "not a finite number"]);
-    fails(&["inverse", "two-link", "--q", "0.1,inf", "--qd", "0,0", "--qdd", "0,0"], &["--q", "inf", "not a finite number"]);
-    fails(&["inverse", "two-link", "--q", "0.1,abc", "--qd", "0,0", "--qdd", "0,0"], &["--q", "abc", "not a number"]);
-    fails(&["inverse", "two-link", "--q", "0.1,0.2,0.3", "--qd", "0,0", "--qdd", "0,0"], &["--q", "expected 2", "got 3"]);
+    fails(
+        &["inverse", "two-link", "--q", "0.1,NaN", "--qd", "0,0", "--qdd", "0,0"],
+        &["--q", "NaN", "not a finite number"],
+    );
+    fails(
+        &["inverse", "two-link", "--q", "0.1,inf", "--qd", "0,0", "--qdd", "0,0"],
+        &["--q", "inf", "not a finite number"],
+    );
+    fails(
+        &["inverse", "two-link", "--q", "0.1,abc", "--qd", "0,0", "--qdd", "0,0"],
+        &["--q", "abc", "not a number"],
+    );
+    fails(
+        &[
+            "inverse",
+            "two-link",
+            "--q",
+            "0.1,0.2,0.3",
+            "--qd",
+            "0,0",
+            "--qdd",
+            "0,0",
+        ],
+        &["--q", "expected 2", "got 3"],
+    );
     fails(&["inverse", "two-link", "--q", "0.1,0.2", "--qdd", "0,0"], &["--qd"]);
-    fails(&["inverse", "two-link", "--q", "0,0", "--qd", "0,0", "--qdd", "0,0", "--gravity", "0,nan,0"], &["--gravity", "nan"]);
-    fails(&["inverse", "two-link", "--q", "0,0", "--qd", "0,0", "--qdd", "0,0", "--gravity", "0,1"], &["--gravity", "expected 3"]);
+    fails(
+        &[
+            "inverse",
+            "two-link",
+            "--q",
+            "0,0",
+            "--qd",
+            "0,0",
+            "--qdd",
+            "0,0",
+            "--gravity",
+            "0,nan,0",
+        ],
+        &["--gravity", "nan"],
+    );
+    fails(
+        &[
+            "inverse",
+            "two-link",
+            "--q",
+            "0,0",
+            "--qd",
+            "0,0",
+            "--qdd",
+            "0,0",
+            "--gravity",
+            "0,1",
+        ],
+        &["--gravity", "expected 3"],
+    );
 }
 
 /// A batch that fails on row `bad_line` of a long file must leave no output file (and not
@@ -379,12 +532,21 @@ fn batch_fails_cleanly(csv: &str, needles: &[&str]) {
     let out = dir.path().join("out.csv");
     let mut want: Vec<&str> = vec!["states.csv"];
     want.extend_from_slice(needles);
-    fails(&["inverse", "two-link", "--states", s(&input), "--output", s(&out)], &want);
+    fails(
+        &["inverse", "two-link", "--states", s(&input), "--output", s(&out)],
+        &want,
+    );
     assert!(!out.exists(), "a failed batch left {}", out.display());
-    assert!(others(dir.path(), &[&input]).is_empty(), "a failed batch left temporary files");
+    assert!(
+        others(dir.path(), &[&input]).is_empty(),
+        "a failed batch left temporary files"
+    );
     // An existing output file is left as it was.
     std::fs::write(&out, "old").unwrap();
-    fails(&["inverse", "two-link", "--states", s(&input), "--output", s(&out)], &want);
+    fails(
+        &["inverse", "two-link", "--states", s(&input), "--output", s(&out)],
+        &want,
+    );
     assert_eq!(std::fs::read_to_string(&out).unwrap(), "old");
 }
 
@@ -405,8 +567,14 @@ fn csv_with_wrong_number_of_columns() {
 
 #[test]
 fn csv_with_nan() {
-    batch_fails_cleanly(&long_csv("0.1,NaN,0.3,0.4,0.5,0.6"), &["line 30002", "q2", "not finite"]);
-    batch_fails_cleanly(&long_csv("0.1,x,0.3,0.4,0.5,0.6"), &["line 30002", "q2", "not a number"]);
+    batch_fails_cleanly(
+        &long_csv("0.1,NaN,0.3,0.4,0.5,0.6"),
+        &["line 30002", "q2", "not finite"],
+    );
+    batch_fails_cleanly(
+        &long_csv("0.1,x,0.3,0.4,0.5,0.6"),
+        &["line 30002", "q2", "not a number"],
+    );
 }
 
 #[test]
@@ -415,7 +583,17 @@ fn csv_missing_columns_and_files() {
     batch_fails_cleanly("", &["empty"]);
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("out.csv");
-    fails(&["inverse", "two-link", "--states", "/nonexistent/states.csv", "--output", s(&out)], &["/nonexistent/states.csv"]);
+    fails(
+        &[
+            "inverse",
+            "two-link",
+            "--states",
+            "/nonexistent/states.csv",
+            "--output",
+            s(&out),
+        ],
+        &["/nonexistent/states.csv"],
+    );
     assert!(!out.exists());
 }
 

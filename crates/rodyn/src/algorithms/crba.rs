@@ -5,12 +5,13 @@
 //! for i = n … 1:
 //!     F = I^c_i S_i;   M_ii = S_iᵀ F
 //!     j = i;  while λ(j) ≠ 0:  F = ^λX_j* F;  j = λ(j);  M_ij = M_ji = S_jᵀ F
+//!                 (on the last step, into a root body, only S_jᵀ F is computed)
 //!     I^c_λ(i) += ^λX_i* I^c_i ^iX_λ
 //! ```
 //!
 //! M is written in full (both triangles); entries of joints on different branches are zero.
 
-use super::kinematics::{joint_transform, s_dot};
+use super::kinematics::{joint_transform, s_dot, s_dot_act};
 use crate::data::Data;
 use crate::model::{JointType, Model};
 use crate::spatial::{Force, SpatialInertia};
@@ -54,13 +55,22 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
         let ji = &joints[i];
         let mut fc = inertia_times_s(ji.kind, &ic[i]);
         m[(i - 1, i - 1)] = s_dot(ji.kind, &fc);
+        // Up the path to the base; the last step needs one component of the force only.
         let mut j = i;
-        while joints[j].parent != 0 {
-            fc = x[j].act_force(&fc);
-            j = joints[j].parent;
-            let mij = s_dot(joints[j].kind, &fc);
-            m[(i - 1, j - 1)] = mij;
-            m[(j - 1, i - 1)] = mij;
+        loop {
+            let p = joints[j].parent;
+            if p == 0 {
+                break;
+            }
+            let mij = if joints[p].parent == 0 {
+                s_dot_act(joints[p].kind, &x[j], &fc)
+            } else {
+                fc = x[j].act_force(&fc);
+                s_dot(joints[p].kind, &fc)
+            };
+            m[(i - 1, p - 1)] = mij;
+            m[(p - 1, i - 1)] = mij;
+            j = p;
         }
         if ji.parent != 0 {
             let y = ic[i].transformed(&x[i]);

@@ -64,16 +64,27 @@ impl SpatialInertia {
     /// h' = E h + m r, i' = E i Eᵀ + (m r·r + 2 r·Eh) 1 − (m r rᵀ + r (Eh)ᵀ + (Eh) rᵀ).
     #[inline(always)]
     pub fn transformed(&self, x: &Transform) -> SpatialInertia {
+        let e = &x.rot;
         let r = &x.trans;
-        let hr = x.rot * self.h;
-        let rot_i = x.rot * self.i * x.rot.transpose();
-        let mr = r * self.mass;
-        let d = mr.dot(r) + 2.0 * r.dot(&hr);
-        let sym = mr * r.transpose() + r * hr.transpose() + hr * r.transpose();
+        let m = self.mass;
+        let hr = e * self.h;
+        // E i Eᵀ: T = i Eᵀ (full), then the upper triangle of E T (symmetric).
+        let t = self.i * e.transpose();
+        let rr = |a: usize, b: usize| e[(a, 0)] * t[(0, b)] + e[(a, 1)] * t[(1, b)] + e[(a, 2)] * t[(2, b)];
+        // m r rᵀ + r (Eh)ᵀ + (Eh) rᵀ = k rᵀ + r kᵀ with k = ½ m r + Eh.
+        let k = r * (0.5 * m) + hr;
+        let d = m * r.dot(r) + 2.0 * r.dot(&hr);
+        let s = |a: usize, b: usize| k[a] * r[b] + r[a] * k[b];
+        let i00 = rr(0, 0) - s(0, 0) + d;
+        let i11 = rr(1, 1) - s(1, 1) + d;
+        let i22 = rr(2, 2) - s(2, 2) + d;
+        let i01 = rr(0, 1) - s(0, 1);
+        let i02 = rr(0, 2) - s(0, 2);
+        let i12 = rr(1, 2) - s(1, 2);
         SpatialInertia {
-            mass: self.mass,
-            h: hr + mr,
-            i: rot_i - sym + Matrix3::from_diagonal_element(d),
+            mass: m,
+            h: hr + r * m,
+            i: Matrix3::new(i00, i01, i02, i01, i11, i12, i02, i12, i22),
         }
     }
 

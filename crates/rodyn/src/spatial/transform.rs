@@ -64,8 +64,31 @@ impl Transform {
     /// B coordinates → A coordinates of a force: (E n + r × E f, E f).
     #[inline(always)]
     pub fn act_force(&self, f: &Force) -> Force {
-        let ff = self.rot * f.f;
-        Force::new(self.rot * f.n + self.trans.cross(&ff), ff)
+        let e = &self.rot;
+        let r = &self.trans;
+        let fx = e[(0, 0)] * f.f.x + e[(0, 1)] * f.f.y + e[(0, 2)] * f.f.z;
+        let fy = e[(1, 0)] * f.f.x + e[(1, 1)] * f.f.y + e[(1, 2)] * f.f.z;
+        let fz = e[(2, 0)] * f.f.x + e[(2, 1)] * f.f.y + e[(2, 2)] * f.f.z;
+        let nx = e[(0, 0)] * f.n.x + e[(0, 1)] * f.n.y + e[(0, 2)] * f.n.z + (r.y * fz - r.z * fy);
+        let ny = e[(1, 0)] * f.n.x + e[(1, 1)] * f.n.y + e[(1, 2)] * f.n.z + (r.z * fx - r.x * fz);
+        let nz = e[(2, 0)] * f.n.x + e[(2, 1)] * f.n.y + e[(2, 2)] * f.n.z + (r.x * fy - r.y * fx);
+        Force::new(Vector3::new(nx, ny, nz), Vector3::new(fx, fy, fz))
+    }
+
+    /// The z moment of `act_force(f)`: (E n + r × E f)_z.
+    #[inline(always)]
+    pub fn act_force_nz(&self, f: &Force) -> f64 {
+        let e = &self.rot;
+        let efx = e[(0, 0)] * f.f.x + e[(0, 1)] * f.f.y + e[(0, 2)] * f.f.z;
+        let efy = e[(1, 0)] * f.f.x + e[(1, 1)] * f.f.y + e[(1, 2)] * f.f.z;
+        e[(2, 0)] * f.n.x + e[(2, 1)] * f.n.y + e[(2, 2)] * f.n.z + self.trans.x * efy - self.trans.y * efx
+    }
+
+    /// The z force of `act_force(f)`: (E f)_z.
+    #[inline(always)]
+    pub fn act_force_fz(&self, f: &Force) -> f64 {
+        let e = &self.rot;
+        e[(2, 0)] * f.f.x + e[(2, 1)] * f.f.y + e[(2, 2)] * f.f.z
     }
 
     /// A coordinates → B coordinates of a force: (Eᵀ (n − r × f), Eᵀ f).
