@@ -59,7 +59,9 @@ fn parse_args() -> Result<Args> {
             "--out" => args.out = value("a file")?.into(),
             "--markdown" => args.markdown = Some(value("a file")?.into()),
             "--fit-min" => {
-                args.fit_min = value("a number")?.parse().context("--fit-min: expected a positive integer")?
+                args.fit_min = value("a number")?
+                    .parse()
+                    .context("--fit-min: expected a positive integer")?
             }
             "--font" => args.font = Some(value("a .ttf file")?.into()),
             "-h" | "--help" => {
@@ -118,13 +120,19 @@ fn read_estimates(dir: &Path) -> Result<Series> {
 
 /// Slope of the least-squares line through (ln n, ln t) for n ≥ `fit_min`.
 fn exponent(points: &BTreeMap<usize, f64>, fit_min: usize) -> Option<f64> {
-    let xy: Vec<(f64, f64)> =
-        points.iter().filter(|(&n, _)| n >= fit_min).map(|(&n, &t)| ((n as f64).ln(), t.ln())).collect();
+    let xy: Vec<(f64, f64)> = points
+        .iter()
+        .filter(|(&n, _)| n >= fit_min)
+        .map(|(&n, &t)| ((n as f64).ln(), t.ln()))
+        .collect();
     if xy.len() < 2 {
         return None;
     }
     let k = xy.len() as f64;
-    let (mx, my) = (xy.iter().map(|p| p.0).sum::<f64>() / k, xy.iter().map(|p| p.1).sum::<f64>() / k);
+    let (mx, my) = (
+        xy.iter().map(|p| p.0).sum::<f64>() / k,
+        xy.iter().map(|p| p.1).sum::<f64>() / k,
+    );
     let sxx: f64 = xy.iter().map(|p| (p.0 - mx).powi(2)).sum();
     let sxy: f64 = xy.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
     (sxx > 0.0).then(|| sxy / sxx)
@@ -246,7 +254,10 @@ fn register_font(explicit: Option<&Path>) -> Result<()> {
         ] {
             candidates.push(p.into());
         }
-        if let Ok(out) = std::process::Command::new("fc-match").args(["-f", "%{file}", "sans-serif"]).output() {
+        if let Ok(out) = std::process::Command::new("fc-match")
+            .args(["-f", "%{file}", "sans-serif"])
+            .output()
+        {
             let p = String::from_utf8_lossy(&out.stdout).trim().to_string();
             if !p.is_empty() {
                 candidates.push(p.into());
@@ -264,14 +275,22 @@ fn register_font(explicit: Option<&Path>) -> Result<()> {
     bail!(
         "no usable TrueType font (tried {}): pass --font FILE.ttf or set RODYN_PLOT_FONT \
          (on Debian: apt-get install fonts-dejavu-core)",
-        candidates.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", ")
+        candidates
+            .iter()
+            .map(|p| p.display().to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
     )
 }
 
 fn plot(series: &Series, fit_min: usize, out: &Path) -> Result<()> {
     let all: Vec<(usize, f64)> = series.values().flat_map(|m| m.iter().map(|(&n, &t)| (n, t))).collect();
-    let (nmin, nmax) = all.iter().fold((usize::MAX, 0), |(lo, hi), &(n, _)| (lo.min(n), hi.max(n)));
-    let (tmin, tmax) = all.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), &(_, t)| (lo.min(t), hi.max(t)));
+    let (nmin, nmax) = all
+        .iter()
+        .fold((usize::MAX, 0), |(lo, hi), &(n, _)| (lo.min(n), hi.max(n)));
+    let (tmin, tmax) = all
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(lo, hi), &(_, t)| (lo.min(t), hi.max(t)));
     if let Some(dir) = out.parent() {
         std::fs::create_dir_all(dir).with_context(|| format!("{}: cannot create", dir.display()))?;
     }
@@ -316,9 +335,18 @@ fn plot(series: &Series, fit_min: usize, out: &Path) -> Result<()> {
         .y_labels(12)
         .light_line_style(RGBColor(238, 238, 238))
         .draw()?;
-    let colours = [RGBColor(214, 39, 40), RGBColor(31, 119, 180), RGBColor(44, 160, 44), RGBColor(255, 127, 14)];
+    let colours = [
+        RGBColor(214, 39, 40),
+        RGBColor(31, 119, 180),
+        RGBColor(44, 160, 44),
+        RGBColor(255, 127, 14),
+    ];
     for (k, name) in ordered(series).into_iter().enumerate() {
-        let colour = if k < colours.len() { colours[k] } else { RGBColor(100, 100, 100) };
+        let colour = if k < colours.len() {
+            colours[k]
+        } else {
+            RGBColor(100, 100, 100)
+        };
         let pts: Vec<(f64, f64)> = series[name].iter().map(|(&n, &t)| ((n as f64).log2(), t)).collect();
         let label = match exponent(&series[name], fit_min) {
             Some(e) => format!("{name}  ~ n^{e:.2}"),
@@ -344,7 +372,8 @@ fn plot(series: &Series, fit_min: usize, out: &Path) -> Result<()> {
         (130, 5),
         ("sans-serif", 20).into_font().color(&RGBColor(90, 90, 90)),
     ))?;
-    root.present().with_context(|| format!("{}: cannot write", out.display()))?;
+    root.present()
+        .with_context(|| format!("{}: cannot write", out.display()))?;
     Ok(())
 }
 
@@ -358,6 +387,7 @@ fn main() -> Result<()> {
     }
     register_font(args.font.as_deref())?;
     plot(&series, args.fit_min, &args.out)?;
-    println!("plot: {}", args.out.display());
+    let shown = std::fs::canonicalize(&args.out).unwrap_or(args.out);
+    println!("plot: {}", shown.display());
     Ok(())
 }

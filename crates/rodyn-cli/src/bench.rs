@@ -2,8 +2,8 @@
 //! the median ns per call of thread CPU time (the method of the Pinocchio anchor's bench, so
 //! the two can be compared on one states file).
 
-use crate::batch::{find_columns, read_chunk};
-use anyhow::{bail, Context, Result};
+use crate::batch::StatesReader;
+use anyhow::{bail, Result};
 use rand::{rngs::StdRng, Rng, SeedableRng};
 use rodyn::algorithms as alg;
 use rodyn::lagrange_euler::{self as le, LeData};
@@ -39,17 +39,7 @@ fn load_states(model: &Model, path: Option<&Path>) -> Result<Vec<f64>> {
     let n = model.nv();
     match path {
         Some(p) => {
-            let file =
-                std::fs::File::open(p).with_context(|| format!("{}: cannot open the states file", p.display()))?;
-            let mut reader = csv::ReaderBuilder::new().trim(csv::Trim::All).from_reader(file);
-            let header = reader.headers()?.clone();
-            let cols = find_columns(&header, &["q", "qd", "qdd", "tau"], n, p)?;
-            let mut rows = reader.records();
-            let mut all = Vec::new();
-            let mut buf = Vec::new();
-            while read_chunk(&mut rows, &cols, &header, p, &mut buf)? > 0 {
-                all.extend_from_slice(&buf);
-            }
+            let all = StatesReader::open(p, &["q", "qd", "qdd", "tau"], n)?.read_all()?;
             if all.is_empty() {
                 bail!("{}: no states", p.display());
             }
@@ -104,14 +94,48 @@ fn time<F: FnMut(&[f64], &[f64], &[f64], &[f64])>(
     (per_call[per_call.len() / 2], per_call[0], per_call[per_call.len() - 1])
 }
 
-pub fn run(
-    model: &Model,
-    states: Option<&Path>,
-    reps: usize,
-    min_rep_ms: u64,
-    only: &[String],
-    json: bool,
-) -> Result<()> {
+/// What `rodyn bench` measures.
+pub struct Options {
+    pub reps: usize,
+    pub min_rep_ms: u64,
+    pub only: Vec<String>,
+    /// RNEA calls of the throughput measurement (0: none).
+    pub throughput: usize,
+    pub json: bool,
+}
+
+/// States per second of `calls` RNEA calls spread over a pool of `threads` threads (wall time).
+fn throughput(model: &Model, states: &[f64], calls: usize, threads: usize) -> Result<f64> {
+    use rayon::prelude::*;
+    let n = model.nv();
+    let count = states.len() / (4 * n);
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
+    let start = std::time::Instant::now();
+    let sum: f64 = pool.install(|| {
+        (0..calls)
+            .into_par_iter()
+            .with_min_len(4096)
+            .map_init(
+                || Data::new(model),
+                |d, k| {
+                    let s = &states[(k % count) * 4 * n..];
+                    alg::rnea(model, d, &s[..n], &s[n..2 * n], &s[2 * n..3 * n])[0]
+                },
+            )
+            .sum()
+    });
+    black_box(sum);
+    Ok(calls as f64 / start.elapsed().as_secs_f64())
+}
+
+pub fn run(model: &Model, states: Option<&Path>, opts: &Options) -> Result<()> {
+    let Options {
+        reps,
+        min_rep_ms,
+        ref only,
+        json,
+        ..
+    } = *opts;
     for o in only {
         if !ALGORITHMS.contains(&o.as_str()) {
             bail!("--only: unknown algorithm `{o}` (known: {})", ALGORITHMS.join(", "));
@@ -167,6 +191,27 @@ pub fn run(
         results.insert(
             name.to_string(),
             json!({"median_ns": median, "min_ns": min, "max_ns": max}),
+        );
+    }
+    if opts.throughput > 0 {
+        let cores = std::thread::available_parallelism().map(|c| c.get()).unwrap_or(1);
+        let mut by_threads = Map::new();
+        let one = throughput(model, &states, opts.throughput, 1)?;
+        by_threads.insert("1".into(), Value::from(one));
+        if !json {
+            println!("throughput, {} RNEA calls in memory (wall time):", opts.throughput);
+            println!("  1 thread   {one:>14.0} states/s");
+        }
+        if cores > 1 {
+            let all = throughput(model, &states, opts.throughput, cores)?;
+            by_threads.insert(cores.to_string(), Value::from(all));
+            if !json {
+                println!("  {cores} threads  {all:>14.0} states/s   (speed-up {:.2})", all / one);
+            }
+        }
+        results.insert(
+            "throughput".into(),
+            json!({"algorithm": "rnea", "calls": opts.throughput, "states_per_s": by_threads}),
         );
     }
     if json {

@@ -248,6 +248,10 @@ enum Command {
         /// Only these algorithms (comma-separated: rnea,crba,aba,gravity,nle,coriolis,cholesky,lagrange_euler)
         #[arg(long, value_delimiter = ',')]
         only: Vec<String>,
+        /// Also measure batch throughput: this many RNEA calls (cycling over the states), in
+        /// memory, on 1 thread and on every core (rayon); states per second of wall time
+        #[arg(long, value_name = "CALLS", default_value_t = 0)]
+        throughput: usize,
     },
 }
 
@@ -404,10 +408,17 @@ fn run(cli: Cli) -> Result<()> {
             reps,
             min_rep_ms,
             only,
+            throughput,
         } => {
             let model = load(&m)?;
-            bench::run(&model, states.as_deref(), reps, min_rep_ms, &only, m.json)
-                .with_context(|| format!("bench {}", m.model))?;
+            let opts = bench::Options {
+                reps,
+                min_rep_ms,
+                only,
+                throughput,
+                json: m.json,
+            };
+            bench::run(&model, states.as_deref(), &opts).with_context(|| format!("bench {}", m.model))?;
         }
     }
     Ok(())

@@ -62,7 +62,9 @@ struct States {
 }
 
 fn urdf_path(robot: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../models/urdf").join(format!("{robot}.urdf"))
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../models/urdf")
+        .join(format!("{robot}.urdf"))
 }
 
 fn read_states(path: &Path, n: usize) -> States {
@@ -72,7 +74,10 @@ fn read_states(path: &Path, n: usize) -> States {
         (1..=n)
             .map(|i| {
                 let name = format!("{p}{i}");
-                header.iter().position(|h| *h == name).unwrap_or_else(|| panic!("{}: no {name}", path.display()))
+                header
+                    .iter()
+                    .position(|h| *h == name)
+                    .unwrap_or_else(|| panic!("{}: no {name}", path.display()))
             })
             .collect()
     };
@@ -96,7 +101,9 @@ fn read_states(path: &Path, n: usize) -> States {
 fn random_states(n: usize, count: usize) -> States {
     let mut rng = rand::rngs::StdRng::seed_from_u64(1);
     let mut draw = |lo: f64, hi: f64| -> Vec<Vec<f64>> {
-        (0..count).map(|_| (0..n).map(|_| rng.gen_range(lo..hi)).collect()).collect()
+        (0..count)
+            .map(|_| (0..n).map(|_| rng.gen_range(lo..hi)).collect())
+            .collect()
     };
     let pi = std::f64::consts::PI;
     States {
@@ -185,7 +192,10 @@ fn criterion_benches(c: &mut Criterion) {
 /// `bench_pin.cpp`'s protocol: median over `reps` of ns per call, thread CPU time.
 fn anchor() {
     let reps: usize = std::env::var("REPS").ok().and_then(|s| s.parse().ok()).unwrap_or(10);
-    let min_rep_ms: f64 = std::env::var("MIN_REP_MS").ok().and_then(|s| s.parse().ok()).unwrap_or(50.0);
+    let min_rep_ms: f64 = std::env::var("MIN_REP_MS")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(50.0);
     let only = std::env::var("RODYN_BENCH_ONLY").ok();
     for robot in robots() {
         let (model, states) = load(&robot);

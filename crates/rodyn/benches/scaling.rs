@@ -65,7 +65,11 @@ fn thread_cpu_ns() -> u64 {
 
 fn unit_vector(rng: &mut StdRng) -> Vector3<f64> {
     loop {
-        let v = Vector3::new(rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0), rng.gen_range(-1.0..1.0));
+        let v = Vector3::new(
+            rng.gen_range(-1.0..1.0),
+            rng.gen_range(-1.0..1.0),
+            rng.gen_range(-1.0..1.0),
+        );
         let norm = v.norm();
         if (0.1..=1.0).contains(&norm) {
             return v / norm;
@@ -88,7 +92,11 @@ fn random_chain(n: usize) -> Model {
         let offset = unit_vector(&mut rng) * rng.gen_range(0.1..0.3);
         joints.push(Joint {
             name: format!("j{}", i + 1),
-            kind: if prismatic { JointType::Prismatic } else { JointType::Revolute },
+            kind: if prismatic {
+                JointType::Prismatic
+            } else {
+                JointType::Revolute
+            },
             axis: unit_vector(&mut rng),
             parent: i.checked_sub(1),
             placement: Pose::new(rotation(&mut rng), offset),
@@ -102,7 +110,11 @@ fn random_chain(n: usize) -> Model {
         let c = rng.gen_range((a - b).abs().max(0.005)..a + b);
         let r = rotation(&mut rng);
         let tensor = r * Matrix3::from_diagonal(&Vector3::new(a, b, c)) * r.transpose();
-        let com = Vector3::new(rng.gen_range(-0.1..0.1), rng.gen_range(-0.1..0.1), rng.gen_range(-0.1..0.1));
+        let com = Vector3::new(
+            rng.gen_range(-0.1..0.1),
+            rng.gen_range(-0.1..0.1),
+            rng.gen_range(-0.1..0.1),
+        );
         bodies.push(Inertia::new(rng.gen_range(0.5..3.0), com, tensor));
     }
     Model::new(format!("chain{n}"), joints, bodies, Vector3::new(0.0, 0.0, -9.81)).expect("a valid random chain")
@@ -143,7 +155,11 @@ fn env_ns() -> Vec<usize> {
     match std::env::var("RODYN_SCALING_NS") {
         Ok(s) => s
             .split(',')
-            .map(|t| t.trim().parse().expect("RODYN_SCALING_NS: comma-separated positive integers"))
+            .map(|t| {
+                t.trim()
+                    .parse()
+                    .expect("RODYN_SCALING_NS: comma-separated positive integers")
+            })
             .filter(|&n| n > 0)
             .collect(),
         Err(_) => NS.to_vec(),

@@ -39,6 +39,10 @@ pub(crate) struct CanonicalJoint {
     pub inertia: SpatialInertia,
     /// Q: the canonical body frame's axes in the model's body frame.
     pub frame: Matrix3<f64>,
+    /// No body is mounted on this one.
+    pub leaf: bool,
+    /// The child of its parent with the highest slot: the first one a backward loop meets.
+    pub first_child: bool,
 }
 
 /// A rotation Q with Q e_z = `axis` (unit): exact signed permutations for the coordinate axes.
@@ -98,6 +102,13 @@ pub struct Data {
     pub(crate) is_chain: bool,
     /// Slot 0 = base (unused), slots 1..=nv = joints.
     pub(crate) joints: Vec<CanonicalJoint>,
+    /// The subtree of slot i (i included, ascending) is
+    /// `subtree[subtree_start[i]..subtree_start[i + 1]]` (CSR layout).
+    pub(crate) subtree: Vec<usize>,
+    pub(crate) subtree_start: Vec<usize>,
+    /// sin q_k and cos q_k, per joint (0-based).
+    pub(crate) sin: Vec<f64>,
+    pub(crate) cos: Vec<f64>,
     /// Joint transforms ^λT_i (body i in its parent), per slot.
     pub(crate) x: Vec<Transform>,
     /// Body poses in the base frame ⁰T_i, per slot.
@@ -107,6 +118,16 @@ pub struct Data {
     pub(crate) a: Vec<Motion>,
     /// Body forces (body frame), per slot.
     pub(crate) f: Vec<Force>,
+    /// CRBA: the force columns I^c_k S_k of the mass matrix, per slot, in the current frame.
+    pub(crate) fcol: Vec<Force>,
+    /// The same columns in structure-of-arrays form (nx, ny, nz, fx, fy, fz), per slot, for
+    /// models whose subtrees are contiguous slot ranges.
+    pub(crate) fsoa: [Vec<f64>; 6],
+    /// When `dfs`: the subtree of slot i is `i..subtree_end[i]`.
+    pub(crate) subtree_end: Vec<usize>,
+    pub(crate) dfs: bool,
+    /// CRBA: S_rᵀ I^c_r S_r − S_rᵀ I_r S_r of the root bodies r, per slot.
+    pub(crate) m_root: Vec<f64>,
     /// Composite rigid-body inertias, per slot.
     pub(crate) ic: Vec<SpatialInertia>,
     /// ABA: articulated inertias, bias forces, U = I^A S, 1/D, u = τ − Sᵀ p^A, c = v × S q̇.
@@ -135,6 +156,8 @@ impl Data {
             placement: Transform::identity(),
             inertia: SpatialInertia::zero(),
             frame: Matrix3::identity(),
+            leaf: false,
+            first_child: false,
         };
         joints.push(base);
         for (k, (j, b)) in model.joints().iter().zip(model.bodies()).enumerate() {
@@ -150,9 +173,40 @@ impl Data {
                 placement,
                 inertia: SpatialInertia::from_inertia(&body),
                 frame: q,
+                leaf: true,
+                first_child: true,
             });
         }
+        // Children have higher slots than their parent: going backwards, a body's children
+        // are all seen before the body itself.
+        let mut has_child = vec![false; n + 1];
+        for i in (1..=n).rev() {
+            let p = joints[i].parent;
+            joints[i].leaf = !has_child[i];
+            joints[i].first_child = !has_child[p];
+            has_child[p] = true;
+        }
         let slots = n + 1;
+        let mut subtree = Vec::new();
+        let mut subtree_start = vec![0; slots + 1];
+        for (i, start) in subtree_start.iter_mut().enumerate().take(slots) {
+            *start = subtree.len();
+            for k in i.max(1)..slots {
+                // k is in the subtree of i if i is on its path to the base.
+                let mut b = k;
+                while b > i {
+                    b = joints[b].parent;
+                }
+                if b == i {
+                    subtree.push(k);
+                }
+            }
+        }
+        subtree_start[slots] = subtree.len();
+        let subtree_end: Vec<usize> = (0..slots)
+            .map(|i| subtree[subtree_start[i]..subtree_start[i + 1]].last().map_or(i, |&k| k + 1))
+            .collect();
+        let dfs = (1..slots).all(|i| subtree_end[i] - i == subtree_start[i + 1] - subtree_start[i]);
         Data {
             tau: DVector::zeros(n),
             qdd: DVector::zeros(n),
@@ -164,6 +218,15 @@ impl Data {
             nv: n,
             is_chain: joints.iter().enumerate().skip(1).all(|(i, j)| j.parent == i - 1),
             joints,
+            subtree,
+            subtree_start,
+            fcol: vec![Force::zero(); slots],
+            fsoa: std::array::from_fn(|_| vec![0.0; slots + 1]),
+            subtree_end,
+            dfs,
+            m_root: vec![0.0; slots],
+            sin: vec![0.0; n],
+            cos: vec![0.0; n],
             x: vec![Transform::identity(); slots],
             ox: vec![Transform::identity(); slots],
             v: vec![Motion::zero(); slots],

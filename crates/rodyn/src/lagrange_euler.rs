@@ -24,6 +24,9 @@
 //! The code is generic over the scalar ([`Real`]): `f64` gives numbers, a symbolic type gives
 //! closed-form expressions from the same lines.
 
+// Index loops on purpose: the code keeps the lecture's subscripts (i, j, c, d).
+#![allow(clippy::needless_range_loop)]
+
 use crate::model::{JointType, Model};
 use crate::scalar::Real;
 use nalgebra::{DMatrix, DVector, Matrix4, Vector4};

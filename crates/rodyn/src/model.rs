@@ -126,7 +126,7 @@ impl Model {
                 return Err(Error::invalid(loc, "origin", "must be finite"));
             }
             if let Some((lo, hi)) = j.limits {
-                if !(lo <= hi) {
+                if lo.is_nan() || hi.is_nan() || lo > hi {
                     return Err(Error::invalid(
                         loc,
                         "limits",

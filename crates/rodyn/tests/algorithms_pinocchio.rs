@@ -49,7 +49,10 @@ fn row_major(m: &nalgebra::DMatrix<f64>) -> Vec<f64> {
 
 fn check(robot: &str, what: &str, k: usize, got: &[f64], want: &[f64]) {
     let e = rel_err(got, want);
-    assert!(e <= TOL, "{robot}: {what}, state {k}: error {e:.3e}\n got  {got:?}\n want {want:?}");
+    assert!(
+        e <= TOL,
+        "{robot}: {what}, state {k}: error {e:.3e}\n got  {got:?}\n want {want:?}"
+    );
 }
 
 fn for_each_robot(f: impl Fn(&str, &rodyn::Model, &Fixture)) {
@@ -57,6 +60,7 @@ fn for_each_robot(f: impl Fn(&str, &rodyn::Model, &Fixture)) {
         let model = load_robot(robot);
         let fx = states(robot, model.nv());
         assert!(!fx.q.is_empty(), "{robot}: no states");
+        assert_eq!(fx.q.len(), fx.tau.len());
         f(robot, &model, &fx);
     }
 }
@@ -66,9 +70,9 @@ fn rnea_matches_pinocchio() {
     for_each_robot(|robot, model, fx| {
         let want = vectors(robot, "rnea.csv", "tau", fx.n);
         let mut data = Data::new(model);
-        for k in 0..fx.q.len() {
+        for (k, want) in want.iter().enumerate() {
             let tau = rnea(model, &mut data, &fx.q[k], &fx.qd[k], &fx.qdd[k]);
-            check(robot, "rnea", k, tau.as_slice(), &want[k]);
+            check(robot, "rnea", k, tau.as_slice(), want);
         }
     });
 }
@@ -78,9 +82,9 @@ fn gravity_matches_pinocchio() {
     for_each_robot(|robot, model, fx| {
         let want = vectors(robot, "gravity.csv", "tau", fx.n);
         let mut data = Data::new(model);
-        for k in 0..fx.q.len() {
+        for (k, want) in want.iter().enumerate() {
             let g = gravity(model, &mut data, &fx.q[k]);
-            check(robot, "gravity", k, g.as_slice(), &want[k]);
+            check(robot, "gravity", k, g.as_slice(), want);
         }
     });
 }
@@ -90,9 +94,9 @@ fn crba_matches_pinocchio() {
     for_each_robot(|robot, model, fx| {
         let want = matrices(robot, "crba.csv", "m", fx.n);
         let mut data = Data::new(model);
-        for k in 0..fx.q.len() {
+        for (k, want) in want.iter().enumerate() {
             let m = crba(model, &mut data, &fx.q[k]);
-            check(robot, "crba", k, &row_major(m), &want[k]);
+            check(robot, "crba", k, &row_major(m), want);
         }
     });
 }
@@ -102,11 +106,11 @@ fn aba_and_cholesky_match_pinocchio() {
     for_each_robot(|robot, model, fx| {
         let want = vectors(robot, "aba.csv", "qdd", fx.n);
         let mut data = Data::new(model);
-        for k in 0..fx.q.len() {
+        for (k, want) in want.iter().enumerate() {
             let qdd = aba(model, &mut data, &fx.q[k], &fx.qd[k], &fx.tau[k]);
-            check(robot, "aba", k, qdd.as_slice(), &want[k]);
+            check(robot, "aba", k, qdd.as_slice(), want);
             let qdd = forward_dynamics_cholesky(model, &mut data, &fx.q[k], &fx.qd[k], &fx.tau[k]);
-            check(robot, "forward_dynamics_cholesky", k, qdd.as_slice(), &want[k]);
+            check(robot, "forward_dynamics_cholesky", k, qdd.as_slice(), want);
         }
     });
 }

@@ -11,6 +11,7 @@
 //! ```
 
 use super::kinematics::{add_s, cross_s, joint_transform, s_dot};
+use super::sincos::sin_cos_all;
 use crate::data::Data;
 use crate::model::{JointType, Model};
 use crate::spatial::{ArticulatedInertia, Force, Motion};
@@ -37,6 +38,8 @@ pub fn aba<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f64], tau: &[
     debug_assert!(q.len() == n && qd.len() == n && tau.len() == n);
     let Data {
         joints,
+        sin,
+        cos,
         x,
         v,
         a,
@@ -49,12 +52,13 @@ pub fn aba<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f64], tau: &[
         qdd,
         ..
     } = data;
+    sin_cos_all(q, sin, cos);
 
     v[0] = Motion::zero();
     for i in 1..=n {
         let k = i - 1;
         let j = &joints[i];
-        let xi = joint_transform(j, q[k]);
+        let xi = joint_transform(j, q[k], sin[k], cos[k]);
         let mut vi = xi.act_inv_motion(&v[j.parent]);
         add_s(j.kind, &mut vi, qd[k]);
         c[i] = cross_s(j.kind, &vi, qd[k]);

@@ -23,6 +23,7 @@
 //! h: first moment), so a composite B is one 3×3 block and one momentum vector.
 
 use super::kinematics::joint_transform;
+use super::sincos::sin_cos_all;
 use crate::data::Data;
 use crate::model::{JointType, Model};
 use crate::spatial::{Force, Motion};
@@ -58,6 +59,8 @@ pub fn coriolis_matrix<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f
     debug_assert!(q.len() == n && qd.len() == n);
     let Data {
         joints,
+        sin,
+        cos,
         x,
         ox,
         v,
@@ -69,6 +72,7 @@ pub fn coriolis_matrix<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f
         is_chain,
         ..
     } = data;
+    sin_cos_all(q, sin, cos);
     if !*is_chain {
         cm.as_mut_slice().fill(0.0);
     }
@@ -78,7 +82,7 @@ pub fn coriolis_matrix<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f
     for i in 1..=n {
         let j = &joints[i];
         let p = j.parent;
-        x[i] = joint_transform(j, q[i - 1]);
+        x[i] = joint_transform(j, q[i - 1], sin[i - 1], cos[i - 1]);
         let oxi = ox[p].compose(&x[i]);
         let axis = oxi.rot.column(2).into_owned();
         let si = match j.kind {

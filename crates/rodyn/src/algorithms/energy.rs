@@ -6,6 +6,7 @@
 //! ```
 
 use super::kinematics::{add_s, joint_transform};
+use super::sincos::sin_cos_all;
 use crate::data::Data;
 use crate::model::Model;
 use crate::spatial::Motion;
@@ -15,12 +16,15 @@ pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]) -> 
     let n = data.nv;
     debug_assert_eq!(model.nv(), n, "Data was made for another model");
     debug_assert!(q.len() == n && qd.len() == n);
-    let Data { joints, x, v, .. } = data;
+    let Data {
+        joints, sin, cos, x, v, ..
+    } = data;
+    sin_cos_all(q, sin, cos);
     v[0] = Motion::zero();
     let mut t = 0.0;
     for i in 1..=n {
         let j = &joints[i];
-        x[i] = joint_transform(j, q[i - 1]);
+        x[i] = joint_transform(j, q[i - 1], sin[i - 1], cos[i - 1]);
         let mut vi = x[i].act_inv_motion(&v[j.parent]);
         add_s(j.kind, &mut vi, qd[i - 1]);
         t += j.inertia.kinetic_energy(&vi);
@@ -35,12 +39,20 @@ pub fn potential_energy(model: &Model, data: &mut Data, q: &[f64]) -> f64 {
     let n = data.nv;
     debug_assert_eq!(model.nv(), n, "Data was made for another model");
     debug_assert_eq!(q.len(), n);
-    let Data { joints, x, ox, .. } = data;
+    let Data {
+        joints,
+        sin,
+        cos,
+        x,
+        ox,
+        ..
+    } = data;
+    sin_cos_all(q, sin, cos);
     let g = model.gravity();
     let mut p = 0.0;
     for i in 1..=n {
         let j = &joints[i];
-        x[i] = joint_transform(j, q[i - 1]);
+        x[i] = joint_transform(j, q[i - 1], sin[i - 1], cos[i - 1]);
         ox[i] = ox[j.parent].compose(&x[i]);
         // m c in the base frame = R h + m r.
         let y = &j.inertia;

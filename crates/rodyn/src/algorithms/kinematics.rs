@@ -3,15 +3,14 @@
 use crate::data::CanonicalJoint;
 use crate::model::JointType;
 use crate::spatial::{Force, Motion, Transform};
+use nalgebra::Vector3;
 
-/// ^λT_i(q): the pose of body i in its parent, placement · Rz(q) or placement · Tz(q).
+/// ^λT_i(q): the pose of body i in its parent, placement · Rz(q) or placement · Tz(q), given
+/// q and (for a revolute joint) its sine and cosine.
 #[inline(always)]
-pub(crate) fn joint_transform(j: &CanonicalJoint, q: f64) -> Transform {
+pub(crate) fn joint_transform(j: &CanonicalJoint, q: f64, sin_q: f64, cos_q: f64) -> Transform {
     match j.kind {
-        JointType::Revolute => {
-            let (s, c) = super::sincos::sin_cos(q);
-            j.placement.then_rot_z(c, s)
-        }
+        JointType::Revolute => j.placement.then_rot_z(cos_q, sin_q),
         JointType::Prismatic => j.placement.then_trans_z(q),
     }
 }
@@ -43,7 +42,6 @@ pub(crate) fn s_dot(kind: JointType, f: &Force) -> f64 {
     }
 }
 
-
 /// `S_λᵀ (^λX_i* f)`: the joint component of a force after its transform to the parent frame,
 /// without the rest of the transform.
 #[inline(always)]
@@ -51,5 +49,14 @@ pub(crate) fn s_dot_act(kind: JointType, x: &Transform, f: &Force) -> f64 {
     match kind {
         JointType::Revolute => x.act_force_nz(f),
         JointType::Prismatic => x.act_force_fz(f),
+    }
+}
+
+/// S as a motion vector.
+#[inline(always)]
+pub(crate) fn s_motion(kind: JointType) -> Motion {
+    match kind {
+        JointType::Revolute => Motion::new(Vector3::z(), Vector3::zeros()),
+        JointType::Prismatic => Motion::new(Vector3::zeros(), Vector3::z()),
     }
 }

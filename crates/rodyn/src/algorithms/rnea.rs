@@ -11,6 +11,7 @@
 //! Backward pass, from the leaves in:  τ_i = S_iᵀ f_i,  f_λ += ^λX_i* f_i.
 
 use super::kinematics::{add_s, cross_s, joint_transform, s_dot};
+use super::sincos::sin_cos_all;
 use crate::data::Data;
 use crate::model::Model;
 use crate::spatial::{Force, Motion};
@@ -65,6 +66,8 @@ pub(crate) fn rnea_pass<const VEL: bool, const ACC: bool, const OUT: u8>(
     debug_assert_eq!(q.len(), n);
     let Data {
         joints,
+        sin,
+        cos,
         x,
         v,
         a,
@@ -74,6 +77,7 @@ pub(crate) fn rnea_pass<const VEL: bool, const ACC: bool, const OUT: u8>(
         nle,
         ..
     } = data;
+    sin_cos_all(q, sin, cos);
     let out = match OUT {
         OUT_TAU => tau,
         OUT_G => g,
@@ -86,7 +90,7 @@ pub(crate) fn rnea_pass<const VEL: bool, const ACC: bool, const OUT: u8>(
         let k = i - 1;
         let j = &joints[i];
         let p = j.parent;
-        let xi = joint_transform(j, q[k]);
+        let xi = joint_transform(j, q[k], sin[k], cos[k]);
         let mut ai = xi.act_inv_motion(&a[p]);
         if ACC {
             add_s(j.kind, &mut ai, qdd[k]);

@@ -49,23 +49,49 @@ impl ArticulatedInertia {
 
     /// The same inertia in frame A coordinates, given `x` = ᴬT_B with `self` in frame B
     /// (ᴬX_B* I ᴮX_A). With primes for the rotated blocks (E · Eᵀ) and P = r̃:
-    /// a'' = a' + P b'ᵀ − b' P − P c' P, b'' = b' + P c', c'' = c'.
+    /// a'' = a' + P b'ᵀ + (P b'ᵀ)ᵀ − P c' P, b'' = b' + P c', c'' = c'
+    /// (only the upper triangles of the symmetric blocks are computed).
     #[inline(always)]
     pub fn transformed(&self, x: &Transform) -> ArticulatedInertia {
         let e = &x.rot;
-        let et = e.transpose();
-        let a = e * self.a * et;
-        let b = e * self.b * et;
-        let c = e * self.c * et;
-        let p = x.trans.cross_matrix();
-        let pc = p * c;
-        let pbt = p * b.transpose();
+        let r = &x.trans;
+        let a = sym_congruence(e, &self.a);
+        let c = sym_congruence(e, &self.c);
+        let b = e * (self.b * e.transpose());
+        // W = P c' (column j: r × c'_j), Z = P b'ᵀ (column j: r × row j of b').
+        let w = Matrix3::from_columns(&[
+            r.cross(&c.column(0)),
+            r.cross(&c.column(1)),
+            r.cross(&c.column(2)),
+        ]);
+        let z = Matrix3::from_columns(&[
+            r.cross(&b.row(0).transpose()),
+            r.cross(&b.row(1).transpose()),
+            r.cross(&b.row(2).transpose()),
+        ]);
+        // (W P)_ij = W_i · (column j of P); P's columns are e_j × r... = r̃ e_j.
+        let wp = |i: usize, j: usize| match j {
+            0 => w[(i, 1)] * r.z - w[(i, 2)] * r.y,
+            1 => w[(i, 2)] * r.x - w[(i, 0)] * r.z,
+            _ => w[(i, 0)] * r.y - w[(i, 1)] * r.x,
+        };
+        let aa = |i: usize, j: usize| a[(i, j)] + z[(i, j)] + z[(j, i)] - wp(i, j);
+        let (a00, a01, a02, a11, a12, a22) = (aa(0, 0), aa(0, 1), aa(0, 2), aa(1, 1), aa(1, 2), aa(2, 2));
         ArticulatedInertia {
-            a: a + pbt + pbt.transpose() - pc * p,
-            b: b + pc,
+            a: Matrix3::new(a00, a01, a02, a01, a11, a12, a02, a12, a22),
+            b: b + w,
             c,
         }
     }
+}
+
+/// E s Eᵀ for a symmetric s: T = s Eᵀ, then the upper triangle of E T.
+#[inline(always)]
+pub(crate) fn sym_congruence(e: &Matrix3<f64>, s: &Matrix3<f64>) -> Matrix3<f64> {
+    let t = s * e.transpose();
+    let et = |i: usize, j: usize| e[(i, 0)] * t[(0, j)] + e[(i, 1)] * t[(1, j)] + e[(i, 2)] * t[(2, j)];
+    let (s00, s01, s02, s11, s12, s22) = (et(0, 0), et(0, 1), et(0, 2), et(1, 1), et(1, 2), et(2, 2));
+    Matrix3::new(s00, s01, s02, s01, s11, s12, s02, s12, s22)
 }
 
 impl AddAssign for ArticulatedInertia {

@@ -27,6 +27,12 @@ impl Force {
         Force::new(r.cross(&f), f)
     }
 
+    /// The power pairing ⟨m, self⟩ = w·n + v·f.
+    #[inline(always)]
+    pub fn dot_motion(&self, m: &super::Motion) -> f64 {
+        m.w.dot(&self.n) + m.v.dot(&self.f)
+    }
+
     /// From the six components (nx, ny, nz, fx, fy, fz).
     pub fn from_array(a: [f64; 6]) -> Force {
         Force::new(Vector3::new(a[0], a[1], a[2]), Vector3::new(a[3], a[4], a[5]))

@@ -47,10 +47,7 @@ impl SpatialInertia {
     /// (i w + h × v, m v − h × w).
     #[inline(always)]
     pub fn mul_motion(&self, m: &Motion) -> Force {
-        Force::new(
-            self.i * m.w + self.h.cross(&m.v),
-            m.v * self.mass - self.h.cross(&m.w),
-        )
+        Force::new(self.i * m.w + self.h.cross(&m.v), m.v * self.mass - self.h.cross(&m.w))
     }
 
     /// ½ mᵀ I m: the kinetic energy at the spatial velocity m.

@@ -55,24 +55,14 @@ impl Transform {
     /// A coordinates → B coordinates of a motion: (Eᵀ w, Eᵀ (v − r × w)).
     #[inline(always)]
     pub fn act_inv_motion(&self, m: &Motion) -> Motion {
-        Motion::new(
-            self.rot.tr_mul(&m.w),
-            self.rot.tr_mul(&(m.v - self.trans.cross(&m.w))),
-        )
+        Motion::new(self.rot.tr_mul(&m.w), self.rot.tr_mul(&(m.v - self.trans.cross(&m.w))))
     }
 
     /// B coordinates → A coordinates of a force: (E n + r × E f, E f).
     #[inline(always)]
     pub fn act_force(&self, f: &Force) -> Force {
-        let e = &self.rot;
-        let r = &self.trans;
-        let fx = e[(0, 0)] * f.f.x + e[(0, 1)] * f.f.y + e[(0, 2)] * f.f.z;
-        let fy = e[(1, 0)] * f.f.x + e[(1, 1)] * f.f.y + e[(1, 2)] * f.f.z;
-        let fz = e[(2, 0)] * f.f.x + e[(2, 1)] * f.f.y + e[(2, 2)] * f.f.z;
-        let nx = e[(0, 0)] * f.n.x + e[(0, 1)] * f.n.y + e[(0, 2)] * f.n.z + (r.y * fz - r.z * fy);
-        let ny = e[(1, 0)] * f.n.x + e[(1, 1)] * f.n.y + e[(1, 2)] * f.n.z + (r.z * fx - r.x * fz);
-        let nz = e[(2, 0)] * f.n.x + e[(2, 1)] * f.n.y + e[(2, 2)] * f.n.z + (r.x * fy - r.y * fx);
-        Force::new(Vector3::new(nx, ny, nz), Vector3::new(fx, fy, fz))
+        let ff = self.rot * f.f;
+        Force::new(self.rot * f.n + self.trans.cross(&ff), ff)
     }
 
     /// The z moment of `act_force(f)`: (E n + r × E f)_z.
@@ -94,10 +84,7 @@ impl Transform {
     /// A coordinates → B coordinates of a force: (Eᵀ (n − r × f), Eᵀ f).
     #[inline(always)]
     pub fn act_inv_force(&self, f: &Force) -> Force {
-        Force::new(
-            self.rot.tr_mul(&(f.n - self.trans.cross(&f.f))),
-            self.rot.tr_mul(&f.f),
-        )
+        Force::new(self.rot.tr_mul(&(f.n - self.trans.cross(&f.f))), self.rot.tr_mul(&f.f))
     }
 
     /// `self ∘ other`: with `self` = ᴬT_B and `other` = ᴮT_C, the pose ᴬT_C.

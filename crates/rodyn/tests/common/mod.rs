@@ -45,9 +45,7 @@ pub fn urdf_path(robot: &str) -> PathBuf {
             .join("tests/fixtures/pinocchio/urdf")
             .join(format!("{robot}.urdf"))
     } else {
-        workspace_root()
-            .join("models/urdf")
-            .join(format!("{robot}.urdf"))
+        workspace_root().join("models/urdf").join(format!("{robot}.urdf"))
     }
 }
 
@@ -77,14 +75,9 @@ pub fn read_csv_matrix(path: impl AsRef<Path>) -> (Vec<String>, Vec<Vec<f64>>) {
             .iter()
             .enumerate()
             .map(|(c, v)| {
-                v.trim().parse::<f64>().unwrap_or_else(|e| {
-                    panic!(
-                        "{}: row {}, column `{}`: {v:?}: {e}",
-                        path.display(),
-                        i + 1,
-                        header[c]
-                    )
-                })
+                v.trim()
+                    .parse::<f64>()
+                    .unwrap_or_else(|e| panic!("{}: row {}, column `{}`: {v:?}: {e}", path.display(), i + 1, header[c]))
             })
             .collect();
         assert_eq!(
@@ -116,29 +109,18 @@ pub fn column(header: &[String], rows: &[Vec<f64>], name: &str) -> Vec<f64> {
 /// The columns `{prefix}1 .. {prefix}n` of every row: one vector of n values per row
 /// (e.g. `columns(&h, &rows, "qd", n)` gives qd of each state).
 pub fn columns(header: &[String], rows: &[Vec<f64>], prefix: &str, n: usize) -> Vec<Vec<f64>> {
-    let idx: Vec<usize> = (1..=n)
-        .map(|i| column_index(header, &format!("{prefix}{i}")))
-        .collect();
-    rows.iter()
-        .map(|r| idx.iter().map(|&c| r[c]).collect())
-        .collect()
+    let idx: Vec<usize> = (1..=n).map(|i| column_index(header, &format!("{prefix}{i}"))).collect();
+    rows.iter().map(|r| idx.iter().map(|&c| r[c]).collect()).collect()
 }
 
 /// The n×n matrix columns `{prefix}{i}_{j}` (1-based, row-major) of every row: one vector of
 /// n² values per row, row-major (e.g. `matrix_columns(&h, &rows, "m", n)` for crba.csv).
-pub fn matrix_columns(
-    header: &[String],
-    rows: &[Vec<f64>],
-    prefix: &str,
-    n: usize,
-) -> Vec<Vec<f64>> {
+pub fn matrix_columns(header: &[String], rows: &[Vec<f64>], prefix: &str, n: usize) -> Vec<Vec<f64>> {
     let idx: Vec<usize> = (1..=n)
         .flat_map(|i| (1..=n).map(move |j| (i, j)))
         .map(|(i, j)| column_index(header, &format!("{prefix}{i}_{j}")))
         .collect();
-    rows.iter()
-        .map(|r| idx.iter().map(|&c| r[c]).collect())
-        .collect()
+    rows.iter().map(|r| idx.iter().map(|&c| r[c]).collect()).collect()
 }
 
 /// Max-abs relative error max_k |a_k − b_k| / (1 + |b_k|), `b` the reference.
@@ -169,11 +151,7 @@ pub fn read_bodies(robot: &str) -> Vec<PinBody> {
     let path = fixture_dir(robot).join("bodies.csv");
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     let mut lines = text.lines();
-    let header: Vec<&str> = lines
-        .next()
-        .expect("bodies.csv: no header")
-        .split(',')
-        .collect();
+    let header: Vec<&str> = lines.next().expect("bodies.csv: no header").split(',').collect();
     let col = |name: &str| {
         header
             .iter()
@@ -189,8 +167,7 @@ pub fn read_bodies(robot: &str) -> Vec<PinBody> {
                     .parse()
                     .unwrap_or_else(|e| panic!("{}: `{name}` in {l:?}: {e}", path.display()))
             };
-            let (ixx, iyy, izz, ixy, iyz, ixz) =
-                (v("ixx"), v("iyy"), v("izz"), v("ixy"), v("iyz"), v("ixz"));
+            let (ixx, iyy, izz, ixy, iyz, ixz) = (v("ixx"), v("iyy"), v("izz"), v("ixy"), v("iyz"), v("ixz"));
             PinBody {
                 joint: f[col("joint")].to_string(),
                 mass: v("mass"),
@@ -230,14 +207,8 @@ pub struct PinJoint {
 pub fn read_joints(robot: &str) -> Vec<PinJoint> {
     let path = fixture_dir(robot).join("joints.txt");
     let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
-    let mut lines = text
-        .lines()
-        .filter(|l| !l.starts_with('#') && !l.trim().is_empty());
-    let header: Vec<&str> = lines
-        .next()
-        .expect("joints.txt: no header")
-        .split(',')
-        .collect();
+    let mut lines = text.lines().filter(|l| !l.starts_with('#') && !l.trim().is_empty());
+    let header: Vec<&str> = lines.next().expect("joints.txt: no header").split(',').collect();
     let col = |name: &str| {
         header
             .iter()

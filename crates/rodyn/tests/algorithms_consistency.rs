@@ -1,0 +1,334 @@
+//! Consistency of the Featherstone algorithms with each other and with the definitions, on
+//! random kinematic trees (random parents, placements, axes incl. axis-aligned and oblique,
+//! revolute and prismatic joints, random inertias incl. massless links) and random states.
+
+use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, Unit, Vector3};
+use proptest::prelude::*;
+use rand::rngs::StdRng;
+use rand::{Rng, SeedableRng};
+use rodyn::algorithms::{
+    aba, coriolis_matrix, crba, forward_dynamics_cholesky, gravity, kinetic_energy, mass_matrix_inverse,
+    nonlinear_effects, potential_energy, rnea, rnea_with_forces,
+};
+use rodyn::spatial::Force;
+use rodyn::{Data, Inertia, Joint, JointType, Model, Pose};
+
+const TOL: f64 = 1e-10;
+const FD_TOL: f64 = 1e-6;
+
+fn unit(rng: &mut StdRng) -> Vector3<f64> {
+    loop {
+        let v = Vector3::new(
+            rng.gen_range(-1.0..1.0),
+            rng.gen_range(-1.0..1.0),
+            rng.gen_range(-1.0..1.0),
+        );
+        if v.norm() > 0.1 && v.norm() <= 1.0 {
+            return v.normalize();
+        }
+    }
+}
+
+fn rotation(rng: &mut StdRng) -> Matrix3<f64> {
+    *Rotation3::from_axis_angle(&Unit::new_normalize(unit(rng)), rng.gen_range(-3.2..3.2)).matrix()
+}
+
+/// A physically valid inertia: a few point masses and a small solid core, about the com.
+fn random_inertia(rng: &mut StdRng, mass: f64) -> Inertia {
+    let com = Vector3::new(
+        rng.gen_range(-0.3..0.3),
+        rng.gen_range(-0.3..0.3),
+        rng.gen_range(-0.3..0.3),
+    );
+    let mut i = Matrix3::identity() * (0.01 * mass);
+    for _ in 0..3 {
+        let r = Vector3::new(
+            rng.gen_range(-0.2..0.2),
+            rng.gen_range(-0.2..0.2),
+            rng.gen_range(-0.2..0.2),
+        );
+        i += (Matrix3::identity() * r.norm_squared() - r * r.transpose()) * (mass / 3.0);
+    }
+    if mass == 0.0 {
+        return Inertia::zero();
+    }
+    Inertia::new(mass, com, i)
+}
+
+/// A random tree of `n` joints. Leaves always carry mass, so M is positive definite.
+fn random_model(rng: &mut StdRng, n: usize) -> Model {
+    let mut joints = Vec::new();
+    let mut bodies = Vec::new();
+    for i in 0..n {
+        let parent = if i == 0 || rng.gen_bool(0.2) {
+            None
+        } else {
+            Some(rng.gen_range(0..i))
+        };
+        let axis = match rng.gen_range(0..8) {
+            0 => Vector3::x(),
+            1 => -Vector3::x(),
+            2 => Vector3::y(),
+            3 => -Vector3::y(),
+            4 | 5 => Vector3::z(),
+            6 => -Vector3::z(),
+            _ => unit(rng) * rng.gen_range(0.5..2.0), // oblique, not normalised
+        };
+        let rot = if rng.gen_bool(0.3) {
+            Matrix3::identity()
+        } else {
+            rotation(rng)
+        };
+        let trans = Vector3::new(
+            rng.gen_range(-0.5..0.5),
+            rng.gen_range(-0.5..0.5),
+            rng.gen_range(-0.5..0.5),
+        );
+        let kind = if rng.gen_bool(0.75) {
+            JointType::Revolute
+        } else {
+            JointType::Prismatic
+        };
+        joints.push(Joint {
+            name: format!("j{i}"),
+            kind,
+            axis,
+            parent,
+            placement: Pose::new(rot, trans),
+            limits: None,
+            continuous: false,
+            mimic: None,
+        });
+        let mass = if rng.gen_bool(0.2) {
+            0.0
+        } else {
+            rng.gen_range(0.1..5.0)
+        };
+        bodies.push(random_inertia(rng, mass));
+    }
+    // Massless links only where M stays positive definite: not a leaf, not below another
+    // massless link, and no child joint with an axis parallel to its own (a massless link
+    // between two parallel prismatic or coaxial revolute joints makes them redundant).
+    for i in 0..n {
+        let axis = joints[i].axis.normalize();
+        let mut children = joints.iter().filter(|j| j.parent == Some(i)).peekable();
+        let leaf = children.peek().is_none();
+        let parallel_child = children.any(|c| (c.placement.rot * c.axis.normalize()).cross(&axis).norm() < 0.2);
+        let parent_massless = joints[i].parent.is_some_and(|p| bodies[p].mass == 0.0);
+        if bodies[i].mass == 0.0 && (leaf || parallel_child || parent_massless) {
+            let mass = rng.gen_range(0.1..5.0);
+            bodies[i] = random_inertia(rng, mass);
+        }
+    }
+    let gravity = if rng.gen_bool(0.5) {
+        Vector3::new(0.0, 0.0, -9.81)
+    } else {
+        unit(rng) * rng.gen_range(0.0..12.0)
+    };
+    Model::new("random", joints, bodies, gravity).expect("valid random model")
+}
+
+fn random_vec(rng: &mut StdRng, n: usize, r: f64) -> Vec<f64> {
+    (0..n).map(|_| rng.gen_range(-r..r)).collect()
+}
+
+fn dv(v: &[f64]) -> DVector<f64> {
+    DVector::from_column_slice(v)
+}
+
+/// max |a − b| / (1 + max |b|).
+fn err(a: &[f64], b: &[f64]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    let scale = 1.0 + b.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    a.iter().zip(b).fold(0.0f64, |m, (x, y)| m.max((x - y).abs())) / scale
+}
+
+fn close(what: &str, a: &[f64], b: &[f64], tol: f64) -> Result<(), TestCaseError> {
+    let e = err(a, b);
+    prop_assert!(e <= tol, "{what}: error {e:.3e} > {tol:e}\n got  {a:?}\n want {b:?}");
+    Ok(())
+}
+
+/// M(q) at q + t·dir.
+fn mass_at(model: &Model, data: &mut Data, q: &[f64], dir: &[f64], t: f64) -> DMatrix<f64> {
+    let qs: Vec<f64> = q.iter().zip(dir).map(|(a, b)| a + t * b).collect();
+    crba(model, data, &qs).clone()
+}
+
+fn check_model(model: &Model, rng: &mut StdRng) -> Result<(), TestCaseError> {
+    let n = model.nv();
+    let mut data = Data::new(model);
+    for _ in 0..3 {
+        let q = random_vec(rng, n, 3.2);
+        let qd = random_vec(rng, n, 2.0);
+        let qdd = random_vec(rng, n, 2.0);
+        let zeros = vec![0.0; n];
+
+        let tau = rnea(model, &mut data, &q, &qd, &qdd).clone();
+        let m = crba(model, &mut data, &q).clone();
+        let nle = nonlinear_effects(model, &mut data, &q, &qd).clone();
+        let g = gravity(model, &mut data, &q).clone();
+
+        // τ = M q̈ + nle;  g = RNEA(q, 0, 0);  nle = RNEA(q, q̇, 0)
+        close(
+            "rnea = M qdd + nle",
+            tau.as_slice(),
+            (&m * dv(&qdd) + &nle).as_slice(),
+            TOL,
+        )?;
+        let g0 = rnea(model, &mut data, &q, &zeros, &zeros).clone();
+        close("gravity = rnea(q, 0, 0)", g.as_slice(), g0.as_slice(), TOL)?;
+        let nle0 = rnea(model, &mut data, &q, &qd, &zeros).clone();
+        close("nle = rnea(q, qd, 0)", nle.as_slice(), nle0.as_slice(), TOL)?;
+
+        // M symmetric positive definite; M⁻¹ M = 1.
+        close("M symmetric", m.as_slice(), m.transpose().as_slice(), 0.0)?;
+        prop_assert!(m.clone().cholesky().is_some(), "M not positive definite: {m}");
+        let minv = mass_matrix_inverse(model, &mut data, &q).clone();
+        close(
+            "Minv M = 1",
+            (&minv * &m).as_slice(),
+            DMatrix::identity(n, n).as_slice(),
+            TOL,
+        )?;
+        close("Minv symmetric", minv.as_slice(), minv.transpose().as_slice(), TOL)?;
+
+        // Forward dynamics inverts inverse dynamics; the two forward dynamics agree.
+        let qdd_aba = aba(model, &mut data, &q, &qd, tau.as_slice()).clone();
+        close("aba(rnea(qdd)) = qdd", qdd_aba.as_slice(), &qdd, TOL)?;
+        let tau2 = random_vec(rng, n, 5.0);
+        let a1 = aba(model, &mut data, &q, &qd, &tau2).clone();
+        let a2 = forward_dynamics_cholesky(model, &mut data, &q, &qd, &tau2).clone();
+        close("cholesky fd = aba", a2.as_slice(), a1.as_slice(), TOL)?;
+        close("M aba(tau) + nle = tau", (&m * &a1 + &nle).as_slice(), &tau2, TOL)?;
+
+        // Coriolis: C q̇ = nle − g; Ṁ − 2C skew; C = Christoffel matrix.
+        let c = coriolis_matrix(model, &mut data, &q, &qd).clone();
+        close("C qd = nle - g", (&c * dv(&qd)).as_slice(), (&nle - &g).as_slice(), TOL)?;
+        let h = 1e-6;
+        let mdot = (mass_at(model, &mut data, &q, &qd, h) - mass_at(model, &mut data, &q, &qd, -h)) / (2.0 * h);
+        let s = &mdot - &c * 2.0;
+        close(
+            "Mdot - 2C skew",
+            (&s + s.transpose()).as_slice(),
+            &vec![0.0; n * n],
+            FD_TOL,
+        )?;
+        let mut dm = Vec::new(); // ∂M/∂q_k
+        for k in 0..n {
+            let mut e = vec![0.0; n];
+            e[k] = 1.0;
+            dm.push((mass_at(model, &mut data, &q, &e, h) - mass_at(model, &mut data, &q, &e, -h)) / (2.0 * h));
+        }
+        let mut christoffel = DMatrix::zeros(n, n);
+        for i in 0..n {
+            for j in 0..n {
+                christoffel[(i, j)] = (0..n)
+                    .map(|k| 0.5 * (dm[k][(i, j)] + dm[j][(i, k)] - dm[i][(j, k)]) * qd[k])
+                    .sum::<f64>();
+            }
+        }
+        close("C = Christoffel", c.as_slice(), christoffel.as_slice(), FD_TOL)?;
+
+        // Energies: T = ½ q̇ᵀ M q̇; ∂P/∂q = g.
+        let t = kinetic_energy(model, &mut data, &q, &qd);
+        close("kinetic", &[t], &[0.5 * dv(&qd).dot(&(&m * dv(&qd)))], TOL)?;
+        let mut dp = vec![0.0; n];
+        for k in 0..n {
+            let (mut qp, mut qm) = (q.clone(), q.clone());
+            qp[k] += h;
+            qm[k] -= h;
+            dp[k] = (potential_energy(model, &mut data, &qp) - potential_energy(model, &mut data, &qm)) / (2.0 * h);
+        }
+        close("dP/dq = g", &dp, g.as_slice(), FD_TOL)?;
+
+        // External forces: τ(f) = τ − Σ J_bᵀ f_b, checked through the power balance
+        // q̇ᵀ (τ − τ(f)) = Σ_b ⟨v_b, f_b⟩, with the body velocities v_b (body frame) from
+        // finite differences of the model's own forward kinematics.
+        let fext: Vec<Force> = (0..n)
+            .map(|_| Force::from_array([0, 1, 2, 3, 4, 5].map(|_| rng.gen_range(-3.0..3.0))))
+            .collect();
+        let tau_f = rnea_with_forces(model, &mut data, &q, &qd, &qdd, &fext).clone();
+        let qp: Vec<f64> = q.iter().zip(&qd).map(|(a, b)| a + h * b).collect();
+        let qm: Vec<f64> = q.iter().zip(&qd).map(|(a, b)| a - h * b).collect();
+        let (tp, t0, tm) = (
+            model.forward_kinematics(&qp),
+            model.forward_kinematics(&q),
+            model.forward_kinematics(&qm),
+        );
+        let mut power = 0.0;
+        for b in 0..n {
+            let rt = t0[b].rot.transpose();
+            let rdot = (tp[b].rot - tm[b].rot) / (2.0 * h);
+            let wx = rt * rdot; // body-frame angular velocity, as a skew matrix
+            let w = Vector3::new(wx[(2, 1)], wx[(0, 2)], wx[(1, 0)]);
+            let v = rt * (tp[b].trans - tm[b].trans) / (2.0 * h);
+            power += w.dot(&fext[b].n) + v.dot(&fext[b].f);
+        }
+        close(
+            "rnea_with_forces power",
+            &[dv(&qd).dot(&(&tau - &tau_f))],
+            &[power],
+            FD_TOL,
+        )?;
+        // Linear in the forces, and zero forces change nothing.
+        let tau_0 = rnea_with_forces(model, &mut data, &q, &qd, &qdd, &vec![Force::zero(); n]).clone();
+        close("rnea_with_forces(0) = rnea", tau_0.as_slice(), tau.as_slice(), TOL)?;
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(96))]
+    #[test]
+    fn random_trees_are_consistent(seed in any::<u64>(), n in 1usize..=9) {
+        let mut rng = StdRng::seed_from_u64(seed);
+        let model = random_model(&mut rng, n);
+        check_model(&model, &mut rng)?;
+    }
+}
+
+/// A serial chain of all-z revolute joints (the simplest canonical frames) and a long chain.
+#[test]
+fn chains_are_consistent() {
+    let mut rng = StdRng::seed_from_u64(42);
+    for n in [1usize, 2, 6, 12] {
+        let joints = (0..n)
+            .map(|i| Joint {
+                name: format!("j{i}"),
+                kind: JointType::Revolute,
+                axis: Vector3::z(),
+                parent: i.checked_sub(1),
+                placement: Pose::new(rotation(&mut rng), Vector3::new(0.1, 0.2, 0.3)),
+                limits: None,
+                continuous: false,
+                mimic: None,
+            })
+            .collect();
+        let bodies = (0..n).map(|_| random_inertia(&mut rng, 1.5)).collect();
+        let model = Model::new("chain", joints, bodies, Vector3::new(0.0, 0.0, -9.81)).unwrap();
+        check_model(&model, &mut rng).unwrap();
+    }
+}
+
+/// The potential energy is −Σ m gᵀ c with c the world centre of mass: a single body.
+#[test]
+fn potential_energy_of_one_body() {
+    let joints = vec![Joint {
+        name: "j".into(),
+        kind: JointType::Prismatic,
+        axis: Vector3::x(),
+        parent: None,
+        placement: Pose::translation(0.0, 0.0, 2.0),
+        limits: None,
+        continuous: false,
+        mimic: None,
+    }];
+    let bodies = vec![Inertia::point(3.0, Vector3::new(0.0, 0.0, 0.5))];
+    let model = Model::new("one", joints, bodies, Vector3::new(0.0, 0.0, -9.81)).unwrap();
+    let mut data = Data::new(&model);
+    let p = potential_energy(&model, &mut data, &[0.7]);
+    assert!((p - 3.0 * 9.81 * 2.5).abs() < 1e-12, "{p}");
+    let t = kinetic_energy(&model, &mut data, &[0.7], &[2.0]);
+    assert!((t - 0.5 * 3.0 * 4.0).abs() < 1e-12, "{t}");
+}

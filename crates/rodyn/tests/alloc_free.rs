@@ -1,0 +1,117 @@
+//! Once a `Data` exists, no dynamics algorithm allocates: a counting global allocator (counting
+//! per thread, so the test harness's other threads do not interfere) checks every entry point.
+
+use rodyn::algorithms::{
+    aba, coriolis_matrix, crba, forward_dynamics_cholesky, gravity, kinetic_energy, mass_matrix_inverse,
+    nonlinear_effects, potential_energy, rnea, rnea_with_forces,
+};
+use rodyn::spatial::Force;
+use rodyn::{Data, Inertia, Joint, JointType, Model, Pose};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+struct Counting;
+
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn bump() {
+    // `try_with`: the thread-local may already be gone while a thread shuts down.
+    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+}
+
+// SAFETY: every call is forwarded to the system allocator unchanged.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        bump();
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        bump();
+        unsafe { System.alloc_zeroed(layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        bump();
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(|c| c.get())
+}
+
+/// A small tree with every joint kind: a 5-joint arm with a two-finger branch.
+fn model() -> Model {
+    let joint = |i: usize, kind, axis, parent| Joint {
+        name: format!("j{i}"),
+        kind,
+        axis,
+        parent,
+        placement: Pose::from_xyz_rpy([0.1, 0.02 * i as f64, 0.3], [0.3, -0.2, 0.1 * i as f64]),
+        limits: None,
+        continuous: false,
+        mimic: None,
+    };
+    let (x, y, z) = (nalgebra::Vector3::x(), nalgebra::Vector3::y(), nalgebra::Vector3::z());
+    let joints = vec![
+        joint(0, JointType::Revolute, z, None),
+        joint(1, JointType::Revolute, y, Some(0)),
+        joint(2, JointType::Revolute, -x, Some(1)),
+        joint(3, JointType::Revolute, nalgebra::Vector3::new(0.3, 0.4, 0.5), Some(2)),
+        joint(4, JointType::Prismatic, y, Some(3)),
+        joint(5, JointType::Prismatic, -y, Some(3)),
+    ];
+    let bodies = (0..joints.len())
+        .map(|i| {
+            Inertia::new(
+                1.0 + i as f64,
+                nalgebra::Vector3::new(0.05, 0.0, 0.1),
+                Inertia::tensor(0.02, 0.03, 0.04, 0.001, 0.002, 0.003),
+            )
+        })
+        .collect();
+    Model::new("alloc", joints, bodies, nalgebra::Vector3::new(0.0, 0.0, -9.81)).unwrap()
+}
+
+#[test]
+fn algorithms_do_not_allocate() {
+    let model = model();
+    let n = model.nv();
+    let mut data = Data::new(&model);
+    let q: Vec<f64> = (0..n).map(|i| 0.3 * i as f64 - 0.4).collect();
+    let qd: Vec<f64> = (0..n).map(|i| 0.5 - 0.2 * i as f64).collect();
+    let qdd: Vec<f64> = (0..n).map(|i| 0.1 * i as f64).collect();
+    let fext = vec![Force::from_array([0.1, 0.2, 0.3, 1.0, 2.0, 3.0]); n];
+
+    let before = allocations();
+    let mut sink = 0.0;
+    for _ in 0..3 {
+        sink += rnea(&model, &mut data, &q, &qd, &qdd)[0];
+        sink += rnea_with_forces(&model, &mut data, &q, &qd, &qdd, &fext)[0];
+        sink += gravity(&model, &mut data, &q)[0];
+        sink += nonlinear_effects(&model, &mut data, &q, &qd)[0];
+        sink += crba(&model, &mut data, &q)[(0, 0)];
+        sink += coriolis_matrix(&model, &mut data, &q, &qd)[(0, 0)];
+        sink += aba(&model, &mut data, &q, &qd, &qdd)[0];
+        sink += forward_dynamics_cholesky(&model, &mut data, &q, &qd, &qdd)[0];
+        sink += mass_matrix_inverse(&model, &mut data, &q)[(0, 0)];
+        sink += kinetic_energy(&model, &mut data, &q, &qd);
+        sink += potential_energy(&model, &mut data, &q);
+    }
+    let after = allocations();
+    assert!(sink.is_finite());
+    assert_eq!(after - before, 0, "the algorithms allocated {} times", after - before);
+
+    // The counter works: Data::new allocates.
+    let before = allocations();
+    let data2 = Data::new(&model);
+    assert!(allocations() > before);
+    drop(data2);
+}
