@@ -120,12 +120,6 @@ pub struct Data {
     pub(crate) f: Vec<Force>,
     /// CRBA: the force columns I^c_k S_k of the mass matrix, per slot, in the current frame.
     pub(crate) fcol: Vec<Force>,
-    /// The same columns in structure-of-arrays form (nx, ny, nz, fx, fy, fz), per slot, for
-    /// models whose subtrees are contiguous slot ranges.
-    pub(crate) fsoa: [Vec<f64>; 6],
-    /// When `dfs`: the subtree of slot i is `i..subtree_end[i]`.
-    pub(crate) subtree_end: Vec<usize>,
-    pub(crate) dfs: bool,
     /// CRBA: S_rᵀ I^c_r S_r − S_rᵀ I_r S_r of the root bodies r, per slot.
     pub(crate) m_root: Vec<f64>,
     /// Composite rigid-body inertias, per slot.
@@ -203,10 +197,6 @@ impl Data {
             }
         }
         subtree_start[slots] = subtree.len();
-        let subtree_end: Vec<usize> = (0..slots)
-            .map(|i| subtree[subtree_start[i]..subtree_start[i + 1]].last().map_or(i, |&k| k + 1))
-            .collect();
-        let dfs = (1..slots).all(|i| subtree_end[i] - i == subtree_start[i + 1] - subtree_start[i]);
         Data {
             tau: DVector::zeros(n),
             qdd: DVector::zeros(n),
@@ -221,9 +211,6 @@ impl Data {
             subtree,
             subtree_start,
             fcol: vec![Force::zero(); slots],
-            fsoa: std::array::from_fn(|_| vec![0.0; slots + 1]),
-            subtree_end,
-            dfs,
             m_root: vec![0.0; slots],
             sin: vec![0.0; n],
             cos: vec![0.0; n],

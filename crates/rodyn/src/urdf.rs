@@ -160,10 +160,7 @@ fn origin_pose(o: &urdf_rs::Pose, location: &str, field: &str) -> Result<Pose> {
         return Err(Error::invalid(
             location,
             field,
-            format!(
-                "xyz and rpy must be finite, got xyz {:?} rpy {:?}",
-                o.xyz.0, o.rpy.0
-            ),
+            format!("xyz and rpy must be finite, got xyz {:?} rpy {:?}", o.xyz.0, o.rpy.0),
         ));
     }
     Ok(Pose::from_xyz_rpy(o.xyz.0, o.rpy.0))
@@ -241,9 +238,7 @@ fn build(robot: &urdf_rs::Robot, location: &str) -> Result<Model> {
             | urdf_rs::JointType::Continuous
             | urdf_rs::JointType::Prismatic
             | urdf_rs::JointType::Fixed => {}
-            urdf_rs::JointType::Floating
-            | urdf_rs::JointType::Planar
-            | urdf_rs::JointType::Spherical => {
+            urdf_rs::JointType::Floating | urdf_rs::JointType::Planar | urdf_rs::JointType::Spherical => {
                 return Err(Error::UnsupportedJoint {
                     location: location.to_string(),
                     joint: j.name.clone(),
@@ -251,20 +246,12 @@ fn build(robot: &urdf_rs::Robot, location: &str) -> Result<Model> {
                 });
             }
         }
-        let parent = *link_index.get(j.parent.link.as_str()).ok_or_else(|| {
-            Error::invalid(
-                &loc,
-                "parent",
-                format!("link `{}` does not exist", j.parent.link),
-            )
-        })?;
-        let child = *link_index.get(j.child.link.as_str()).ok_or_else(|| {
-            Error::invalid(
-                &loc,
-                "child",
-                format!("link `{}` does not exist", j.child.link),
-            )
-        })?;
+        let parent = *link_index
+            .get(j.parent.link.as_str())
+            .ok_or_else(|| Error::invalid(&loc, "parent", format!("link `{}` does not exist", j.parent.link)))?;
+        let child = *link_index
+            .get(j.child.link.as_str())
+            .ok_or_else(|| Error::invalid(&loc, "child", format!("link `{}` does not exist", j.child.link)))?;
         if let Some(other) = parent_joint[child] {
             return Err(Error::invalid(
                 loc,
@@ -281,9 +268,7 @@ fn build(robot: &urdf_rs::Robot, location: &str) -> Result<Model> {
     }
 
     // Exactly one root link.
-    let roots: Vec<usize> = (0..robot.links.len())
-        .filter(|&l| parent_joint[l].is_none())
-        .collect();
+    let roots: Vec<usize> = (0..robot.links.len()).filter(|&l| parent_joint[l].is_none()).collect();
     let root = match roots.as_slice() {
         [r] => *r,
         [] => {
@@ -454,7 +439,8 @@ mod tests {
     use super::*;
     use nalgebra::Matrix3;
 
-    const INERTIAL: &str = r#"<inertial><mass value="1"/><inertia ixx="0.1" iyy="0.1" izz="0.1" ixy="0" iyz="0" ixz="0"/></inertial>"#;
+    const INERTIAL: &str =
+        r#"<inertial><mass value="1"/><inertia ixx="0.1" iyy="0.1" izz="0.1" ixy="0" iyz="0" ixz="0"/></inertial>"#;
 
     fn link(name: &str) -> String {
         format!(r#"<link name="{name}">{INERTIAL}</link>"#)
@@ -468,10 +454,7 @@ mod tests {
     }
 
     fn robot(parts: &[String]) -> String {
-        format!(
-            r#"<?xml version="1.0"?><robot name="test">{}</robot>"#,
-            parts.concat()
-        )
+        format!(r#"<?xml version="1.0"?><robot name="test">{}</robot>"#, parts.concat())
     }
 
     fn names(m: &Model) -> Vec<&str> {
@@ -557,9 +540,7 @@ mod tests {
         let com = Vector3::new(0.1 / 3.0, 0.4 / 3.0, 1.0 / 3.0);
         assert!((body.com - com).norm() < 1e-12, "{:?}", body.com);
         // Parallel axis: m (|d|² 1 − d dᵀ), d = each com minus the combined com.
-        let pa = |mass: f64, d: Vector3<f64>| {
-            (Matrix3::identity() * d.norm_squared() - d * d.transpose()) * mass
-        };
+        let pa = |mass: f64, d: Vector3<f64>| (Matrix3::identity() * d.norm_squared() - d * d.transpose()) * mass;
         let expected = Matrix3::from_diagonal(&Vector3::new(0.01, 0.02, 0.03))
             + pa(1.0, Vector3::new(0.1, 0.0, 0.0) - com)
             + Matrix3::from_diagonal(&Vector3::new(2.0, 1.0, 3.0))
@@ -597,8 +578,7 @@ mod tests {
         let m = load_urdf_str(&xml, "inline").unwrap();
         assert_eq!(names(&m), ["j1"]);
         assert_eq!(m.bodies()[0].mass, 1.0);
-        let expected = Pose::translation(0.0, 0.0, 0.5)
-            .compose(&Pose::from_xyz_rpy([1.0, 2.0, 3.0], [0.1, 0.2, 0.3]));
+        let expected = Pose::translation(0.0, 0.0, 0.5).compose(&Pose::from_xyz_rpy([1.0, 2.0, 3.0], [0.1, 0.2, 0.3]));
         assert!((m.joints()[0].placement.trans - expected.trans).norm() < 1e-12);
         assert!(close(&m.joints()[0].placement.rot, &expected.rot, 1e-12));
     }
@@ -645,12 +625,8 @@ mod tests {
 
     #[test]
     fn zero_axis_is_an_error_naming_the_joint() {
-        let xml = robot(&[
-            link("base"),
-            link("a"),
-            joint("bad_axis", "revolute", "base", "a"),
-        ])
-        .replace(r#"<axis xyz="0 0 1"/>"#, r#"<axis xyz="0 0 0"/>"#);
+        let xml = robot(&[link("base"), link("a"), joint("bad_axis", "revolute", "base", "a")])
+            .replace(r#"<axis xyz="0 0 1"/>"#, r#"<axis xyz="0 0 0"/>"#);
         let e = load_urdf_str(&xml, "zero.urdf").unwrap_err().to_string();
         assert!(
             e.contains("zero.urdf") && e.contains("bad_axis") && e.contains("axis"),
@@ -661,11 +637,7 @@ mod tests {
     #[test]
     fn unsupported_joint_names_the_joint() {
         for kind in ["floating", "planar", "spherical", "ball"] {
-            let xml = robot(&[
-                link("base"),
-                link("a"),
-                joint("the_joint", kind, "base", "a"),
-            ]);
+            let xml = robot(&[link("base"), link("a"), joint("the_joint", kind, "base", "a")]);
             match load_urdf_str(&xml, "robot.urdf") {
                 Err(Error::UnsupportedJoint {
                     location,
@@ -827,11 +799,9 @@ mod tests {
             link("a"),
             link("b"),
             link("c"),
-            joint("r", "revolute", "base", "a")
-                .replace(r#"lower="-1" upper="1""#, r#"lower="-0.5" upper="2""#),
+            joint("r", "revolute", "base", "a").replace(r#"lower="-1" upper="1""#, r#"lower="-0.5" upper="2""#),
             joint("s", "continuous", "base", "b"),
-            r#"<joint name="t" type="revolute"><parent link="base"/><child link="c"/></joint>"#
-                .to_string(),
+            r#"<joint name="t" type="revolute"><parent link="base"/><child link="c"/></joint>"#.to_string(),
         ]);
         let m = load_urdf_str(&xml, "inline").unwrap();
         assert_eq!(names(&m), ["r", "s", "t"]);
@@ -841,9 +811,7 @@ mod tests {
         assert!(m.joints()[1].continuous);
         assert_eq!(m.joints()[2].limits, None);
         assert!(
-            m.warnings()
-                .iter()
-                .any(|w| w.contains("`t`") && w.contains("<limit>")),
+            m.warnings().iter().any(|w| w.contains("`t`") && w.contains("<limit>")),
             "{:?}",
             m.warnings()
         );
@@ -892,9 +860,7 @@ mod tests {
         assert_eq!(attribute(r#" xtype="x" type = "b""#, "type"), Some("b"));
         assert_eq!(attribute(r#" name="a""#, "type"), None);
         assert_eq!(
-            find_unknown_joint_type(
-                r#"<!-- <joint name="c" type="weird"> --><joint name="j" type="ball">"#
-            ),
+            find_unknown_joint_type(r#"<!-- <joint name="c" type="weird"> --><joint name="j" type="ball">"#),
             Some(("j".to_string(), "ball".to_string()))
         );
     }

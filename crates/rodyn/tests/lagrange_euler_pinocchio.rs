@@ -20,7 +20,11 @@ fn lagrange_euler_matches_pinocchio() {
         let model = load_robot(robot);
         let n = model.nv();
         let (h, rows) = read(robot, "states.csv");
-        let (q, qd, qdd) = (columns(&h, &rows, "q", n), columns(&h, &rows, "qd", n), columns(&h, &rows, "qdd", n));
+        let (q, qd, qdd) = (
+            columns(&h, &rows, "q", n),
+            columns(&h, &rows, "qd", n),
+            columns(&h, &rows, "qdd", n),
+        );
         let (ht, rt) = read(robot, "rnea.csv");
         let tau = columns(&ht, &rt, "tau", n);
         let (hm, rm) = read(robot, "crba.csv");
@@ -28,13 +32,18 @@ fn lagrange_euler_matches_pinocchio() {
         let (hg, rg) = read(robot, "gravity.csv");
         let grav = columns(&hg, &rg, "tau", n);
         let (he, re) = read(robot, "energy.csv");
-        let (ki, pi) = (common::column_index(&he, "kinetic"), common::column_index(&he, "potential"));
+        let (ki, pi) = (
+            common::column_index(&he, "kinetic"),
+            common::column_index(&he, "potential"),
+        );
         assert!(q.len() >= 100, "{robot}: too few fixture states");
 
         let mut data = LeData::<f64>::new(&model);
         let mut worst = [0.0f64; 5];
         for k in 0..q.len() {
-            let t = le::inverse_dynamics(&mut data, &q[k], &qd[k], &qdd[k]).as_slice().to_vec();
+            let t = le::inverse_dynamics(&mut data, &q[k], &qd[k], &qdd[k])
+                .as_slice()
+                .to_vec();
             let d: Vec<f64> = data.d.transpose().as_slice().to_vec();
             let c = data.c.as_slice().to_vec();
             let kin = le::kinetic_energy(&data, &qd[k]);
@@ -46,7 +55,10 @@ fn lagrange_euler_matches_pinocchio() {
                 rel_err(&[kin], &[re[k][ki]]),
                 rel_err(&[pot], &[re[k][pi]]),
             ];
-            for (w, (e, what)) in worst.iter_mut().zip(errs.iter().zip(["tau", "D", "C (gravity)", "K", "P"])) {
+            for (w, (e, what)) in worst
+                .iter_mut()
+                .zip(errs.iter().zip(["tau", "D", "C (gravity)", "K", "P"]))
+            {
                 assert!(*e <= TOL, "{robot}: {what}, state {k}: relative error {e:.3e}");
                 *w = w.max(*e);
             }
@@ -56,5 +68,8 @@ fn lagrange_euler_matches_pinocchio() {
             worst[0], worst[1], worst[2], worst[3], worst[4]
         ));
     }
-    eprintln!("Lagrange–Euler vs Pinocchio 4.1, worst relative error per robot:\n{}", report.join("\n"));
+    eprintln!(
+        "Lagrange–Euler vs Pinocchio 4.1, worst relative error per robot:\n{}",
+        report.join("\n")
+    );
 }

@@ -89,24 +89,14 @@ fn special_joints() {
     assert_eq!(f2.mimic.as_deref(), Some("panda_finger_joint1"));
     assert_eq!(f2.axis, Vector3::new(0.0, -1.0, 0.0));
     assert_eq!(f2.parent, Some(j("panda_joint7")));
-    assert_eq!(
-        panda.joints()[j("panda_finger_joint1")].parent,
-        Some(j("panda_joint7"))
-    );
+    assert_eq!(panda.joints()[j("panda_finger_joint1")].parent, Some(j("panda_joint7")));
     assert!(
-        panda
-            .notes()
-            .iter()
-            .any(|n| n.contains("panda_finger_joint2")),
+        panda.notes().iter().any(|n| n.contains("panda_finger_joint2")),
         "{:?}",
         panda.notes()
     );
     let hand_body = panda.bodies()[j("panda_joint7")];
-    assert!(
-        (hand_body.mass - (0.735522 + 0.73)).abs() < 1e-12,
-        "{}",
-        hand_body.mass
-    );
+    assert!((hand_body.mass - (0.735522 + 0.73)).abs() < 1e-12, "{}", hand_body.mass);
     // Names are the robot names.
     assert_eq!(panda.name(), "panda");
     assert_eq!(load_robot("ur5_robot").name(), "ur5");

@@ -46,9 +46,6 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
         ic,
         m,
         fcol,
-        fsoa,
-        subtree_end,
-        dfs,
         m_root,
         subtree,
         subtree_start,
@@ -71,11 +68,6 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
         let ji = &joints[i];
         let fi = inertia_times_s(ji.kind, &ic[i]);
         fcol[i] = fi;
-        if *dfs {
-            for (a, v) in fi.n.iter().chain(fi.f.iter()).enumerate() {
-                fsoa[a][i] = *v;
-            }
-        }
         let p = ji.parent;
         if p == 0 {
             m[(i - 1, i - 1)] = s_dot(ji.kind, &fi) + m_root[i];
@@ -89,38 +81,12 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
             // p is a root body: only M_pk is needed, and of I^c_p only S_pᵀ I^c_p S_p, which
             // gets S_pᵀ (^pX_i* I^c_i ^iX_p) S_p = uᵀ I^c_i u with u = ^iX_p S_p.
             for &k in sub {
-                let fk = if *dfs {
-                    Force::new(
-                        Vector3::new(fsoa[0][k], fsoa[1][k], fsoa[2][k]),
-                        Vector3::new(fsoa[3][k], fsoa[4][k], fsoa[5][k]),
-                    )
-                } else {
-                    fcol[k]
-                };
-                let mpk = s_dot_act(kp, xi, &fk);
+                let mpk = s_dot_act(kp, xi, &fcol[k]);
                 m[(p - 1, k - 1)] = mpk;
                 m[(k - 1, p - 1)] = mpk;
             }
             let u = xi.act_inv_motion(&s_motion(kp));
             m_root[p] += u.dot(&ic[i].mul_motion(&u));
-        } else if *dfs {
-            let end = subtree_end[i];
-            let mut k = i;
-            while k + 1 < end {
-                let f = act_force_lanes::<2>(xi, fsoa, k);
-                for l in 0..2 {
-                    let mpk = if kp == JointType::Revolute { f[2][l] } else { f[5][l] };
-                    m[(p - 1, k + l - 1)] = mpk;
-                    m[(k + l - 1, p - 1)] = mpk;
-                }
-                k += 2;
-            }
-            if k < end {
-                let f = act_force_lanes::<1>(xi, fsoa, k);
-                let mpk = if kp == JointType::Revolute { f[2][0] } else { f[5][0] };
-                m[(p - 1, k - 1)] = mpk;
-                m[(k - 1, p - 1)] = mpk;
-            }
         } else {
             for &k in sub {
                 let fk = xi.act_force(&fcol[k]);
@@ -134,33 +100,4 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
         }
     }
     m
-}
-
-/// Columns k .. k + L of the SoA force columns, transformed by `x` in place (lane-wise, so that
-/// the compiler packs the L lanes); returns them.
-#[inline(always)]
-fn act_force_lanes<const L: usize>(x: &crate::spatial::Transform, soa: &mut [Vec<f64>; 6], k: usize) -> [[f64; L]; 6] {
-    let e = &x.rot;
-    let r = &x.trans;
-    let mut v = [[0.0; L]; 6];
-    for (a, col) in soa.iter().enumerate() {
-        v[a].copy_from_slice(&col[k..k + L]);
-    }
-    let mut o = [[0.0; L]; 6];
-    for l in 0..L {
-        let (n0, n1, n2, f0, f1, f2) = (v[0][l], v[1][l], v[2][l], v[3][l], v[4][l], v[5][l]);
-        let g0 = e[(0, 0)] * f0 + e[(0, 1)] * f1 + e[(0, 2)] * f2;
-        let g1 = e[(1, 0)] * f0 + e[(1, 1)] * f1 + e[(1, 2)] * f2;
-        let g2 = e[(2, 0)] * f0 + e[(2, 1)] * f1 + e[(2, 2)] * f2;
-        o[0][l] = e[(0, 0)] * n0 + e[(0, 1)] * n1 + e[(0, 2)] * n2 + (r.y * g2 - r.z * g1);
-        o[1][l] = e[(1, 0)] * n0 + e[(1, 1)] * n1 + e[(1, 2)] * n2 + (r.z * g0 - r.x * g2);
-        o[2][l] = e[(2, 0)] * n0 + e[(2, 1)] * n1 + e[(2, 2)] * n2 + (r.x * g1 - r.y * g0);
-        o[3][l] = g0;
-        o[4][l] = g1;
-        o[5][l] = g2;
-    }
-    for (a, col) in soa.iter_mut().enumerate() {
-        col[k..k + L].copy_from_slice(&o[a]);
-    }
-    o
 }

@@ -59,11 +59,7 @@ impl ArticulatedInertia {
         let c = sym_congruence(e, &self.c);
         let b = e * (self.b * e.transpose());
         // W = P c' (column j: r × c'_j), Z = P b'ᵀ (column j: r × row j of b').
-        let w = Matrix3::from_columns(&[
-            r.cross(&c.column(0)),
-            r.cross(&c.column(1)),
-            r.cross(&c.column(2)),
-        ]);
+        let w = Matrix3::from_columns(&[r.cross(&c.column(0)), r.cross(&c.column(1)), r.cross(&c.column(2))]);
         let z = Matrix3::from_columns(&[
             r.cross(&b.row(0).transpose()),
             r.cross(&b.row(1).transpose()),
