@@ -39,10 +39,6 @@ pub(crate) struct CanonicalJoint {
     pub inertia: SpatialInertia,
     /// Q: the canonical body frame's axes in the model's body frame.
     pub frame: Matrix3<f64>,
-    /// No body is mounted on this one.
-    pub leaf: bool,
-    /// The child of its parent with the highest slot: the first one a backward loop meets.
-    pub first_child: bool,
 }
 
 /// A rotation Q with Q e_z = `axis` (unit): exact signed permutations for the coordinate axes.
@@ -150,8 +146,6 @@ impl Data {
             placement: Transform::identity(),
             inertia: SpatialInertia::zero(),
             frame: Matrix3::identity(),
-            leaf: false,
-            first_child: false,
         };
         joints.push(base);
         for (k, (j, b)) in model.joints().iter().zip(model.bodies()).enumerate() {
@@ -167,18 +161,7 @@ impl Data {
                 placement,
                 inertia: SpatialInertia::from_inertia(&body),
                 frame: q,
-                leaf: true,
-                first_child: true,
             });
-        }
-        // Children have higher slots than their parent: going backwards, a body's children
-        // are all seen before the body itself.
-        let mut has_child = vec![false; n + 1];
-        for i in (1..=n).rev() {
-            let p = joints[i].parent;
-            joints[i].leaf = !has_child[i];
-            joints[i].first_child = !has_child[p];
-            has_child[p] = true;
         }
         let slots = n + 1;
         let mut subtree = Vec::new();

@@ -75,7 +75,10 @@ prop_compose! {
     }
 }
 
-fn state(n: usize) -> impl Strategy<Value = (Vec<f64>, Vec<f64>, Vec<f64>)> {
+/// (q, q̇, q̈).
+type State = (Vec<f64>, Vec<f64>, Vec<f64>);
+
+fn state(n: usize) -> impl Strategy<Value = State> {
     (
         prop::collection::vec(-3.0..3.0f64, n),
         prop::collection::vec(-2.0..2.0f64, n),
@@ -83,7 +86,7 @@ fn state(n: usize) -> impl Strategy<Value = (Vec<f64>, Vec<f64>, Vec<f64>)> {
     )
 }
 
-fn model_and_state() -> impl Strategy<Value = (Model, (Vec<f64>, Vec<f64>, Vec<f64>))> {
+fn model_and_state() -> impl Strategy<Value = (Model, State)> {
     tree().prop_flat_map(|m| {
         let n = m.nv();
         (Just(m), state(n))
@@ -112,7 +115,7 @@ proptest! {
         let mut data = Data::new(&model);
         let tau_le = le::inverse_dynamics(&mut led, &q, &qd, &qdd).clone();
 
-        assert_close("tau (L-E vs RNEA)", &tau_le.as_slice(), alg::rnea(&model, &mut data, &q, &qd, &qdd).as_slice(), 1e-10)?;
+        assert_close("tau (L-E vs RNEA)", tau_le.as_slice(), alg::rnea(&model, &mut data, &q, &qd, &qdd).as_slice(), 1e-10)?;
         assert_close("D (L-E vs CRBA)", &row_major(&led.d), &row_major(alg::crba(&model, &mut data, &q)), 1e-10)?;
         let hc: Vec<f64> = (0..n).map(|i| led.h[i] + led.c[i]).collect();
         assert_close("h + C (L-E vs nle)", &hc, alg::nonlinear_effects(&model, &mut data, &q, &qd).as_slice(), 1e-10)?;

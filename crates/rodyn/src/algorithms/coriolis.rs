@@ -29,8 +29,8 @@ use crate::model::{JointType, Model};
 use crate::spatial::{Force, Motion};
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
-/// The Coriolis/centrifugal block B of a body or subtree, in the base frame:
-/// B (w, v) = (b11 w, p × ... ) — see the module documentation.
+/// The Coriolis/centrifugal 6×6 operator B = [[B₁₁, 0], [−p̃, 0]] of a body or subtree, in the
+/// base frame (see the module documentation): B (w, v) = (B₁₁ w, w × p).
 #[derive(Clone, Copy, Debug, Default)]
 pub(crate) struct CoriolisBlock {
     /// B₁₁ (angular-angular block).

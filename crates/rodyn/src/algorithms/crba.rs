@@ -11,11 +11,11 @@
 //! Each column F_k = I^c_k S_k is carried from body k towards the base one frame at a time, so
 //! that M_jk = S_jᵀ F_k for every ancestor j of k (Featherstone's inner loop). The columns of a
 //! subtree move together through the same transform (Pinocchio's blocked variant): independent
-//! operations, so the processor overlaps them. The last transform into a root body computes
-//! only S_λᵀ F. M is written in full (both triangles); entries of joints on different branches
+//! operations, so the processor overlaps them. Into a root body λ only S_λᵀ F is needed, as
+//! (^iX_λ S_λ)ᵀ F. M is written in full (both triangles); entries of joints on different branches
 //! are zero.
 
-use super::kinematics::{joint_transform, s_dot, s_dot_act, s_motion};
+use super::kinematics::{joint_transform, s_dot, s_motion};
 use super::sincos::sin_cos_all;
 use crate::data::Data;
 use crate::model::{JointType, Model};
@@ -59,7 +59,10 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
     }
 
     for i in 1..=n {
-        x[i] = joint_transform(&joints[i], q[i - 1], sin[i - 1], cos[i - 1]);
+        if joints[i].parent != 0 {
+            // (M does not depend on the coordinates of the root joints.)
+            x[i] = joint_transform(&joints[i], q[i - 1], sin[i - 1], cos[i - 1]);
+        }
         ic[i] = joints[i].inertia;
         m_root[i] = 0.0;
     }
@@ -78,14 +81,15 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
         let kp = joints[p].kind;
         let sub = &subtree[subtree_start[i]..subtree_start[i + 1]];
         if joints[p].parent == 0 {
-            // p is a root body: only M_pk is needed, and of I^c_p only S_pᵀ I^c_p S_p, which
-            // gets S_pᵀ (^pX_i* I^c_i ^iX_p) S_p = uᵀ I^c_i u with u = ^iX_p S_p.
+            // p is a root body: its column is not carried further, so with u = ^iX_p S_p (S_p
+            // in frame i), M_pk = S_pᵀ ^pX_i* F_k = uᵀ F_k, and of I^c_p only S_pᵀ I^c_p S_p is
+            // needed, which gets S_pᵀ (^pX_i* I^c_i ^iX_p) S_p = uᵀ I^c_i u.
+            let u = xi.act_inv_motion(&s_motion(kp));
             for &k in sub {
-                let mpk = s_dot_act(kp, xi, &fcol[k]);
+                let mpk = u.dot(&fcol[k]);
                 m[(p - 1, k - 1)] = mpk;
                 m[(k - 1, p - 1)] = mpk;
             }
-            let u = xi.act_inv_motion(&s_motion(kp));
             m_root[p] += u.dot(&ic[i].mul_motion(&u));
         } else {
             for &k in sub {

@@ -42,16 +42,6 @@ pub(crate) fn s_dot(kind: JointType, f: &Force) -> f64 {
     }
 }
 
-/// `S_λᵀ (^λX_i* f)`: the joint component of a force after its transform to the parent frame,
-/// without the rest of the transform.
-#[inline(always)]
-pub(crate) fn s_dot_act(kind: JointType, x: &Transform, f: &Force) -> f64 {
-    match kind {
-        JointType::Revolute => x.act_force_nz(f),
-        JointType::Prismatic => x.act_force_fz(f),
-    }
-}
-
 /// S as a motion vector.
 #[inline(always)]
 pub(crate) fn s_motion(kind: JointType) -> Motion {

@@ -65,22 +65,6 @@ impl Transform {
         Force::new(self.rot * f.n + self.trans.cross(&ff), ff)
     }
 
-    /// The z moment of `act_force(f)`: (E n + r × E f)_z.
-    #[inline(always)]
-    pub fn act_force_nz(&self, f: &Force) -> f64 {
-        let e = &self.rot;
-        let efx = e[(0, 0)] * f.f.x + e[(0, 1)] * f.f.y + e[(0, 2)] * f.f.z;
-        let efy = e[(1, 0)] * f.f.x + e[(1, 1)] * f.f.y + e[(1, 2)] * f.f.z;
-        e[(2, 0)] * f.n.x + e[(2, 1)] * f.n.y + e[(2, 2)] * f.n.z + self.trans.x * efy - self.trans.y * efx
-    }
-
-    /// The z force of `act_force(f)`: (E f)_z.
-    #[inline(always)]
-    pub fn act_force_fz(&self, f: &Force) -> f64 {
-        let e = &self.rot;
-        e[(2, 0)] * f.f.x + e[(2, 1)] * f.f.y + e[(2, 2)] * f.f.z
-    }
-
     /// A coordinates → B coordinates of a force: (Eᵀ (n − r × f), Eᵀ f).
     #[inline(always)]
     pub fn act_inv_force(&self, f: &Force) -> Force {
