@@ -12,8 +12,9 @@
 # alternating (the order flips every round), and prints a markdown report: states/s per round
 # and thread count, the median, the speed-up (per-round ratio, median and min-max), and a
 # breakdown of the one-thread wall time: RNEA alone (`rodyn bench ur5 --only rnea` median ns per
-# call × ROWS) against the rest (CSV parsing, number formatting and writing, which run on the
-# main thread only).
+# call × ROWS) against the rest (CSV parsing, number formatting and writing), and the in-memory
+# throughput of the same number of RNEA calls on 1 thread and on every core
+# (`rodyn bench ur5 --only rnea --throughput ROWS`).
 #
 # Env: ROWS (1000000), RUNS (3), WORK_DIR (default: a fresh temporary folder, removed at the
 #      end unless KEEP=1), CARGO_TARGET_DIR.
@@ -122,7 +123,11 @@ if [ "${PROFILE:-1}" = 1 ] && command -v perf >/dev/null && perf stat -e task-cl
 fi
 
 say "rodyn bench ur5 --only rnea (1000 random states, thread CPU time)"
-RNEA_NS="$("$RODYN" bench ur5 --only rnea --json | python3 -c 'import json,sys; print(json.load(sys.stdin)["rnea"]["median_ns"])')"
+BENCH_JSON="$("$RODYN" bench ur5 --only rnea --json --throughput "$ROWS")"
+RNEA_NS="$(printf '%s' "$BENCH_JSON" | python3 -c 'import json,sys; print(json.load(sys.stdin)["rnea"]["median_ns"])')"
+# In-memory throughput of the same number of RNEA calls on 1 thread and on every core.
+MEM_1="$(printf '%s' "$BENCH_JSON" | python3 -c 'import json,sys; print(json.load(sys.stdin)["throughput"]["states_per_s"]["1"])')"
+MEM_ALL="$(printf '%s' "$BENCH_JSON" | python3 -c 'import json,sys; d=json.load(sys.stdin)["throughput"]["states_per_s"]; print(d[max(d, key=int)])')"
 LOAD_AFTER="$(cut -d' ' -f1-3 /proc/loadavg 2>/dev/null || echo '?')"
 CPU="$(lscpu 2>/dev/null | sed -n 's/^Model name: *//p' | head -1)"
 COMMIT="$(cd "$REPO" && git rev-parse --short HEAD 2>/dev/null || echo '?')"
@@ -130,7 +135,7 @@ DIRTY="$(cd "$REPO" && git status --porcelain --untracked-files=no 2>/dev/null |
 
 export META_DATE="$DATE" META_COMMIT="$COMMIT$DIRTY" META_CPU="$CPU" META_NPROC="$(nproc)" \
   META_LOAD_BEFORE="$LOAD_BEFORE" META_LOAD_AFTER="$LOAD_AFTER" META_ROWS="$ROWS" META_RUNS="$RUNS" \
-  META_SIZE_MB="$SIZE_MB" META_RNEA_NS="$RNEA_NS" META_READ_S="$READ_S"
+  META_SIZE_MB="$SIZE_MB" META_RNEA_NS="$RNEA_NS" META_READ_S="$READ_S" META_MEM_1="$MEM_1" META_MEM_ALL="$MEM_ALL"
 python3 - "$RESULTS" "$PROFILE_TXT" <<'EOF'
 import os, statistics, sys
 m = {k[5:].lower(): v for k, v in os.environ.items() if k.startswith("META_")}
@@ -171,9 +176,13 @@ speed-up 2 threads / 1 thread (per round, wall-time ratio): **{med(sp):.2f}** (m
 where the one-thread time goes: RNEA alone is `rodyn bench ur5 --only rnea` = {float(m['rnea_ns']):.0f} ns per call
 (median, thread CPU time, warm) × {rows:,} = **{rnea_s:.2f} s**, i.e. **{100 * rnea_s / med(w1):.0f} %** of the one-thread wall
 time ({med(w1):.2f} s); the other **{med(w1) - rnea_s:.2f} s** ({100 * (1 - rnea_s / med(w1)):.0f} %) is reading and parsing the CSV,
-formatting and writing the output, which `rodyn inverse` does on the main thread only (rayon parallelises only the
-evaluation of each 16 Ki-row chunk), so a second thread can save at most the RNEA share: the best possible
-2-thread wall time is about {med(w1) - rnea_s / 2:.2f} s ({med(w1) / (med(w1) - rnea_s / 2):.2f}× speed-up).""")
+formatting and writing the output. `rodyn inverse` runs a pipeline: the thread pool parses, computes and formats
+chunk k (16 Ki rows) while one thread splits the CSV records of chunk k + 1 and writes chunk k − 1; the record
+splitting (csv_core) and the writing stay sequential.
+
+the same {rows:,} RNEA calls in memory (`rodyn bench ur5 --only rnea --throughput {rows}`, wall time, no I/O):
+1 thread **{float(m['mem_1']):,.0f}** states/s, all threads **{float(m['mem_all']):,.0f}** states/s,
+speed-up **{float(m['mem_all']) / float(m['mem_1']):.2f}**.""")
 
 # The profile, grouped by what the functions do.
 groups = [

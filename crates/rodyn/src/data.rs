@@ -94,8 +94,9 @@ pub struct Data {
     pub minv: DMatrix<f64>,
 
     pub(crate) nv: usize,
-    /// Every joint's parent is the previous joint: a serial chain (M has no structural zeros).
-    pub(crate) is_chain: bool,
+    /// The entries (r, c) of M and C that are zero for every q: joints on different branches
+    /// (neither is an ancestor of the other). Empty for a serial chain.
+    pub(crate) branch_zeros: Vec<(usize, usize)>,
     /// Slot 0 = base (unused), slots 1..=nv = joints.
     pub(crate) joints: Vec<CanonicalJoint>,
     /// The subtree of slot i (i included, ascending) is
@@ -189,7 +190,10 @@ impl Data {
             coriolis: DMatrix::zeros(n, n),
             minv: DMatrix::zeros(n, n),
             nv: n,
-            is_chain: joints.iter().enumerate().skip(1).all(|(i, j)| j.parent == i - 1),
+            branch_zeros: (0..n)
+                .flat_map(|r| (0..n).map(move |c| (r, c)))
+                .filter(|&(r, c)| !model.is_ancestor(r, c) && !model.is_ancestor(c, r))
+                .collect(),
             joints,
             subtree,
             subtree_start,

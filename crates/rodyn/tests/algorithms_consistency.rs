@@ -181,6 +181,19 @@ fn check_model(model: &Model, rng: &mut StdRng) -> Result<(), TestCaseError> {
         let nle0 = rnea(model, &mut data, &q, &qd, &zeros).clone();
         close("nle = rnea(q, qd, 0)", nle.as_slice(), nle0.as_slice(), TOL)?;
 
+        // Outputs do not depend on what the buffers held before (structural zeros included).
+        data.m.fill(f64::NAN);
+        data.coriolis.fill(f64::NAN);
+        close("crba again", crba(model, &mut data, &q).as_slice(), m.as_slice(), 0.0)?;
+        let c1 = coriolis_matrix(model, &mut data, &q, &qd).clone();
+        data.coriolis.fill(f64::NAN);
+        close(
+            "coriolis again",
+            coriolis_matrix(model, &mut data, &q, &qd).as_slice(),
+            c1.as_slice(),
+            0.0,
+        )?;
+
         // M symmetric positive definite; M⁻¹ M = 1.
         close("M symmetric", m.as_slice(), m.transpose().as_slice(), 0.0)?;
         prop_assert!(m.clone().cholesky().is_some(), "M not positive definite: {m}");
@@ -242,33 +255,32 @@ fn check_model(model: &Model, rng: &mut StdRng) -> Result<(), TestCaseError> {
         }
         close("dP/dq = g", &dp, g.as_slice(), FD_TOL)?;
 
-        // External forces: τ(f) = τ − Σ J_bᵀ f_b, checked through the power balance
-        // q̇ᵀ (τ − τ(f)) = Σ_b ⟨v_b, f_b⟩, with the body velocities v_b (body frame) from
-        // finite differences of the model's own forward kinematics.
+        // External forces: τ(f) = τ − Σ_b J_bᵀ f_b, with J_b e_j (body b's velocity, body
+        // frame, for q̇ = e_j) from central differences of the model's own forward kinematics
+        // (an independent Jacobian, in the model's body frames).
         let fext: Vec<Force> = (0..n)
             .map(|_| Force::from_array([0, 1, 2, 3, 4, 5].map(|_| rng.gen_range(-3.0..3.0))))
             .collect();
         let tau_f = rnea_with_forces(model, &mut data, &q, &qd, &qdd, &fext).clone();
-        let qp: Vec<f64> = q.iter().zip(&qd).map(|(a, b)| a + h * b).collect();
-        let qm: Vec<f64> = q.iter().zip(&qd).map(|(a, b)| a - h * b).collect();
-        let (tp, t0, tm) = (
-            model.forward_kinematics(&qp),
-            model.forward_kinematics(&q),
-            model.forward_kinematics(&qm),
-        );
-        let mut power = 0.0;
-        for b in 0..n {
-            let rt = t0[b].rot.transpose();
-            let rdot = (tp[b].rot - tm[b].rot) / (2.0 * h);
-            let wx = rt * rdot; // body-frame angular velocity, as a skew matrix
-            let w = Vector3::new(wx[(2, 1)], wx[(0, 2)], wx[(1, 0)]);
-            let v = rt * (tp[b].trans - tm[b].trans) / (2.0 * h);
-            power += w.dot(&fext[b].n) + v.dot(&fext[b].f);
+        let t0 = model.forward_kinematics(&q);
+        let mut jt_f = vec![0.0; n];
+        for (j, jt_f_j) in jt_f.iter_mut().enumerate() {
+            let (mut qp, mut qm) = (q.clone(), q.clone());
+            qp[j] += h;
+            qm[j] -= h;
+            let (tp, tm) = (model.forward_kinematics(&qp), model.forward_kinematics(&qm));
+            for b in 0..n {
+                let rt = t0[b].rot.transpose();
+                let wx = rt * (tp[b].rot - tm[b].rot) / (2.0 * h); // skew matrix of ω (body frame)
+                let w = Vector3::new(wx[(2, 1)], wx[(0, 2)], wx[(1, 0)]);
+                let v = rt * (tp[b].trans - tm[b].trans) / (2.0 * h);
+                *jt_f_j += w.dot(&fext[b].n) + v.dot(&fext[b].f);
+            }
         }
         close(
-            "rnea_with_forces power",
-            &[dv(&qd).dot(&(&tau - &tau_f))],
-            &[power],
+            "rnea_with_forces = rnea - sum J^T f",
+            (&tau - &tau_f).as_slice(),
+            &jt_f,
             FD_TOL,
         )?;
         // Linear in the forces, and zero forces change nothing.

@@ -69,12 +69,12 @@ pub fn coriolis_matrix<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f
         ods,
         ob,
         coriolis: cm,
-        is_chain,
+        branch_zeros,
         ..
     } = data;
     sin_cos_all(q, sin, cos);
-    if !*is_chain {
-        cm.as_mut_slice().fill(0.0);
+    for &rc in branch_zeros.iter() {
+        cm[rc] = 0.0;
     }
 
     // Forward: poses, S, velocities, Ṡ, inertias and B blocks, all in the base frame.

@@ -49,13 +49,13 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
         m_root,
         subtree,
         subtree_start,
-        is_chain,
+        branch_zeros,
         ..
     } = data;
     sin_cos_all(q, sin, cos);
-    if !*is_chain {
-        // Entries of joints on different branches are zero and written by nobody below.
-        m.as_mut_slice().fill(0.0);
+    // Entries of joints on different branches are zero and written by nobody below.
+    for &rc in branch_zeros.iter() {
+        m[rc] = 0.0;
     }
 
     for i in 1..=n {

@@ -20,9 +20,20 @@
 //! [`Model::check_vector`](crate::Model::check_vector). `data` must come from
 //! [`Data::new`] of the same model.
 //!
+//! **Inputs** of the wrong length panic (index out of bounds) in release builds; nothing is
+//! undefined.
+//!
 //! **Frames**: the recursions run in body (local) frames, like Pinocchio's `LOCAL` convention,
 //! except the Coriolis matrix, which runs in the base frame (composite quantities are then plain
 //! sums). Gravity enters as a fictitious upward acceleration of the base, a₀ = −g.
+//!
+//! **Speed** (see `benches/dynamics.rs`): every joint is turned, once in [`Data::new`], into a
+//! joint about or along the z axis of a rotated body frame, so the motion subspaces S are unit
+//! vectors and the joint transform is placement · Rz(q) (see [`crate::data`]); transforms are
+//! (rotation, translation) pairs and inertias compact (mass, first moment, 3×3), never dense
+//! 6×6 products; the sines and cosines of all joints are computed first, two per SIMD register
+//! (`sincos.rs`); the CRBA moves the force columns of a subtree together and skips what a root
+//! body does not need. Portable code: no `target-cpu`, no `unsafe`.
 
 mod aba;
 mod cholesky;
