@@ -16,6 +16,9 @@
 //! least `MIN_REP_MS` (50) ms of **thread CPU time**, `REPS` (10) repetitions, the median ns per
 //! call is printed (`RODYN_BENCH_ROBOTS=ur5_robot,panda` to choose the robots).
 
+mod common;
+
+use common::thread_cpu_ns;
 use criterion::{criterion_group, Criterion};
 use rand::{Rng, SeedableRng};
 use rodyn::algorithms::{
@@ -28,31 +31,6 @@ use std::path::{Path, PathBuf};
 use std::time::Duration;
 
 const ROBOTS: [&str; 3] = ["ur5_robot", "panda", "kinova"];
-
-/// Thread CPU time in ns (CLOCK_THREAD_CPUTIME_ID: time the thread is descheduled is not counted).
-#[cfg(target_os = "linux")]
-fn thread_cpu_ns() -> u64 {
-    #[repr(C)]
-    struct Timespec {
-        tv_sec: i64,
-        tv_nsec: i64,
-    }
-    extern "C" {
-        fn clock_gettime(clk: i32, ts: *mut Timespec) -> i32;
-    }
-    const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
-    let mut ts = Timespec { tv_sec: 0, tv_nsec: 0 };
-    // SAFETY: clock_gettime writes one timespec (two 64-bit fields on 64-bit Linux) into `ts`.
-    unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut ts) };
-    ts.tv_sec as u64 * 1_000_000_000 + ts.tv_nsec as u64
-}
-
-#[cfg(not(target_os = "linux"))]
-fn thread_cpu_ns() -> u64 {
-    use std::sync::OnceLock;
-    static T0: OnceLock<std::time::Instant> = OnceLock::new();
-    T0.get_or_init(std::time::Instant::now).elapsed().as_nanos() as u64
-}
 
 struct States {
     q: Vec<Vec<f64>>,

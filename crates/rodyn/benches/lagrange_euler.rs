@@ -13,6 +13,9 @@
 //! thread CPU time (time the thread is descheduled by other load is not counted), as in the
 //! `dynamics` bench and the Pinocchio anchor.
 
+mod common;
+
+use common::thread_cpu_ns;
 use criterion::{BenchmarkId, Criterion};
 use rand::{Rng, SeedableRng};
 use rodyn::lagrange_euler::{inverse_dynamics, LeData};
@@ -22,31 +25,6 @@ use std::time::Duration;
 
 const MODELS: [&str; 4] = ["two-link", "ur5", "kinova", "panda"];
 const STATES: usize = 1000;
-
-/// Thread CPU time in ns (CLOCK_THREAD_CPUTIME_ID).
-#[cfg(target_os = "linux")]
-fn thread_cpu_ns() -> u64 {
-    #[repr(C)]
-    struct Timespec {
-        tv_sec: i64,
-        tv_nsec: i64,
-    }
-    extern "C" {
-        fn clock_gettime(clk: i32, ts: *mut Timespec) -> i32;
-    }
-    const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
-    let mut ts = Timespec { tv_sec: 0, tv_nsec: 0 };
-    // SAFETY: clock_gettime writes one timespec (two 64-bit fields on 64-bit Linux) into `ts`.
-    unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut ts) };
-    ts.tv_sec as u64 * 1_000_000_000 + ts.tv_nsec as u64
-}
-
-#[cfg(not(target_os = "linux"))]
-fn thread_cpu_ns() -> u64 {
-    use std::sync::OnceLock;
-    static T0: OnceLock<std::time::Instant> = OnceLock::new();
-    T0.get_or_init(std::time::Instant::now).elapsed().as_nanos() as u64
-}
 
 /// `STATES` states, each q, q̇, q̈ (3n values), flat.
 fn random_states(model: &Model) -> Vec<f64> {

@@ -24,6 +24,9 @@
 //! `RODYN_SCALING_NS=2,4,8` chooses other n; `RODYN_SCALING_LE_MAX=32` stops timing L–E above
 //! that n (default: all n; L–E here is O(n³), ~0.2 ms per call at n = 64).
 
+mod common;
+
+use common::thread_cpu_ns;
 use criterion::{BenchmarkId, Criterion};
 use nalgebra::{Matrix3, Rotation3, Vector3};
 use rand::rngs::StdRng;
@@ -37,31 +40,6 @@ use std::time::Duration;
 const NS: [usize; 6] = [2, 4, 8, 16, 32, 64];
 const STATES: usize = 256;
 const ALGORITHMS: [&str; 4] = ["lagrange_euler", "rnea", "crba", "aba"];
-
-/// Thread CPU time in ns (CLOCK_THREAD_CPUTIME_ID).
-#[cfg(target_os = "linux")]
-fn thread_cpu_ns() -> u64 {
-    #[repr(C)]
-    struct Timespec {
-        tv_sec: i64,
-        tv_nsec: i64,
-    }
-    extern "C" {
-        fn clock_gettime(clk: i32, ts: *mut Timespec) -> i32;
-    }
-    const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
-    let mut ts = Timespec { tv_sec: 0, tv_nsec: 0 };
-    // SAFETY: clock_gettime writes one timespec (two 64-bit fields on 64-bit Linux) into `ts`.
-    unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut ts) };
-    ts.tv_sec as u64 * 1_000_000_000 + ts.tv_nsec as u64
-}
-
-#[cfg(not(target_os = "linux"))]
-fn thread_cpu_ns() -> u64 {
-    use std::sync::OnceLock;
-    static T0: OnceLock<std::time::Instant> = OnceLock::new();
-    T0.get_or_init(std::time::Instant::now).elapsed().as_nanos() as u64
-}
 
 fn unit_vector(rng: &mut StdRng) -> Vector3<f64> {
     loop {
