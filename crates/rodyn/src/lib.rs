@@ -7,6 +7,28 @@
 //!   generic over the scalar.
 //! * [`algorithms`]: Featherstone's O(n) algorithms (RNEA, CRBA, ABA, ...) on [`spatial`]
 //!   algebra, with the reusable workspace [`Data`].
+//!
+//! ```
+//! use rodyn::{algorithms as alg, bundled::load_model, lagrange_euler as le, Data};
+//! # fn main() -> rodyn::Result<()> {
+//! let model = load_model("ur5")?; // or rodyn::urdf::load_urdf_file, rodyn::dh::load_dh_file
+//! let (q, qd, qdd) = ([0.1; 6], [0.2; 6], [0.3; 6]);
+//!
+//! let mut data = Data::new(&model); // reusable workspace: calls allocate nothing
+//! let tau = alg::rnea(&model, &mut data, &q, &qd, &qdd).clone();
+//! let m = alg::crba(&model, &mut data, &q).clone();
+//! let nle = alg::nonlinear_effects(&model, &mut data, &q, &qd);
+//! let qdd_v = nalgebra::DVector::from_row_slice(&qdd);
+//! assert!((&m * qdd_v + nle - &tau).norm() < 1e-10 * (1.0 + tau.norm())); // τ = M q̈ + nle
+//!
+//! let mut led = le::LeData::<f64>::new(&model); // the lecture's engine, generic over the scalar
+//! let tau_le = le::inverse_dynamics(&mut led, &q, &qd, &qdd);
+//! assert!((tau_le - &tau).norm() < 1e-10 * (1.0 + tau.norm()));
+//! let (d, h, c) = (&led.d, &led.h, &led.c); // the lecture's D, h and C
+//! # let _ = (d, h, c);
+//! # Ok(())
+//! # }
+//! ```
 
 pub mod algorithms;
 pub mod bundled;
