@@ -1,4 +1,5 @@
-//! Timings of the Featherstone algorithms on the bundled URDF robots (ur5_robot, panda, kinova).
+//! Timings of the Featherstone algorithms on the lecture's two-link arm and the bundled URDF
+//! robots (ur5_robot, panda, kinova).
 //!
 //! ```sh
 //! cargo bench -p rodyn --bench dynamics                 # criterion, ns per call
@@ -30,7 +31,8 @@ use std::hint::black_box;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-const ROBOTS: [&str; 3] = ["ur5_robot", "panda", "kinova"];
+/// URDF stems of `models/urdf/`, or bundled model names (the DH `two-link`).
+const ROBOTS: [&str; 4] = ["two-link", "ur5_robot", "panda", "kinova"];
 
 struct States {
     q: Vec<Vec<f64>>,
@@ -93,7 +95,10 @@ fn random_states(n: usize, count: usize) -> States {
 }
 
 fn load(robot: &str) -> (Model, States) {
-    let model = rodyn::urdf::load_urdf_file(&urdf_path(robot)).expect("loading the URDF");
+    let model = match rodyn::bundled::bundled(robot) {
+        Some(m) => m.expect("loading the bundled model"),
+        None => rodyn::urdf::load_urdf_file(&urdf_path(robot)).expect("loading the URDF"),
+    };
     let states = match std::env::var_os("RODYN_BENCH_STATES_DIR") {
         Some(dir) => read_states(&Path::new(&dir).join(format!("{robot}.csv")), model.nv()),
         None => random_states(model.nv(), 1000),
