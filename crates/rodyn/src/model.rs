@@ -12,7 +12,7 @@
 use crate::error::{Error, Result};
 use crate::inertia::Inertia;
 use crate::pose::Pose;
-use nalgebra::{DVector, Vector3};
+use nalgebra::Vector3;
 
 /// What a joint does.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -249,10 +249,5 @@ impl Model {
             out.push(pose);
         }
         out
-    }
-
-    /// A zero joint-space vector.
-    pub fn zeros(&self) -> DVector<f64> {
-        DVector::zeros(self.nv())
     }
 }
