@@ -3,6 +3,7 @@
 mod batch;
 mod bench;
 mod compute;
+mod equations;
 mod output;
 
 use anyhow::{Context, Result};
@@ -232,6 +233,8 @@ enum Command {
         #[command(flatten)]
         b: BatchArgs,
     },
+    /// Closed-form equations of motion: D, h, C (gravity) and τ as expressions, simplified
+    Equations(equations::EquationsArgs),
     /// Time every algorithm on the given (or 1000 random) states: median ns per call
     Bench {
         #[command(flatten)]
@@ -402,6 +405,7 @@ fn run(cli: Cli) -> Result<()> {
             let input = single_state(&model, &s, &[Block::Q, Block::Qd, Block::Qdd], &[Block::Qdd])?;
             output::print_terms(&model, &input, m.json);
         }
+        Command::Equations(a) => equations::run(&a)?,
         Command::Bench {
             m,
             states,

@@ -72,6 +72,15 @@ pub fn bundled(name: &str) -> Option<Result<Model>> {
     })
 }
 
+/// The DH table (TOML text) of the bundled model `name`, if it is a DH model (used by
+/// [`crate::symbolic`] to name its parameters).
+pub fn dh_source(name: &str) -> Option<&'static str> {
+    MODELS.iter().find(|b| b.name == name).and_then(|b| match b.source {
+        Source::Dh(text) => Some(text),
+        Source::Urdf(_) => None,
+    })
+}
+
 /// A bundled model by name, or a model file: `.urdf` (URDF) or `.toml` (DH table).
 pub fn load_model(spec: &str) -> Result<Model> {
     if let Some(m) = bundled(spec) {

@@ -162,10 +162,69 @@ fn rigid_inverse<S: Real>(t: &Matrix4<S>) -> Matrix4<S> {
     inv
 }
 
+/// The model's constants as the engine uses them, in the scalar `S`: what [`LeData::new`] converts
+/// from the [`Model`], or what a caller gives [`LeData::with_parameters`] instead (e.g. symbolic
+/// link transforms and masses). Frames and units as in the [`Model`].
+#[derive(Clone, Debug)]
+pub struct LeParameters<S: Real> {
+    /// Pose of joint frame j in its parent body's frame (q = 0), 4×4 homogeneous.
+    pub placement: Vec<Matrix4<S>>,
+    /// J_i, pseudo-inertia of body i in its frame, kg·m², kg·m, kg.
+    pub pseudo_inertia: Vec<Matrix4<S>>,
+    /// m_i, kg.
+    pub mass: Vec<S>,
+    /// r̄_i, centre of mass of body i in its frame (homogeneous), m.
+    pub rbar: Vec<Vector4<S>>,
+    /// g = (gx, gy, gz, 0), base frame, m/s².
+    pub g: Vector4<S>,
+}
+
+impl<S: Real> LeParameters<S> {
+    /// The model's own numbers, converted with [`Real::from_f64`].
+    pub fn from_model(model: &Model) -> Self {
+        let bodies = model.bodies();
+        let g = model.gravity();
+        LeParameters {
+            placement: model
+                .joints()
+                .iter()
+                .map(|j| to_s(&j.placement.to_homogeneous()))
+                .collect(),
+            pseudo_inertia: bodies.iter().map(|b| to_s(&b.pseudo_inertia())).collect(),
+            mass: bodies.iter().map(|b| S::from_f64(b.mass)).collect(),
+            rbar: bodies
+                .iter()
+                .map(|b| {
+                    Vector4::new(
+                        S::from_f64(b.com[0]),
+                        S::from_f64(b.com[1]),
+                        S::from_f64(b.com[2]),
+                        S::one(),
+                    )
+                })
+                .collect(),
+            g: Vector4::new(S::from_f64(g[0]), S::from_f64(g[1]), S::from_f64(g[2]), S::zero()),
+        }
+    }
+}
+
 impl<S: Real> LeData<S> {
     /// The workspace for `model`: converts the model's constants to `S`.
     pub fn new(model: &Model) -> Self {
+        Self::with_parameters(model, LeParameters::from_model(model))
+    }
+
+    /// The workspace for `model`'s tree and joints (parents, types, axes) with the constants
+    /// `params` instead of the model's numbers. Panics if `params` does not have one entry per joint.
+    pub fn with_parameters(model: &Model, params: LeParameters<S>) -> Self {
         let n = model.nv();
+        assert!(
+            params.placement.len() == n
+                && params.pseudo_inertia.len() == n
+                && params.mass.len() == n
+                && params.rbar.len() == n,
+            "LeParameters must have one entry per joint"
+        );
         let mut moves = vec![false; n * n];
         for j in 0..n {
             for i in 0..n {
@@ -196,31 +255,19 @@ impl<S: Real> LeData<S> {
                 to_s(&q)
             })
             .collect();
-        let bodies = model.bodies();
-        let g = model.gravity();
         let z4 = Matrix4::<S>::zeros();
         LeData {
             n,
             parent: joints.iter().map(|j| j.parent).collect(),
             moves,
-            placement: joints.iter().map(|j| to_s(&j.placement.to_homogeneous())).collect(),
+            placement: params.placement,
             kind: joints.iter().map(|j| j.kind).collect(),
             axis: joints.iter().map(|j| [j.axis[0], j.axis[1], j.axis[2]]).collect(),
             q_op,
-            pseudo_inertia: bodies.iter().map(|b| to_s(&b.pseudo_inertia())).collect(),
-            mass: bodies.iter().map(|b| S::from_f64(b.mass)).collect(),
-            rbar: bodies
-                .iter()
-                .map(|b| {
-                    Vector4::new(
-                        S::from_f64(b.com[0]),
-                        S::from_f64(b.com[1]),
-                        S::from_f64(b.com[2]),
-                        S::one(),
-                    )
-                })
-                .collect(),
-            g: Vector4::new(S::from_f64(g[0]), S::from_f64(g[1]), S::from_f64(g[2]), S::zero()),
+            pseudo_inertia: params.pseudo_inertia,
+            mass: params.mass,
+            rbar: params.rbar,
+            g: params.g,
             t: vec![z4.clone(); n],
             delta: vec![z4.clone(); n],
             u: vec![z4.clone(); n * n],

@@ -41,6 +41,7 @@ pub mod model;
 pub mod pose;
 pub mod scalar;
 pub mod spatial;
+pub mod symbolic;
 pub mod urdf;
 
 pub use data::Data;

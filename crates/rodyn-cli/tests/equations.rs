@@ -1,0 +1,255 @@
+//! `rodyn equations` end to end: the Python (SymPy) output checked by SymPy against the lecture's
+//! closed form (or, without SymPy, evaluated with Python's `math` against it), every bundled
+//! model's Python τ evaluated against RNEA, LaTeX/JSON structure, `--steps`, and bad input.
+
+use rand::{rngs::StdRng, Rng, SeedableRng};
+use serde_json::Value;
+use std::io::Write;
+use std::process::{Command, Output, Stdio};
+
+fn rodyn(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_rodyn"))
+        .args(args)
+        .output()
+        .expect("run rodyn")
+}
+
+fn ok(args: &[&str]) -> String {
+    let o = rodyn(args);
+    assert!(
+        o.status.success(),
+        "rodyn {args:?} failed: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    String::from_utf8(o.stdout).expect("utf-8")
+}
+
+/// Runs `python3` on `script` with `input` on stdin; `None` if there is no python3.
+fn python(script: &str, input: &str) -> Option<String> {
+    let mut child = Command::new("python3")
+        .arg("-c")
+        .arg(script)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .ok()?;
+    child
+        .stdin
+        .take()
+        .expect("stdin")
+        .write_all(input.as_bytes())
+        .expect("write");
+    let o = child.wait_with_output().expect("python3");
+    assert!(
+        o.status.success(),
+        "python3 failed: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    Some(String::from_utf8(o.stdout).expect("utf-8"))
+}
+
+fn has_sympy() -> bool {
+    Command::new("python3")
+        .args(["-c", "import sympy"])
+        .output()
+        .map(|o| o.status.success())
+        .unwrap_or(false)
+}
+
+/// The lecture's corrected τ1, τ2 (errata 2, 3), per-link radius, L_i = a_i, in Python syntax.
+const LECTURE: &str = "
+lec_tau1 = ((m1/3 + m2)*a1**2 + m2*a2**2/3 + m2*a1*a2*cos(q2) + (m1*r1**2 + m2*r2**2)/4)*qdd1 \
+ + (m2*a2**2/3 + m2*r2**2/4 + m2*a1*a2*cos(q2)/2)*qdd2 - m2*a1*a2*sin(q2)*qd1*qd2 \
+ - m2*a1*a2*sin(q2)*qd2**2/2 + (m1/2 + m2)*g*a1*cos(q1) + m2*g*a2*cos(q1 + q2)/2
+lec_tau2 = (m2*a2**2/3 + m2*r2**2/4 + m2*a1*a2*cos(q2)/2)*qdd1 + (m2*a2**2/3 + m2*r2**2/4)*qdd2 \
+ + m2*a1*a2*sin(q2)*qd1**2/2 + m2*g*a2*cos(q1 + q2)/2
+";
+
+#[test]
+fn two_link_python_equals_the_lecture_closed_form() {
+    let out = ok(&[
+        "equations",
+        "two-link",
+        "--params",
+        "symbolic",
+        "--format",
+        "python",
+        "--what",
+        "all",
+    ]);
+    assert!(out.contains("# m1 = 2.0  kg, mass of link 1"), "{out}");
+    assert!(out.contains("# g = 9.81  m/s^2"), "{out}");
+    let lines: Vec<&str> = out.lines().filter(|l| !l.starts_with('#')).collect();
+    for name in [
+        "D1_1", "D1_2", "D2_2", "h1_1_2", "h1_2_2", "h2_1_1", "C1_2", "g1", "g2", "tau1", "tau2",
+    ] {
+        assert!(
+            lines.iter().any(|l| l.starts_with(&format!("{name} = "))),
+            "{name} missing: {out}"
+        );
+    }
+    let body = lines.join("\n");
+    if has_sympy() {
+        // SymPy: sympify every right-hand side and check the difference simplifies to 0.
+        let script = format!(
+            "import sys\nfrom sympy import *\nq1,q2,qd1,qd2,qdd1,qdd2,m1,m2,a1,a2,r1,r2,g = symbols('q1 q2 qd1 qd2 qdd1 qdd2 m1 m2 a1 a2 r1 r2 g')\n\
+             {LECTURE}\nd = {{}}\nfor line in sys.stdin.read().splitlines():\n    k, v = line.split(' = ', 1)\n    d[k] = sympify(v, locals=locals())\n\
+             print(simplify(d['tau1'] - lec_tau1) == 0, simplify(d['tau2'] - lec_tau2) == 0, \
+             simplify(d['C1_2'] - (-m2*a1*a2*sin(q2)*(qd1 + qd2)/2)) == 0)\n"
+        );
+        let res = python(&script, &body).expect("python3");
+        assert_eq!(res.trim(), "True True True", "SymPy disagrees: {res}");
+    } else if let Some(res) = python(
+        &format!(
+            "import sys, random\nfrom math import sin, cos\nlines = sys.stdin.read().splitlines()\nworst = 0\n\
+             for _ in range(50):\n    env = {{k: random.uniform(-2, 2) for k in 'q1 q2 qd1 qd2 qdd1 qdd2'.split()}}\n\
+             \n    env.update({{k: random.uniform(0.1, 3) for k in 'm1 m2 a1 a2 r1 r2 g'.split()}})\n\
+             \n    env.update(sin=sin, cos=cos)\n    exec('\\n'.join(lines), env)\n    exec({LECTURE:?}, env)\n\
+             \n    worst = max(worst, abs(env['tau1'] - env['lec_tau1']), abs(env['tau2'] - env['lec_tau2']))\nprint(worst)\n"
+        ),
+        &body,
+    ) {
+        let worst: f64 = res.trim().parse().expect("number");
+        assert!(worst < 1e-12, "Python math disagrees by {worst}");
+    }
+}
+
+/// τ of every bundled model in `--format python`, evaluated by Python's `math` at random states,
+/// against `rodyn inverse` (RNEA).
+#[test]
+fn python_tau_of_every_small_bundled_model_matches_rnea() {
+    if python("print(1)", "").is_none() {
+        return;
+    }
+    let mut rng = StdRng::seed_from_u64(5);
+    for name in ["two-link", "scara", "double-pendulum", "finger-edu", "ur5"] {
+        let eqs = ok(&["equations", name, "--format", "python"]);
+        let info: Value = serde_json::from_str(&ok(&["info", name, "--json"])).expect("json");
+        let n = info["dof"].as_u64().or_else(|| info["nv"].as_u64()).expect("dof") as usize;
+        for _ in 0..3 {
+            let v = |rng: &mut StdRng| (0..n).map(|_| rng.gen_range(-2.0..2.0)).collect::<Vec<f64>>();
+            let (q, qd, qdd) = (v(&mut rng), v(&mut rng), v(&mut rng));
+            let csv = |x: &[f64]| x.iter().map(|a| format!("{a:.17e}")).collect::<Vec<_>>().join(",");
+            let rnea: Value = serde_json::from_str(&ok(&[
+                "inverse",
+                name,
+                "--q",
+                &csv(&q),
+                "--qd",
+                &csv(&qd),
+                "--qdd",
+                &csv(&qdd),
+                "--json",
+            ]))
+            .expect("json");
+            let tau_ref: Vec<f64> = rnea["tau"]
+                .as_array()
+                .expect("tau")
+                .iter()
+                .map(|x| x.as_f64().unwrap())
+                .collect();
+            let mut env = String::from("from math import sin, cos\n");
+            for j in 0..n {
+                env += &format!(
+                    "q{0} = {1:.17e}\nqd{0} = {2:.17e}\nqdd{0} = {3:.17e}\n",
+                    j + 1,
+                    q[j],
+                    qd[j],
+                    qdd[j]
+                );
+            }
+            let script = format!(
+                "import sys\nsrc = sys.stdin.read()\nenv = {{}}\nexec({env:?} + src, env)\nprint(' '.join(repr(env['tau%d' % (i + 1)]) for i in range({n})))"
+            );
+            let out = python(&script, &eqs).expect("python3");
+            let tau: Vec<f64> = out.split_whitespace().map(|x| x.parse().unwrap()).collect();
+            let scale = tau_ref.iter().fold(1e-9f64, |a, x| a.max(x.abs()));
+            for i in 0..n {
+                let e = (tau[i] - tau_ref[i]).abs() / scale;
+                assert!(
+                    e < 1e-10,
+                    "{name}: tau{} python {} vs rnea {} ({e:.1e})",
+                    i + 1,
+                    tau[i],
+                    tau_ref[i]
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn latex_and_json_structure() {
+    let tex = ok(&["equations", "scara", "--params", "symbolic", "--format", "latex"]);
+    assert!(
+        tex.contains("\\begin{aligned}") && tex.contains("\\end{aligned}"),
+        "{tex}"
+    );
+    assert_eq!(tex.lines().filter(|l| l.starts_with("\\tau_{")).count(), 4, "{tex}");
+    assert!(tex.contains("% m1 = 5.0  kg"), "{tex}");
+    let j: Value = serde_json::from_str(&ok(&[
+        "equations",
+        "two-link",
+        "--params",
+        "symbolic",
+        "--format",
+        "json",
+        "--what",
+        "all",
+    ]))
+    .expect("json");
+    assert_eq!(j["D"].as_array().unwrap().len(), 2);
+    assert_eq!(j["h"][1][0][0].as_str().unwrap(), "1/2*m2*a1*a2*sin(q2)");
+    assert_eq!(j["gravity"][1].as_str().unwrap(), "1/2*m2*g*a2*cos(q1 + q2)");
+    assert_eq!(j["tau"].as_array().unwrap().len(), 2);
+    let names: Vec<&str> = j["parameters"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| p["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(names, ["a1", "m1", "r1", "a2", "m2", "r2", "g"]);
+}
+
+#[test]
+fn steps_show_the_lecture_derivation() {
+    let s = ok(&["equations", "two-link", "--params", "symbolic", "--steps"]);
+    for needle in [
+        "0T1 =",
+        "0T2 =",
+        "Q1 =",
+        "U21 =",
+        "U222 =",
+        "J1 =",
+        "D12 = m2 (1/3 a2^2 + 1/4 r2^2 + 1/2 a1 a2 c2)",
+        "h211 = 1/2 m2 a1 a2 s2",
+        "C2 = 1/2 m2 g a2 c12",
+    ] {
+        assert!(s.contains(needle), "--steps lacks `{needle}`:\n{s}");
+    }
+    // ⁰T2 of the lecture: [c12, -s12, 0, a1 c1 + a2 c12] in its first row.
+    let t2 = s.split("0T2 =").nth(1).unwrap().lines().nth(1).unwrap();
+    assert!(
+        t2.contains("c12") && t2.contains("-s12") && t2.contains("a1 c1 + a2 c12"),
+        "{t2}"
+    );
+    // J1 of the lecture's Case 2: m l²/3 and −m l/2.
+    let j1 = s.split("J1 =").nth(1).unwrap();
+    assert!(j1.contains("1/3 m1 a1^2") && j1.contains("-1/2 m1 a1"), "{j1}");
+}
+
+#[test]
+fn bad_input_fails_cleanly() {
+    let o = rodyn(&["equations", "no-such-model"]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(err.contains("no-such-model") && !err.contains("panicked"), "{err}");
+    assert!(o.stdout.is_empty());
+    let o = rodyn(&["equations", "two-link", "--what", "nope"]);
+    assert_eq!(o.status.code(), Some(2));
+    // A URDF with symbolic parameters keeps its numbers, and says so.
+    let o = rodyn(&["equations", "double-pendulum", "--params", "symbolic"]);
+    assert!(o.status.success());
+    assert!(String::from_utf8_lossy(&o.stderr).contains("this model's numbers are used"));
+}

@@ -1,0 +1,19 @@
+//! Closed-form equations of motion: the lecture's derivation done symbolically.
+//!
+//! * [`expr`]: the expression type [`Expr`] — sparse polynomials with exact rational coefficients
+//!   in sin q_k, cos q_k, parameters and rates, with s² + c² = 1 built into a canonical form. It
+//!   implements [`crate::Real`], so the generic Lagrange–Euler engine runs on it unchanged.
+//! * [`params`]: the symbols, and the model's constants as expressions (the model's numbers as
+//!   exact rationals, or named DH parameters).
+//! * [`derive`]: D_ic, h_icd, C_i and τ_i of a model.
+//! * [`print`]: readable output (text, LaTeX, Python/SymPy) with the simplifications a reader
+//!   expects: collected coefficients, common factors pulled out, angle sums (c1 c2 − s1 s2 = c12).
+
+pub mod derive;
+pub mod expr;
+pub mod params;
+pub mod print;
+
+pub use derive::{derive, derive_with, Equations, HMethod, Wanted};
+pub use expr::{rational_from_f64, Expr, Mono, Var, VarKind, Q};
+pub use params::{ParamMode, Role, Setup, Symbol, Symbols};
