@@ -1,22 +1,30 @@
 //! Batch evaluation of a CSV of states: columns found by header name; rows read in chunks,
-//! then parsed, computed and formatted in parallel (rayon) and streamed out in order. An output
-//! file is written to a temporary file beside it and renamed only when every row succeeded.
+//! then parsed, computed and formatted in parallel (rayon) and streamed out in order. Where the
+//! output goes (and how a failure leaves nothing half-written) is `outfile.rs`.
 
-use crate::compute::{Quantity, Workspace};
+use crate::compute::{Block, Quantity, Workspace};
+use crate::outfile::Sink;
+use crate::text::{clean, clean_bytes};
 use anyhow::{anyhow, bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use rodyn::Model;
+use std::collections::HashMap;
 use std::fs::File;
-use std::io::{self, BufWriter, IsTerminal, Write};
-use std::path::{Path, PathBuf};
+use std::io::{self, IsTerminal, Read};
+use std::path::Path;
 
 /// Rows evaluated together (in parallel) before they are written.
 const CHUNK: usize = 16 * 1024;
+/// A chunk also ends once its rows hold this many bytes (memory stays bounded).
+const CHUNK_BYTES: usize = 32 << 20;
+/// Longest line of a states file, bytes.
+pub const MAX_LINE: usize = 1 << 20;
 
 /// The columns of a states CSV that a command needs, and how to parse them.
 pub struct Columns {
-    header: csv::StringRecord,
+    /// Header names, escaped for messages.
+    names: Vec<String>,
     /// Positions of the needed columns, block after block (q1..qn, qd1..qdn, ...).
     index: Vec<usize>,
 }
@@ -35,7 +43,75 @@ impl Chunk {
     }
 }
 
+/// `name` as a joint column: (prefix, joint number), e.g. `qd3` → ("qd", 3).
+fn joint_column(name: &str) -> Option<(&'static str, usize)> {
+    Block::ALL.iter().map(|b| b.flag()).find_map(|p| {
+        let rest = name.strip_prefix(p)?;
+        (!rest.is_empty() && rest.bytes().all(|c| c.is_ascii_digit()))
+            .then(|| (p, rest.parse().unwrap_or(usize::MAX)))
+    })
+}
+
 impl Columns {
+    /// Finds `prefix1..prefixn` of every prefix in `header`. Errors: a joint column named
+    /// twice, joint columns beyond the model's n joints (or numbered 0), a needed one missing.
+    fn find(header: &csv::ByteRecord, prefixes: &[&str], n: usize) -> Result<Columns, String> {
+        let names: Vec<String> = header.iter().map(|h| String::from_utf8_lossy(h).trim().to_string()).collect();
+        if names.is_empty() || names.iter().all(|h| h.is_empty()) {
+            return Err("empty file or empty header line (a header line naming the columns is needed)".into());
+        }
+        let mut seen: HashMap<(&str, usize), usize> = HashMap::new();
+        let mut beyond = Vec::new();
+        for (k, name) in names.iter().enumerate() {
+            let Some((p, i)) = joint_column(name) else { continue };
+            if let Some(first) = seen.insert((p, i), k) {
+                return Err(format!(
+                    "columns {} and {} are both named `{}`",
+                    first + 1,
+                    k + 1,
+                    clean(name)
+                ));
+            }
+            if i == 0 || i > n {
+                beyond.push(clean(name));
+            }
+        }
+        if !beyond.is_empty() {
+            let plural = beyond.len() > 1;
+            return Err(format!(
+                "column{} {} name{} joint{} that the {n}-joint model does not have ({})",
+                if plural { "s" } else { "" },
+                beyond.join(", "),
+                if plural { "" } else { "s" },
+                if plural { "s" } else { "" },
+                if n == 0 { "it has no joints".to_string() } else { format!("joints are numbered 1..{n}") }
+            ));
+        }
+        let mut index = Vec::with_capacity(prefixes.len() * n);
+        let mut missing = Vec::new();
+        for p in prefixes {
+            for i in 1..=n {
+                match seen.get(&(*p, i)) {
+                    Some(&k) => index.push(k),
+                    None => missing.push(format!("{p}{i}")),
+                }
+            }
+        }
+        if !missing.is_empty() {
+            let want: Vec<String> = prefixes.iter().map(|p| format!("{p}1..{p}{n}")).collect();
+            return Err(format!(
+                "missing column{} {} (this command needs {} for a {n}-joint model)",
+                if missing.len() > 1 { "s" } else { "" },
+                missing.join(", "),
+                want.join(", ")
+            ));
+        }
+        Ok(Columns {
+            names: names.iter().map(|h| clean(h)).collect(),
+            index,
+        })
+    }
+
     /// Values per row.
     pub fn width(&self) -> usize {
         self.index.len()
@@ -46,12 +122,19 @@ impl Columns {
         let rec = &chunk.records[k];
         for (slot, &c) in out.iter_mut().zip(&self.index) {
             let raw = rec.get(c).unwrap_or(b"");
-            let text = std::str::from_utf8(raw).unwrap_or("").trim();
+            let col = &self.names[c];
+            let Ok(text) = std::str::from_utf8(raw) else {
+                return Err(format!(
+                    "column `{col}`: `{}` is not a number (not valid UTF-8)",
+                    clean_bytes(raw)
+                ));
+            };
+            let text = text.trim();
             let x: f64 = text
                 .parse()
-                .map_err(|_| format!("column `{}`: `{text}` is not a number", &self.header[c]))?;
+                .map_err(|_| format!("column `{col}`: `{}` is not a number", clean(text)))?;
             if !x.is_finite() {
-                return Err(format!("column `{}`: {text} is not finite", &self.header[c]));
+                return Err(format!("column `{col}`: {} is not finite", clean(text)));
             }
             *slot = x;
         }
@@ -59,53 +142,97 @@ impl Columns {
     }
 }
 
+/// A line longer than [`MAX_LINE`].
+#[derive(Debug)]
+struct LineTooLong(u64);
+
+impl std::fmt::Display for LineTooLong {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "line {} is longer than {} MiB (a states file has one short line per state)",
+            self.0,
+            MAX_LINE >> 20
+        )
+    }
+}
+
+impl std::error::Error for LineTooLong {}
+
+/// A reader that fails once a line exceeds `limit` bytes, so that a huge line cannot grow
+/// the CSV reader's buffers without bound.
+pub struct LineCap<R> {
+    inner: R,
+    limit: usize,
+    /// Bytes since the last newline, and the 1-based number of the current line.
+    run: usize,
+    line: u64,
+}
+
+impl<R: Read> LineCap<R> {
+    /// `inner`, with lines of at most `limit` bytes.
+    pub fn new(inner: R, limit: usize) -> Self {
+        LineCap {
+            inner,
+            limit,
+            run: 0,
+            line: 1,
+        }
+    }
+}
+
+impl<R: Read> Read for LineCap<R> {
+    fn read(&mut self, buf: &mut [u8]) -> io::Result<usize> {
+        let n = self.inner.read(buf)?;
+        let mut start = 0;
+        for nl in memchr::memchr_iter(b'\n', &buf[..n]) {
+            if self.run + (nl - start) > self.limit {
+                return Err(io::Error::new(io::ErrorKind::InvalidData, LineTooLong(self.line)));
+            }
+            self.run = 0;
+            self.line += 1;
+            start = nl + 1;
+        }
+        self.run += n - start;
+        if self.run > self.limit {
+            return Err(io::Error::new(io::ErrorKind::InvalidData, LineTooLong(self.line)));
+        }
+        Ok(n)
+    }
+}
+
 /// A states CSV being read chunk by chunk.
-pub struct StatesReader {
-    path: PathBuf,
-    reader: csv::Reader<File>,
+pub struct StatesReader<R: Read> {
+    /// The file's name for messages.
+    name: String,
+    reader: csv::Reader<LineCap<R>>,
     columns: Columns,
 }
 
-impl StatesReader {
+impl StatesReader<File> {
     /// Opens `path` and finds the columns `prefix1..prefixn` of every prefix.
-    pub fn open(path: &Path, prefixes: &[&str], n: usize) -> Result<StatesReader> {
+    pub fn open(path: &Path, prefixes: &[&str], n: usize) -> Result<StatesReader<File>> {
         let file = File::open(path).with_context(|| format!("{}: cannot open the states file", path.display()))?;
+        StatesReader::new(&path.display().to_string(), file, prefixes, n)
+    }
+}
+
+impl<R: Read> StatesReader<R> {
+    /// Reads the header of the CSV `input` (called `name` in messages) and finds the columns.
+    pub fn new(name: &str, input: R, prefixes: &[&str], n: usize) -> Result<StatesReader<R>> {
         let mut reader = csv::ReaderBuilder::new()
             .has_headers(true)
             .buffer_capacity(1 << 20)
-            .from_reader(file);
+            .from_reader(LineCap::new(input, MAX_LINE));
         let header = reader
-            .headers()
-            .map_err(|e| anyhow!("{}: {}", path.display(), csv_error(&e)))?
+            .byte_headers()
+            .map_err(|e| anyhow!("{name}: {}", csv_error(&e)))?
             .clone();
-        if header.is_empty() {
-            bail!("{}: empty file (a header line is needed)", path.display());
-        }
-        let mut index = Vec::with_capacity(prefixes.len() * n);
-        let mut missing = Vec::new();
-        for p in prefixes {
-            for i in 1..=n {
-                let name = format!("{p}{i}");
-                match header.iter().position(|h| h.trim() == name) {
-                    Some(k) => index.push(k),
-                    None => missing.push(name),
-                }
-            }
-        }
-        if !missing.is_empty() {
-            let want: Vec<String> = prefixes.iter().map(|p| format!("{p}1..{p}{n}")).collect();
-            bail!(
-                "{}: missing column{} {} (this command needs {} for a {n}-joint model)",
-                path.display(),
-                if missing.len() > 1 { "s" } else { "" },
-                missing.join(", "),
-                want.join(", ")
-            );
-        }
+        let columns = Columns::find(&header, prefixes, n).map_err(|e| anyhow!("{name}: {e}"))?;
         Ok(StatesReader {
-            path: path.to_path_buf(),
+            name: name.to_string(),
             reader,
-            columns: Columns { header, index },
+            columns,
         })
     }
 
@@ -115,35 +242,51 @@ impl StatesReader {
         let mut all = Vec::new();
         let mut chunk = Chunk::default();
         loop {
-            fill(&mut self.reader, &self.path, &mut chunk)?;
+            fill(&mut self.reader, &self.name, &mut chunk)?;
             if chunk.len == 0 {
                 break;
             }
             let start = all.len();
             all.resize(start + chunk.len * w, 0.0);
-            for (k, row) in all[start..].chunks_mut(w).enumerate() {
+            for k in 0..chunk.len {
+                let row = &mut all[start + k * w..start + (k + 1) * w];
                 self.columns
                     .parse(&chunk, k, row)
-                    .map_err(|e| anyhow!("{}: line {}, {e}", self.path.display(), chunk.line(k)))?;
+                    .map_err(|e| anyhow!("{}: line {}, {e}", self.name, chunk.line(k)))?;
             }
         }
         Ok(all)
     }
+
+    /// Rows read so far (for tests of the parser).
+    #[cfg(test)]
+    pub fn rows(&mut self) -> Result<usize> {
+        let w = self.columns.width().max(1);
+        Ok(self.read_all()?.len() / w)
+    }
 }
 
-/// Reads the next chunk of up to `CHUNK` rows (not yet parsed) into `chunk`.
-fn fill(reader: &mut csv::Reader<File>, path: &Path, chunk: &mut Chunk) -> Result<()> {
+/// Reads the next chunk of up to `CHUNK` rows or `CHUNK_BYTES` bytes (not yet parsed) into
+/// `chunk`. Records that held a long row are given back first, so that memory stays bounded.
+fn fill<R: Read>(reader: &mut csv::Reader<R>, name: &str, chunk: &mut Chunk) -> Result<()> {
+    for r in &mut chunk.records[..chunk.len] {
+        if r.as_slice().len() > (64 << 10) {
+            *r = csv::ByteRecord::new();
+        }
+    }
     chunk.len = 0;
-    while chunk.len < CHUNK {
+    let mut bytes = 0;
+    while chunk.len < CHUNK && bytes < CHUNK_BYTES {
         if chunk.records.len() == chunk.len {
             chunk.records.push(csv::ByteRecord::new());
         }
         let more = reader
             .read_byte_record(&mut chunk.records[chunk.len])
-            .map_err(|e| anyhow!("{}: {}", path.display(), csv_error(&e)))?;
+            .map_err(|e| anyhow!("{name}: {}", csv_error(&e)))?;
         if !more {
             break;
         }
+        bytes += chunk.records[chunk.len].as_slice().len();
         chunk.len += 1;
     }
     Ok(())
@@ -155,51 +298,11 @@ fn csv_error(e: &csv::Error) -> String {
             "line {}: {len} fields where the header has {expected_len}",
             pos.as_ref().map(|p| p.line()).unwrap_or(0)
         ),
-        _ => e.to_string(),
-    }
-}
-
-/// Where batch output goes: stdout, or a temporary file that becomes `path` on success.
-enum Sink {
-    Stdout(BufWriter<io::Stdout>),
-    File(BufWriter<tempfile::NamedTempFile>),
-}
-
-impl Sink {
-    fn new(path: Option<&Path>) -> Result<Sink> {
-        Ok(match path {
-            None => Sink::Stdout(BufWriter::new(io::stdout())),
-            Some(p) => {
-                let dir = match p.parent() {
-                    Some(d) if !d.as_os_str().is_empty() => d,
-                    _ => Path::new("."),
-                };
-                let tmp = tempfile::Builder::new()
-                    .prefix(".rodyn-")
-                    .suffix(".partial")
-                    .tempfile_in(dir)
-                    .with_context(|| format!("{}: cannot create the output file", p.display()))?;
-                Sink::File(BufWriter::with_capacity(1 << 20, tmp))
-            }
-        })
-    }
-    fn writer(&mut self) -> &mut dyn Write {
-        match self {
-            Sink::Stdout(w) => w,
-            Sink::File(w) => w,
-        }
-    }
-    fn finish(self, path: Option<&Path>) -> Result<()> {
-        match self {
-            Sink::Stdout(mut w) => w.flush()?,
-            Sink::File(w) => {
-                let tmp = w.into_inner().map_err(|e| anyhow!("writing output: {}", e.error()))?;
-                let path = path.expect("file sink has a path");
-                tmp.persist(path)
-                    .map_err(|e| anyhow!("{}: {}", path.display(), e.error))?;
-            }
-        }
-        Ok(())
+        csv::ErrorKind::Io(io) => match io.get_ref().and_then(|i| i.downcast_ref::<LineTooLong>()) {
+            Some(long) => long.to_string(),
+            None => format!("reading: {io}"),
+        },
+        _ => clean(&e.to_string()),
     }
 }
 
@@ -247,7 +350,7 @@ fn process(
         .par_iter_mut()
         .enumerate()
         .map_init(
-            || (Workspace::new(model), vec![0.0; nin], vec![0.0; nout]),
+            || (Workspace::new(model, quantity), vec![0.0; nin], vec![0.0; nout]),
             |(ws, inp, out), (k, line)| {
                 let result = columns
                     .parse(chunk, k, inp)
@@ -271,26 +374,31 @@ fn process(
 /// calling thread writes chunk k − 1 and reads chunk k + 1.
 pub fn run(model: &Model, quantity: Quantity, input: &Path, output: Option<&Path>) -> Result<()> {
     let n = model.nv();
+    if quantity.output_len(n) == 0 {
+        bail!(
+            "{} has no joints: the batch output would have no columns",
+            clean(model.name())
+        );
+    }
     let prefixes: Vec<&str> = quantity.inputs().iter().map(|b| b.flag()).collect();
     let mut states = StatesReader::open(input, &prefixes, n)?;
-    let StatesReader { path, reader, columns } = &mut states;
+    let StatesReader { name, reader, columns } = &mut states;
     let columns = &*columns;
-    let mut sink = Sink::new(output)?;
-    writeln!(sink.writer(), "{}", quantity.output_header(n).join(","))?;
+    let mut sink = Sink::new(output, input)?;
+    sink.write_all(format!("{}\n", quantity.output_header(n).join(",")).as_bytes())?;
     let bar = progress(input);
     let (mut cur, mut next) = (Chunk::default(), Chunk::default());
     let (mut lines, mut done): (Vec<String>, Vec<String>) = (Vec::new(), Vec::new());
     let mut done_len = 0;
-    fill(reader, path, &mut cur)?;
+    fill(reader, name, &mut cur)?;
     while cur.len > 0 {
         let (failed, io) = rayon::join(
             || process(model, quantity, columns, &cur, &mut lines),
             || -> Result<()> {
-                let w = sink.writer();
                 for line in &done[..done_len] {
-                    w.write_all(line.as_bytes())?;
+                    sink.write_all(line.as_bytes())?;
                 }
-                fill(reader, path, &mut next)
+                fill(reader, name, &mut next)
             },
         );
         if let Some((k, e)) = failed {
@@ -302,10 +410,9 @@ pub fn run(model: &Model, quantity: Quantity, input: &Path, output: Option<&Path
         std::mem::swap(&mut cur, &mut next);
         bar.set_position(reader.position().byte());
     }
-    let w = sink.writer();
     for line in &done[..done_len] {
-        w.write_all(line.as_bytes())?;
+        sink.write_all(line.as_bytes())?;
     }
     bar.finish_and_clear();
-    sink.finish(output)
+    sink.finish()
 }

@@ -3,6 +3,8 @@
 //! the two can be compared on one states file).
 
 use crate::batch::StatesReader;
+use crate::clock::Clock;
+use crate::text::clean;
 use anyhow::{bail, Result};
 use rand::{rngs::StdRng, Rng, SeedableRng};
 use rodyn::algorithms as alg;
@@ -10,28 +12,75 @@ use rodyn::lagrange_euler::{self as le, LeData};
 use rodyn::{Data, Model};
 use serde_json::{json, Map, Value};
 use std::hint::black_box;
+use std::io::Write;
 use std::path::Path;
 
-pub const ALGORITHMS: &[&str] = &[
-    "rnea",
-    "crba",
-    "aba",
-    "gravity",
-    "nle",
-    "coriolis",
-    "cholesky",
-    "lagrange_euler",
-];
+/// An algorithm that `rodyn bench` times.
+#[derive(Copy, Clone, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum Algorithm {
+    /// Inverse dynamics, recursive Newton–Euler
+    Rnea,
+    /// Mass matrix, composite rigid bodies
+    Crba,
+    /// Forward dynamics, articulated bodies
+    Aba,
+    /// Gravity torques g(q)
+    Gravity,
+    /// Nonlinear effects C(q, q̇) q̇ + g(q)
+    Nle,
+    /// Coriolis matrix C(q, q̇)
+    Coriolis,
+    /// Forward dynamics by CRBA and Cholesky
+    Cholesky,
+    /// Inverse dynamics, the lecture's Lagrange–Euler engine
+    #[value(alias = "lagrange_euler")]
+    LagrangeEuler,
+}
 
-/// CPU time of this thread, ns.
-fn thread_cpu_ns() -> u64 {
-    let mut ts = libc::timespec { tv_sec: 0, tv_nsec: 0 };
-    // SAFETY: clock_gettime writes into the timespec we own; the clock id is a constant.
-    let rc = unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
-    if rc != 0 {
-        return std::time::Instant::now().elapsed().as_nanos() as u64;
+impl Algorithm {
+    /// Every algorithm, in the order of the report.
+    pub const ALL: [Algorithm; 8] = [
+        Algorithm::Rnea,
+        Algorithm::Crba,
+        Algorithm::Aba,
+        Algorithm::Gravity,
+        Algorithm::Nle,
+        Algorithm::Coriolis,
+        Algorithm::Cholesky,
+        Algorithm::LagrangeEuler,
+    ];
+
+    /// The name in the report and the JSON key.
+    pub fn key(self) -> &'static str {
+        match self {
+            Algorithm::Rnea => "rnea",
+            Algorithm::Crba => "crba",
+            Algorithm::Aba => "aba",
+            Algorithm::Gravity => "gravity",
+            Algorithm::Nle => "nle",
+            Algorithm::Coriolis => "coriolis",
+            Algorithm::Cholesky => "cholesky",
+            Algorithm::LagrangeEuler => "lagrange_euler",
+        }
     }
-    ts.tv_sec as u64 * 1_000_000_000 + ts.tv_nsec as u64
+}
+
+/// Limits beyond this (rad or m) count as no limit when sampling states.
+const UNLIMITED: f64 = 1e6;
+
+/// The interval random positions of a joint are drawn from: its limits where they are
+/// finite and of ordinary size (|x| ≤ 1e6), a window of 2π from the one usable side, ±π
+/// with none.
+pub fn sample_window(limits: Option<(f64, f64)>) -> (f64, f64) {
+    use std::f64::consts::PI;
+    let usable = |x: f64| x.is_finite() && x.abs() <= UNLIMITED;
+    let (lo, hi) = limits.unwrap_or((f64::NEG_INFINITY, f64::INFINITY));
+    match (usable(lo), usable(hi)) {
+        (true, true) if hi >= lo => (lo, hi),
+        (true, false) => (lo, lo + 2.0 * PI),
+        (false, true) => (hi - 2.0 * PI, hi),
+        _ => (-PI, PI),
+    }
 }
 
 /// Flat states: per state q, qd, qdd, tau (4n values).
@@ -47,10 +96,10 @@ fn load_states(model: &Model, path: Option<&Path>) -> Result<Vec<f64>> {
         }
         None => {
             let mut rng = StdRng::seed_from_u64(1);
+            let windows: Vec<(f64, f64)> = model.joints().iter().map(|j| sample_window(j.limits)).collect();
             let mut all = Vec::with_capacity(1000 * 4 * n);
             for _ in 0..1000 {
-                for j in model.joints() {
-                    let (lo, hi) = j.limits.unwrap_or((-std::f64::consts::PI, std::f64::consts::PI));
+                for &(lo, hi) in &windows {
                     all.push(if hi > lo { rng.gen_range(lo..hi) } else { lo });
                 }
                 for _ in 0..3 * n {
@@ -62,8 +111,9 @@ fn load_states(model: &Model, path: Option<&Path>) -> Result<Vec<f64>> {
     }
 }
 
-/// Median, min and max ns per call over `reps` repetitions of `f` over all states.
+/// Median, min and max ns per call over `reps` (≥ 1) repetitions of `f` over all states.
 fn time<F: FnMut(&[f64], &[f64], &[f64], &[f64])>(
+    clock: &Clock,
     states: &[f64],
     n: usize,
     reps: usize,
@@ -77,17 +127,17 @@ fn time<F: FnMut(&[f64], &[f64], &[f64], &[f64])>(
         }
     };
     // Warm up and calibrate the number of passes per repetition.
-    let t0 = thread_cpu_ns();
+    let t0 = clock.now_ns();
     pass();
-    let one = (thread_cpu_ns() - t0).max(1);
+    let one = clock.now_ns().saturating_sub(t0).max(1);
     let loops = (min_rep_ns / one).max(1);
-    let mut per_call: Vec<f64> = (0..reps.max(1))
+    let mut per_call: Vec<f64> = (0..reps)
         .map(|_| {
-            let t = thread_cpu_ns();
+            let t = clock.now_ns();
             for _ in 0..loops {
                 pass();
             }
-            (thread_cpu_ns() - t) as f64 / (loops as f64 * count as f64)
+            clock.now_ns().saturating_sub(t) as f64 / (loops as f64 * count as f64)
         })
         .collect();
     per_call.sort_by(|a, b| a.total_cmp(b));
@@ -96,11 +146,15 @@ fn time<F: FnMut(&[f64], &[f64], &[f64], &[f64])>(
 
 /// What `rodyn bench` measures.
 pub struct Options {
+    /// Repetitions (≥ 1); the median is reported.
     pub reps: usize,
+    /// Minimum time of one repetition, ms.
     pub min_rep_ms: u64,
-    pub only: Vec<String>,
+    /// Only these algorithms (all when empty).
+    pub only: Vec<Algorithm>,
     /// RNEA calls of the throughput measurement (0: none).
     pub throughput: usize,
+    /// One JSON object instead of text.
     pub json: bool,
 }
 
@@ -128,7 +182,8 @@ fn throughput(model: &Model, states: &[f64], calls: usize, threads: usize) -> Re
     Ok(calls as f64 / start.elapsed().as_secs_f64())
 }
 
-pub fn run(model: &Model, states: Option<&Path>, opts: &Options) -> Result<()> {
+/// Times the algorithms of `opts` on `model` and writes the report to `w`.
+pub fn run(w: &mut dyn Write, model: &Model, states: Option<&Path>, opts: &Options) -> Result<()> {
     let Options {
         reps,
         min_rep_ms,
@@ -136,57 +191,73 @@ pub fn run(model: &Model, states: Option<&Path>, opts: &Options) -> Result<()> {
         json,
         ..
     } = *opts;
-    for o in only {
-        if !ALGORITHMS.contains(&o.as_str()) {
-            bail!("--only: unknown algorithm `{o}` (known: {})", ALGORITHMS.join(", "));
-        }
-    }
     let n = model.nv();
-    let states = load_states(model, states)?;
-    let count = states.len() / (4 * n);
-    let mut data = Data::new(model);
-    let mut led = LeData::<f64>::new(model);
-    let min_rep_ns = min_rep_ms * 1_000_000;
-    let mut results = Map::new();
-    if !json {
-        println!(
-            "{}: {n} DOF, {count} states, {reps} repetitions, median ns per call (thread CPU time)",
-            model.name()
+    if n == 0 {
+        bail!(
+            "{} has no joints (0 degrees of freedom): there is nothing to time",
+            clean(model.name())
         );
     }
-    for &name in ALGORITHMS {
-        if !only.is_empty() && !only.iter().any(|o| o == name) {
+    let states = load_states(model, states)?;
+    let count = states.len() / (4 * n);
+    let clock = Clock::detect();
+    let min_rep_ns = min_rep_ms.saturating_mul(1_000_000);
+    let mut results = Map::new();
+    if !json {
+        writeln!(
+            w,
+            "{}: {n} DOF, {count} states, {reps} repetitions, median ns per call ({})",
+            clean(model.name()),
+            clock.describe()
+        )?;
+    }
+    let mut data = Data::new(model);
+    let needs_le = only.is_empty() || only.contains(&Algorithm::LagrangeEuler);
+    let mut led = needs_le.then(|| LeData::<f64>::new(model));
+    for algo in Algorithm::ALL {
+        if !only.is_empty() && !only.contains(&algo) {
             continue;
         }
         let d = &mut data;
-        let (median, min, max) = match name {
-            "rnea" => time(&states, n, reps, min_rep_ns, |q, qd, qdd, _| {
+        // A macro, not a closure over `time`: each algorithm keeps its own inlined call.
+        macro_rules! t {
+            ($f:expr) => {
+                time(&clock, &states, n, reps, min_rep_ns, $f)
+            };
+        }
+        let (median, min, max) = match algo {
+            Algorithm::Rnea => t!(|q, qd, qdd, _| {
                 black_box(alg::rnea(model, d, q, qd, qdd));
             }),
-            "crba" => time(&states, n, reps, min_rep_ns, |q, _, _, _| {
+            Algorithm::Crba => t!(|q, _, _, _| {
                 black_box(alg::crba(model, d, q));
             }),
-            "aba" => time(&states, n, reps, min_rep_ns, |q, qd, _, tau| {
+            Algorithm::Aba => t!(|q, qd, _, tau| {
                 black_box(alg::aba(model, d, q, qd, tau));
             }),
-            "gravity" => time(&states, n, reps, min_rep_ns, |q, _, _, _| {
+            Algorithm::Gravity => t!(|q, _, _, _| {
                 black_box(alg::gravity(model, d, q));
             }),
-            "nle" => time(&states, n, reps, min_rep_ns, |q, qd, _, _| {
+            Algorithm::Nle => t!(|q, qd, _, _| {
                 black_box(alg::nonlinear_effects(model, d, q, qd));
             }),
-            "coriolis" => time(&states, n, reps, min_rep_ns, |q, qd, _, _| {
+            Algorithm::Coriolis => t!(|q, qd, _, _| {
                 black_box(alg::coriolis_matrix(model, d, q, qd));
             }),
-            "cholesky" => time(&states, n, reps, min_rep_ns, |q, qd, _, tau| {
+            Algorithm::Cholesky => t!(|q, qd, _, tau| {
                 black_box(alg::forward_dynamics_cholesky(model, d, q, qd, tau));
             }),
-            _ => time(&states, n, reps, min_rep_ns, |q, qd, qdd, _| {
-                black_box(le::inverse_dynamics(&mut led, q, qd, qdd));
-            }),
+            Algorithm::LagrangeEuler => {
+                let led = led.as_mut().expect("built when Lagrange–Euler is timed");
+                t!(|q, qd, qdd, _| {
+                    black_box(le::inverse_dynamics(led, q, qd, qdd));
+                })
+            }
         };
+        let name = algo.key();
         if !json {
-            println!("  {name:<15} {median:>10.1} ns   (min {min:.1}, max {max:.1})");
+            writeln!(w, "  {name:<15} {median:>10.1} ns   (min {min:.1}, max {max:.1})")?;
+            w.flush()?;
         }
         results.insert(
             name.to_string(),
@@ -199,14 +270,14 @@ pub fn run(model: &Model, states: Option<&Path>, opts: &Options) -> Result<()> {
         let one = throughput(model, &states, opts.throughput, 1)?;
         by_threads.insert("1".into(), Value::from(one));
         if !json {
-            println!("throughput, {} RNEA calls in memory (wall time):", opts.throughput);
-            println!("  1 thread   {one:>14.0} states/s");
+            writeln!(w, "throughput, {} RNEA calls in memory (wall time):", opts.throughput)?;
+            writeln!(w, "  1 thread   {one:>14.0} states/s")?;
         }
         if cores > 1 {
             let all = throughput(model, &states, opts.throughput, cores)?;
             by_threads.insert(cores.to_string(), Value::from(all));
             if !json {
-                println!("  {cores} threads  {all:>14.0} states/s   (speed-up {:.2})", all / one);
+                writeln!(w, "  {cores} threads  {all:>14.0} states/s   (speed-up {:.2})", all / one)?;
             }
         }
         results.insert(
@@ -218,7 +289,26 @@ pub fn run(model: &Model, states: Option<&Path>, opts: &Options) -> Result<()> {
         results.insert("model".into(), Value::from(model.name()));
         results.insert("dof".into(), Value::from(n));
         results.insert("states".into(), Value::from(count));
-        println!("{}", serde_json::to_string_pretty(&Value::Object(results))?);
+        results.insert("clock".into(), Value::from(clock.key()));
+        serde_json::to_writer_pretty(&mut *w, &Value::Object(results))?;
+        writeln!(w)?;
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::sample_window;
+    use std::f64::consts::PI;
+
+    #[test]
+    fn sample_windows_are_finite_and_inside_the_limits() {
+        assert_eq!(sample_window(Some((-1.0, 2.0))), (-1.0, 2.0));
+        assert_eq!(sample_window(None), (-PI, PI));
+        assert_eq!(sample_window(Some((f64::NEG_INFINITY, 0.5))), (0.5 - 2.0 * PI, 0.5));
+        assert_eq!(sample_window(Some((0.1, f64::INFINITY))), (0.1, 0.1 + 2.0 * PI));
+        assert_eq!(sample_window(Some((-1e308, 1e308))), (-PI, PI));
+        assert_eq!(sample_window(Some((f64::MIN, f64::MAX))), (-PI, PI));
+        assert_eq!(sample_window(Some((0.0, 0.0))), (0.0, 0.0));
+    }
 }

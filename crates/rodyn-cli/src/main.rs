@@ -1,16 +1,29 @@
 //! `rodyn`: robot dynamics from the command line.
 
+//!
+//! Exit status: 0 on success; 1 on an error (message on stderr); 2 on a usage error (from the
+//! argument parser); 141 (128 + SIGPIPE), silently, when stdout is a pipe whose reader has
+//! gone (`rodyn info panda | head -1`); 128 + N when signal N (SIGINT, SIGTERM, SIGHUP) ends a
+//! batch that writes a file (its temporary file removed).
+
 mod batch;
 mod bench;
+mod clock;
 mod compute;
+mod outfile;
 mod output;
+mod text;
 
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand, ValueEnum};
-use compute::{Block, Quantity, Workspace};
+use compute::{Block, Quantity, Terms, Workspace};
 use rodyn::Model;
+use std::io::{self, BufWriter, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
+
+/// Exit status when stdout's reader has gone (a shell's status of a program killed by SIGPIPE).
+const EXIT_BROKEN_PIPE: u8 = 141;
 
 const MODEL_HELP: &str = "A bundled model name (see `rodyn models`) or a path to a .urdf or .toml (DH) file";
 
@@ -75,7 +88,9 @@ struct BatchArgs {
     /// qdd1..qddn, tau1..taun are found by name (only those the command needs; others are ignored)
     #[arg(long, value_name = "IN.csv")]
     states: Option<PathBuf>,
-    /// Batch output file (default: stdout). Written whole or not at all.
+    /// Batch output file (default: stdout). A regular file is written whole or not at all (via a
+    /// temporary file renamed over it, keeping its permissions); a FIFO or device is written
+    /// directly; the states file itself is refused.
     #[arg(long, short, value_name = "OUT.csv", requires = "states")]
     output: Option<PathBuf>,
 }
@@ -133,7 +148,7 @@ enum ForwardAlgo {
 enum MassAlgo {
     /// Composite-rigid-body algorithm
     Crba,
-    /// The lecture's D_ic = Σ_j Tr(U_jc J_j U_jiᵀ)
+    /// The lecture's Lagrange–Euler D_ic = Σ_j Tr(U_jc J_j U_jiᵀ)
     LagrangeEuler,
 }
 
@@ -179,7 +194,8 @@ enum Command {
         #[arg(long, value_enum, default_value = "aba")]
         algo: ForwardAlgo,
     },
-    /// The lecture's breakdown τ = D q̈ + h + C with D, h, C, K and P (q̈ defaults to 0)
+    /// The lecture's breakdown τ = D q̈ + h + C, in the lecture's names: D (= the mass matrix M),
+    /// h (= C(q, q̇) q̇), C (= the gravity torques g), with K and P (q̈ defaults to 0)
     Terms {
         #[command(flatten)]
         m: ModelArgs,
@@ -190,7 +206,7 @@ enum Command {
         #[command(flatten)]
         qdd: QddArg,
     },
-    /// Joint-space mass matrix D(q) (the lecture's inertia term)
+    /// Joint-space mass matrix M(q) (the lecture's D)
     MassMatrix {
         #[command(flatten)]
         m: ModelArgs,
@@ -201,7 +217,7 @@ enum Command {
         #[arg(long, value_enum, default_value = "crba")]
         algo: MassAlgo,
     },
-    /// Coriolis matrix C(q, q̇), with C q̇ the Coriolis and centrifugal torques
+    /// Coriolis matrix C(q, q̇), with C(q, q̇) q̇ the Coriolis and centrifugal torques (the lecture's h)
     Coriolis {
         #[command(flatten)]
         m: ModelArgs,
@@ -212,7 +228,7 @@ enum Command {
         #[command(flatten)]
         b: BatchArgs,
     },
-    /// Gravity torques g(q) (the lecture's C vector)
+    /// Gravity torques g(q) (the lecture's C)
     Gravity {
         #[command(flatten)]
         m: ModelArgs,
@@ -239,19 +255,21 @@ enum Command {
         /// States CSV (q, qd, qdd, tau columns); default: 1000 random states
         #[arg(long, value_name = "IN.csv")]
         states: Option<PathBuf>,
-        /// Repetitions (the median is reported)
-        #[arg(long, default_value_t = 10)]
-        reps: usize,
-        /// Minimum CPU time of one repetition, ms
-        #[arg(long, default_value_t = 50)]
+        /// Repetitions, 1 to 1000000 (the median is reported)
+        #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
+        reps: u32,
+        /// Minimum CPU time of one repetition, ms, 0 to 600000 (10 minutes)
+        #[arg(long, default_value_t = 50, value_parser = clap::value_parser!(u64).range(0..=600_000))]
         min_rep_ms: u64,
-        /// Only these algorithms (comma-separated: rnea,crba,aba,gravity,nle,coriolis,cholesky,lagrange_euler)
-        #[arg(long, value_delimiter = ',')]
-        only: Vec<String>,
+        /// Only these algorithms (comma-separated)
+        #[arg(long, value_enum, value_delimiter = ',')]
+        only: Vec<bench::Algorithm>,
         /// Also measure batch throughput: this many RNEA calls (cycling over the states), in
-        /// memory, on 1 thread and on every core (rayon); states per second of wall time
-        #[arg(long, value_name = "CALLS", default_value_t = 0)]
-        throughput: usize,
+        /// memory, on 1 thread and on every core (rayon); states per second of wall time;
+        /// 0 (none) to 10^12
+        #[arg(long, value_name = "CALLS", default_value_t = 0,
+              value_parser = clap::value_parser!(u64).range(0..=1_000_000_000_000))]
+        throughput: u64,
     },
 }
 
@@ -263,15 +281,19 @@ fn parse_vector(s: &str) -> Result<Values, String> {
     parse_numbers(s).map(Values)
 }
 
+/// Comma-separated finite numbers; an empty (or blank) string is the empty list (0 joints).
 fn parse_numbers(s: &str) -> Result<Vec<f64>, String> {
+    if s.trim().is_empty() {
+        return Ok(Vec::new());
+    }
     s.split(',')
         .map(|t| {
             let t = t.trim();
-            let x: f64 = t.parse().map_err(|_| format!("`{t}` is not a number"))?;
+            let x: f64 = t.parse().map_err(|_| format!("`{}` is not a number", text::clean(t)))?;
             if x.is_finite() {
                 Ok(x)
             } else {
-                Err(format!("`{t}` is not a finite number"))
+                Err(format!("`{}` is not a finite number", text::clean(t)))
             }
         })
         .collect()
@@ -288,9 +310,19 @@ fn load(m: &ModelArgs) -> Result<Model> {
         model = model.with_gravity(g.into())?;
     }
     for w in model.warnings() {
-        eprintln!("warning: {w}");
+        warn(w);
     }
     Ok(model)
+}
+
+/// A warning on stderr (escaped; a failing stderr is not an error).
+fn warn(w: &str) {
+    let _ = writeln!(io::stderr(), "warning: {}", text::clean_message(w));
+}
+
+/// The result of writing to stdout, naming it in the error.
+fn stdout_result<T>(r: io::Result<T>) -> Result<T> {
+    r.context("writing to stdout")
 }
 
 /// The single state the command needs, each vector checked against the model.
@@ -305,7 +337,7 @@ fn single_state(model: &Model, s: &StateArgs, blocks: &[Block], defaults_zero: &
         };
         let v = match v {
             Some(v) => v.0.clone(),
-            None if defaults_zero.contains(b) => vec![0.0; model.nv()],
+            None if defaults_zero.contains(b) || model.nv() == 0 => vec![0.0; model.nv()],
             None => anyhow::bail!(
                 "missing --{} (or --states IN.csv): {} values for {}",
                 b.flag(),
@@ -320,7 +352,7 @@ fn single_state(model: &Model, s: &StateArgs, blocks: &[Block], defaults_zero: &
 }
 
 /// A command that maps states to one quantity, singly or in batch.
-fn run_quantity(m: &ModelArgs, s: &StateArgs, quantity: Quantity) -> Result<()> {
+fn run_quantity(w: &mut dyn Write, m: &ModelArgs, s: &StateArgs, quantity: Quantity) -> Result<()> {
     let model = load(m)?;
     let blocks = quantity.inputs();
     if s.states.is_some() {
@@ -344,23 +376,23 @@ fn run_quantity(m: &ModelArgs, s: &StateArgs, quantity: Quantity) -> Result<()> 
         return batch::run(&model, quantity, path, s.output.as_deref());
     }
     let input = single_state(&model, s, blocks, &[])?;
-    let mut ws = Workspace::new(&model);
+    let mut ws = Workspace::new(&model, quantity);
     let mut out = vec![0.0; quantity.output_len(model.nv())];
     quantity
         .eval(&model, &mut ws, &input, &mut out)
-        .map_err(|e| anyhow::anyhow!(e))?;
-    output::print_quantity(&model, quantity, &out, m.json);
-    Ok(())
+        .map_err(anyhow::Error::msg)?;
+    stdout_result(output::print_quantity(w, &model, quantity, &out, m.json))
 }
 
-fn run(cli: Cli) -> Result<()> {
+fn run(cli: Cli, w: &mut dyn Write) -> Result<()> {
     match cli.command {
-        Command::Models { json } => output::print_models(json),
+        Command::Models { json } => stdout_result(output::print_models(w, json))?,
         Command::Info { m } => {
             let model = load(&m)?;
-            output::print_info(&model, m.json);
+            stdout_result(output::print_info(w, &model, m.json))?;
         }
         Command::Inverse { m, q, qd, qdd, b, algo } => run_quantity(
+            w,
             &m,
             &StateArgs::new(Some(q), Some(qd), Some(qdd), None, Some(b)),
             Quantity::Inverse {
@@ -368,6 +400,7 @@ fn run(cli: Cli) -> Result<()> {
             },
         )?,
         Command::Forward { m, q, qd, tau, b, algo } => run_quantity(
+            w,
             &m,
             &StateArgs::new(Some(q), Some(qd), None, Some(tau), Some(b)),
             Quantity::Forward {
@@ -375,6 +408,7 @@ fn run(cli: Cli) -> Result<()> {
             },
         )?,
         Command::MassMatrix { m, q, b, algo } => run_quantity(
+            w,
             &m,
             &StateArgs::new(Some(q), None, None, None, Some(b)),
             Quantity::MassMatrix {
@@ -382,16 +416,19 @@ fn run(cli: Cli) -> Result<()> {
             },
         )?,
         Command::Coriolis { m, q, qd, b } => run_quantity(
+            w,
             &m,
             &StateArgs::new(Some(q), Some(qd), None, None, Some(b)),
             Quantity::Coriolis,
         )?,
         Command::Gravity { m, q, b } => run_quantity(
+            w,
             &m,
             &StateArgs::new(Some(q), None, None, None, Some(b)),
             Quantity::Gravity,
         )?,
         Command::Energy { m, q, qd, b } => run_quantity(
+            w,
             &m,
             &StateArgs::new(Some(q), Some(qd), None, None, Some(b)),
             Quantity::Energy,
@@ -400,7 +437,8 @@ fn run(cli: Cli) -> Result<()> {
             let s = StateArgs::new(Some(q), Some(qd), Some(qdd), None, None);
             let model = load(&m)?;
             let input = single_state(&model, &s, &[Block::Q, Block::Qd, Block::Qdd], &[Block::Qdd])?;
-            output::print_terms(&model, &input, m.json);
+            let terms = Terms::compute(&model, &input).map_err(anyhow::Error::msg)?;
+            stdout_result(output::print_terms(w, &model, &input, &terms, m.json))?;
         }
         Command::Bench {
             m,
@@ -412,24 +450,33 @@ fn run(cli: Cli) -> Result<()> {
         } => {
             let model = load(&m)?;
             let opts = bench::Options {
-                reps,
+                reps: reps as usize,
                 min_rep_ms,
                 only,
-                throughput,
+                throughput: usize::try_from(throughput).context("--throughput: too large for this machine")?,
                 json: m.json,
             };
-            bench::run(&model, states.as_deref(), &opts).with_context(|| format!("bench {}", m.model))?;
+            bench::run(w, &model, states.as_deref(), &opts).with_context(|| format!("bench {}", m.model))?;
         }
     }
     Ok(())
 }
 
+/// Is `e` (or its cause) a write to a pipe whose reader has gone?
+fn broken_pipe(e: &anyhow::Error) -> bool {
+    e.chain()
+        .any(|c| c.downcast_ref::<io::Error>().is_some_and(|io| io.kind() == io::ErrorKind::BrokenPipe))
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
-    match run(cli) {
+    let mut out = BufWriter::with_capacity(1 << 16, io::stdout());
+    let result = run(cli, &mut out).and_then(|()| stdout_result(out.flush()));
+    match result {
         Ok(()) => ExitCode::SUCCESS,
+        Err(e) if broken_pipe(&e) => ExitCode::from(EXIT_BROKEN_PIPE),
         Err(e) => {
-            eprintln!("error: {e:#}");
+            let _ = writeln!(io::stderr(), "error: {}", text::clean_message(&format!("{e:#}")));
             ExitCode::FAILURE
         }
     }

@@ -1,10 +1,14 @@
-//! Human-readable and JSON output.
+//! Human-readable and JSON output: formatting only (everything is computed in `compute.rs`).
+//! Every function writes to `w` and returns its I/O error, so that a closed or full stdout
+//! ends the program cleanly (see `main`). Names from model files are escaped (`text::clean`)
+//! in text output; JSON escapes them itself.
 
-use crate::compute::Quantity;
+use crate::compute::{Quantity, Terms};
+use crate::text::clean;
 use nalgebra::DMatrix;
-use rodyn::lagrange_euler::{self as le, LeData};
 use rodyn::{JointType, Model};
 use serde_json::{json, Value};
+use std::io::{self, Write};
 
 /// A number for a person: fixed-point when of ordinary size, scientific otherwise.
 pub fn num(x: f64) -> String {
@@ -25,6 +29,7 @@ fn unit(kind: JointType, revolute: &'static str, prismatic: &'static str) -> &'s
     }
 }
 
+/// Joint names as they are (for JSON).
 fn joint_names(model: &Model) -> Vec<&str> {
     model.joints().iter().map(|j| j.name.as_str()).collect()
 }
@@ -37,28 +42,44 @@ fn rows(m: &DMatrix<f64>) -> Value {
     )
 }
 
-fn print_json(v: &Value) {
-    println!("{}", serde_json::to_string_pretty(v).expect("JSON of numbers"));
+fn print_json(w: &mut dyn Write, v: &Value) -> io::Result<()> {
+    serde_json::to_writer_pretty(&mut *w, v)?;
+    writeln!(w)
 }
 
 /// A joint-space vector, one joint per line with its unit.
-fn print_vector(model: &Model, title: &str, v: &[f64], units: (&'static str, &'static str)) {
-    println!("{title}");
-    let w = model.joints().iter().map(|j| j.name.len()).max().unwrap_or(4).max(5);
-    for (j, x) in model.joints().iter().zip(v) {
-        println!("  {:<w$}  {:>16} {}", j.name, num(*x), unit(j.kind, units.0, units.1));
+fn print_vector(
+    w: &mut dyn Write,
+    model: &Model,
+    title: &str,
+    v: &[f64],
+    units: (&'static str, &'static str),
+) -> io::Result<()> {
+    writeln!(w, "{title}")?;
+    if v.is_empty() {
+        return writeln!(w, "  (no joints)");
     }
+    let names: Vec<String> = model.joints().iter().map(|j| clean(&j.name)).collect();
+    let width = names.iter().map(|s| s.chars().count()).max().unwrap_or(4).max(5);
+    for ((j, name), x) in model.joints().iter().zip(&names).zip(v) {
+        writeln!(w, "  {name:<width$}  {:>16} {}", num(*x), unit(j.kind, units.0, units.1))?;
+    }
+    Ok(())
 }
 
-fn print_matrix(title: &str, m: &DMatrix<f64>) {
-    println!("{title}");
+fn print_matrix(w: &mut dyn Write, title: &str, m: &DMatrix<f64>) -> io::Result<()> {
+    writeln!(w, "{title}")?;
+    if m.nrows() == 0 {
+        return writeln!(w, "  (0 × 0: no joints)");
+    }
     for i in 0..m.nrows() {
         let row: Vec<String> = (0..m.ncols()).map(|j| format!("{:>14}", num(m[(i, j)]))).collect();
-        println!("  {}", row.join(" "));
+        writeln!(w, "  {}", row.join(" "))?;
     }
+    Ok(())
 }
 
-pub fn print_models(json: bool) {
+pub fn print_models(w: &mut dyn Write, json: bool) -> io::Result<()> {
     let models = rodyn::bundled::MODELS;
     if json {
         let list: Vec<Value> = models
@@ -68,20 +89,20 @@ pub fn print_models(json: bool) {
                 json!({"name": b.name, "dof": dof, "description": b.description})
             })
             .collect();
-        print_json(&json!({ "models": list }));
-        return;
+        return print_json(w, &json!({ "models": list }));
     }
-    println!("bundled models (use the name wherever a MODEL is asked for):");
+    writeln!(w, "bundled models (use the name wherever a MODEL is asked for):")?;
     for b in models {
         let dof = rodyn::bundled::bundled(b.name)
             .and_then(|m| m.ok())
             .map(|m| m.nv().to_string())
             .unwrap_or_else(|| "?".into());
-        println!("  {:<16} {:>2} DOF  {}", b.name, dof, b.description);
+        writeln!(w, "  {:<16} {:>2} DOF  {}", b.name, dof, b.description)?;
     }
+    Ok(())
 }
 
-pub fn print_info(model: &Model, json: bool) {
+pub fn print_info(w: &mut dyn Write, model: &Model, json: bool) -> io::Result<()> {
     let joints = model.joints();
     let bodies = model.bodies();
     let total: f64 = bodies.iter().map(|b| b.mass).sum();
@@ -103,7 +124,9 @@ pub fn print_info(model: &Model, json: bool) {
                 })
             })
             .collect();
-        print_json(&json!({
+        return print_json(
+            w,
+            &json!({
             "name": model.name(),
             "dof": model.nv(),
             "gravity": g.as_slice(),
@@ -111,48 +134,55 @@ pub fn print_info(model: &Model, json: bool) {
             "joints": js,
             "notes": model.notes(),
             "warnings": model.warnings(),
-        }));
-        return;
+            }),
+        );
     }
-    println!("model    {}", model.name());
-    println!("dof      {}", model.nv());
-    println!("gravity  [{}, {}, {}] m/s^2 (base frame)", g[0], g[1], g[2]);
-    println!("mass     {} kg in the moving links", num(total));
-    println!();
-    let w = joints.iter().map(|j| j.name.len()).max().unwrap_or(4).max(5);
+    writeln!(w, "model    {}", clean(model.name()))?;
+    writeln!(w, "dof      {}", model.nv())?;
+    writeln!(w, "gravity  [{}, {}, {}] m/s^2 (base frame)", g[0], g[1], g[2])?;
+    writeln!(w, "mass     {} kg in the moving links", num(total))?;
+    writeln!(w)?;
+    let names: Vec<String> = joints.iter().map(|j| clean(&j.name)).collect();
+    let nw = names.iter().map(|s| s.chars().count()).max().unwrap_or(4).max(5);
     let pw = joints
         .iter()
-        .filter_map(|j| j.parent.map(|p| joints[p].name.len()))
+        .filter_map(|j| j.parent.map(|p| names[p].chars().count()))
         .max()
         .unwrap_or(4)
         .max(6);
-    println!(
-        "  #  {:<w$}  {:<10}  {:<22}  {:<pw$}  {:<26}  mass (kg)",
+    writeln!(
+        w,
+        "  #  {:<nw$}  {:<10}  {:<22}  {:<pw$}  {:<26}  mass (kg)",
         "joint", "type", "axis", "parent", "limits"
-    );
+    )?;
+    if joints.is_empty() {
+        writeln!(w, "  (no moving joints)")?;
+    }
     for (i, (j, b)) in joints.iter().zip(bodies).enumerate() {
         let kind = if j.continuous { "continuous" } else { j.kind.name() };
         let axis = format!("[{}, {}, {}]", short(j.axis[0]), short(j.axis[1]), short(j.axis[2]));
-        let parent = j.parent.map(|p| joints[p].name.as_str()).unwrap_or("(base)");
+        let parent = j.parent.map(|p| names[p].as_str()).unwrap_or("(base)");
         let u = unit(j.kind, "rad", "m");
         let limits = j
             .limits
             .map(|(lo, hi)| format!("[{}, {}] {u}", short(lo), short(hi)))
             .unwrap_or_else(|| "none".into());
-        println!(
-            "  {:>2} {:<w$}  {:<10}  {:<22}  {:<pw$}  {:<26}  {}",
+        writeln!(
+            w,
+            "  {:>2} {:<nw$}  {:<10}  {:<22}  {:<pw$}  {:<26}  {}",
             i + 1,
-            j.name,
+            names[i],
             kind,
             axis,
             parent,
             limits,
             num(b.mass)
-        );
+        )?;
     }
     for note in model.notes() {
-        println!("note: {note}");
+        writeln!(w, "note: {}", crate::text::clean_message(note))?;
     }
+    Ok(())
 }
 
 fn short(x: f64) -> String {
@@ -165,114 +195,95 @@ fn short(x: f64) -> String {
     }
 }
 
-pub fn print_quantity(model: &Model, q: Quantity, out: &[f64], json: bool) {
+/// The result of a single-state command. Text labels use the field's names (M, C(q, q̇), g);
+/// the lecture's D, h, C appear only in `rodyn terms` ([`print_terms`]).
+pub fn print_quantity(w: &mut dyn Write, model: &Model, q: Quantity, out: &[f64], json: bool) -> io::Result<()> {
     let n = model.nv();
     let names = joint_names(model);
     let matrix = || DMatrix::from_row_slice(n, n, out);
-    match q {
-        Quantity::Inverse { .. } => {
-            if json {
-                print_json(&json!({"joints": names, "tau": out}));
-            } else {
-                print_vector(model, "tau (joint torques / forces)", out, ("N·m", "N"));
-            }
+    let torques = ("N·m", "N");
+    match (q, json) {
+        (Quantity::Inverse { .. }, true) => print_json(w, &json!({"joints": names, "tau": out})),
+        (Quantity::Inverse { .. }, false) => print_vector(w, model, "tau (joint torques / forces)", out, torques),
+        (Quantity::Gravity, true) => print_json(w, &json!({"joints": names, "gravity": out})),
+        (Quantity::Gravity, false) => print_vector(w, model, "g(q) (gravity torques / forces)", out, torques),
+        (Quantity::Forward { .. }, true) => print_json(w, &json!({"joints": names, "qdd": out})),
+        (Quantity::Forward { .. }, false) => {
+            print_vector(w, model, "qdd (joint accelerations)", out, ("rad/s²", "m/s²"))
         }
-        Quantity::Gravity => {
-            if json {
-                print_json(&json!({"joints": names, "C": out}));
-            } else {
-                print_vector(model, "C (gravity torques / forces)", out, ("N·m", "N"));
-            }
-        }
-        Quantity::Forward { .. } => {
-            if json {
-                print_json(&json!({"joints": names, "qdd": out}));
-            } else {
-                print_vector(model, "qdd (joint accelerations)", out, ("rad/s²", "m/s²"));
-            }
-        }
-        Quantity::MassMatrix { .. } => {
-            if json {
-                print_json(&json!({"joints": names, "D": rows(&matrix())}));
-            } else {
-                print_matrix(
-                    "D (joint-space mass matrix; kg·m², kg·m or kg by joint types)",
-                    &matrix(),
-                );
-            }
-        }
-        Quantity::Coriolis => {
-            if json {
-                print_json(&json!({"joints": names, "coriolis": rows(&matrix())}));
-            } else {
-                print_matrix(
-                    "C(q, qd) (Coriolis matrix; C(q, qd)·qd = Coriolis and centrifugal torques)",
-                    &matrix(),
-                );
-            }
-        }
-        Quantity::Energy => {
-            if json {
-                print_json(
-                    &json!({"kinetic_energy": out[0], "potential_energy": out[1], "lagrangian": out[0] - out[1]}),
-                );
-            } else {
-                println!("kinetic energy    K = {} J", num(out[0]));
-                println!("potential energy  P = {} J", num(out[1]));
-                println!("Lagrangian    K - P = {} J", num(out[0] - out[1]));
-            }
+        (Quantity::MassMatrix { .. }, true) => print_json(w, &json!({"joints": names, "mass_matrix": rows(&matrix())})),
+        (Quantity::MassMatrix { .. }, false) => print_matrix(
+            w,
+            "M(q) (joint-space mass matrix; kg·m², kg·m or kg by joint types)",
+            &matrix(),
+        ),
+        (Quantity::Coriolis, true) => print_json(w, &json!({"joints": names, "coriolis": rows(&matrix())})),
+        (Quantity::Coriolis, false) => print_matrix(
+            w,
+            "C(q, qd) (Coriolis matrix; C(q, qd)·qd = Coriolis and centrifugal torques)",
+            &matrix(),
+        ),
+        (Quantity::Energy, true) => print_json(
+            w,
+            &json!({"kinetic_energy": out[0], "potential_energy": out[1], "lagrangian": out[0] - out[1]}),
+        ),
+        (Quantity::Energy, false) => {
+            writeln!(w, "kinetic energy    K = {} J", num(out[0]))?;
+            writeln!(w, "potential energy  P = {} J", num(out[1]))?;
+            writeln!(w, "Lagrangian    K - P = {} J", num(out[0] - out[1]))
         }
     }
 }
 
-/// The lecture's breakdown from the Lagrange–Euler engine. `input` = q, qd, qdd.
-pub fn print_terms(model: &Model, input: &[f64], json: bool) {
+/// The lecture's breakdown, computed by [`Terms::compute`]. `input` = q, qd, qdd.
+pub fn print_terms(w: &mut dyn Write, model: &Model, input: &[f64], t: &Terms, json: bool) -> io::Result<()> {
     let n = model.nv();
     let (q, qd, qdd) = (&input[..n], &input[n..2 * n], &input[2 * n..]);
-    let mut data = LeData::<f64>::new(model);
-    let tau = le::inverse_dynamics(&mut data, q, qd, qdd).clone();
-    let k = le::kinetic_energy(&data, qd);
-    let p = le::potential_energy(&data);
     if json {
-        print_json(&json!({
-            "joints": joint_names(model),
-            "D": rows(&data.d),
-            "h": data.h.as_slice(),
-            "C": data.c.as_slice(),
-            "tau": tau.as_slice(),
-            "kinetic_energy": k,
-            "potential_energy": p,
-        }));
-        return;
+        return print_json(
+            w,
+            &json!({
+                "joints": joint_names(model),
+                "D": rows(&t.d),
+                "h": t.h.as_slice(),
+                "C": t.c.as_slice(),
+                "tau": t.tau.as_slice(),
+                "kinetic_energy": t.kinetic,
+                "potential_energy": t.potential,
+            }),
+        );
     }
-    println!("Lagrange–Euler terms of {} at", model.name());
-    println!("  q   = [{}]", list(q));
-    println!("  qd  = [{}]", list(qd));
-    println!("  qdd = [{}]", list(qdd));
-    println!();
-    println!("tau = D(q) qdd + h(q, qd) + C(q)");
-    println!();
-    print_matrix("D (inertia term, D_ic = Σ_j Tr(U_jc J_j U_jiᵀ))", &data.d);
-    println!();
+    let torques = ("N·m", "N");
+    writeln!(w, "Lagrange–Euler terms of {} at", clean(model.name()))?;
+    writeln!(w, "  q   = [{}]", list(q))?;
+    writeln!(w, "  qd  = [{}]", list(qd))?;
+    writeln!(w, "  qdd = [{}]", list(qdd))?;
+    writeln!(w)?;
+    writeln!(w, "tau = D(q) qdd + h(q, qd) + C(q)")?;
+    writeln!(w)?;
+    print_matrix(w, "D (inertia term, D_ic = Σ_j Tr(U_jc J_j U_jiᵀ))", &t.d)?;
+    writeln!(w)?;
     print_vector(
+        w,
         model,
         "h (Coriolis and centrifugal term, h_i = Σ_c Σ_d h_icd qd_c qd_d)",
-        data.h.as_slice(),
-        ("N·m", "N"),
-    );
-    println!();
+        t.h.as_slice(),
+        torques,
+    )?;
+    writeln!(w)?;
     print_vector(
+        w,
         model,
         "C (gravity term, C_i = Σ_j −m_j g U_ji r̄_j)",
-        data.c.as_slice(),
-        ("N·m", "N"),
-    );
-    println!();
-    print_vector(model, "tau", tau.as_slice(), ("N·m", "N"));
-    println!();
-    println!("kinetic energy    K = {} J", num(k));
-    println!("potential energy  P = {} J", num(p));
-    println!("Lagrangian    L = K - P = {} J", num(k - p));
+        t.c.as_slice(),
+        torques,
+    )?;
+    writeln!(w)?;
+    print_vector(w, model, "tau", t.tau.as_slice(), torques)?;
+    writeln!(w)?;
+    writeln!(w, "kinetic energy    K = {} J", num(t.kinetic))?;
+    writeln!(w, "potential energy  P = {} J", num(t.potential))?;
+    writeln!(w, "Lagrangian    L = K - P = {} J", num(t.kinetic - t.potential))
 }
 
 fn list(v: &[f64]) -> String {
