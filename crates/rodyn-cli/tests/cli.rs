@@ -197,8 +197,8 @@ fn mass_matrix_energy_coriolis_and_gravity() {
     let d1 = json(&["mass-matrix", "scara", "--q", q, "--json"]);
     let d2 = json(&["mass-matrix", "scara", "--q", q, "--algo", "lagrange-euler", "--json"]);
     let (a, b): (Vec<f64>, Vec<f64>) = (
-        d1["D"].as_array().unwrap().iter().flat_map(floats).collect(),
-        d2["D"].as_array().unwrap().iter().flat_map(floats).collect(),
+        d1["mass_matrix"].as_array().unwrap().iter().flat_map(floats).collect(),
+        d2["mass_matrix"].as_array().unwrap().iter().flat_map(floats).collect(),
     );
     close(&a, &b, 1e-12);
     let e = json(&["energy", "scara", "--q", q, "--qd", "1,0,0,0", "--json"]);
@@ -210,7 +210,7 @@ fn mass_matrix_energy_coriolis_and_gravity() {
     let g = json(&["gravity", "two-link", "--q", "0,0", "--json"]);
     // Arm horizontal: C1 = (m1/2 + m2) g L1 + ½ m2 g L2, C2 = ½ m2 g L2.
     close(
-        &floats(&g["C"]),
+        &floats(&g["gravity"]),
         &[(1.0 + 1.2) * 9.81 + 0.5 * 1.2 * 9.81 * 0.7, 0.5 * 1.2 * 9.81 * 0.7],
         1e-12,
     );
@@ -219,9 +219,9 @@ fn mass_matrix_energy_coriolis_and_gravity() {
 #[test]
 fn gravity_override() {
     let g = json(&["gravity", "two-link", "--q", "0,0", "--gravity", "0,0,-9.81", "--json"]);
-    close(&floats(&g["C"]), &[0.0, 0.0], 1e-12);
+    close(&floats(&g["gravity"]), &[0.0, 0.0], 1e-12);
     let g = json(&["gravity", "two-link", "--q", "0,0", "--gravity=0,-1,0", "--json"]);
-    close(&floats(&g["C"]), &[2.2 + 0.42, 0.42], 1e-12);
+    close(&floats(&g["gravity"]), &[2.2 + 0.42, 0.42], 1e-12);
 }
 
 #[test]
@@ -605,4 +605,151 @@ fn help_states_units() {
     for part in ["--q", "--states", "--algo", "rad", "N·m"] {
         assert!(h.contains(part), "inverse --help lacks {part}: {h}");
     }
+}
+
+// ---------------------------------------------------------------- one vocabulary
+
+#[test]
+fn field_names_outside_terms() {
+    // The field's names everywhere but `terms`: M, g, C(q, qd); no lecture D or C keys.
+    let m = json(&["mass-matrix", "two-link", "--q", "0.3,0.2", "--json"]);
+    assert!(m.get("mass_matrix").is_some() && m.get("D").is_none(), "{m}");
+    let g = json(&["gravity", "two-link", "--q", "0.3,0.2", "--json"]);
+    assert!(g.get("gravity").is_some() && g.get("C").is_none(), "{g}");
+    let c = json(&["coriolis", "two-link", "--q", "0.3,0.2", "--qd", "1,2", "--json"]);
+    assert!(c.get("coriolis").is_some(), "{c}");
+    let text = ok(&["mass-matrix", "two-link", "--q", "0.3,0.2"]);
+    assert!(text.starts_with("M(q) (joint-space mass matrix"), "{text}");
+    let text = ok(&["gravity", "two-link", "--q", "0.3,0.2"]);
+    assert!(text.starts_with("g(q) (gravity torques"), "{text}");
+    let text = ok(&["coriolis", "two-link", "--q", "0.3,0.2", "--qd", "1,2"]);
+    assert!(text.starts_with("C(q, qd) (Coriolis matrix"), "{text}");
+    for t in [
+        ok(&["mass-matrix", "two-link", "--q", "0.3,0.2"]),
+        ok(&["gravity", "two-link", "--q", "0.3,0.2"]),
+        ok(&["info", "two-link"]),
+        ok(&["energy", "two-link", "--q", "0.3,0.2", "--qd", "1,2"]),
+    ] {
+        assert!(!t.contains("D (") && !t.contains("C (") && !t.contains("D(q)"), "{t}");
+    }
+    // Batch headers: g1..gn for gravity, m/c for the matrices.
+    let dir = tempfile::tempdir().unwrap();
+    let input = write(dir.path(), "in.csv", STATES);
+    assert!(ok(&["gravity", "two-link", "--states", s(&input)]).starts_with("g1,g2\n"));
+    // The help of `mass-matrix` and `gravity` names the field first, the lecture in brackets.
+    let h = ok(&["--help"]);
+    assert!(
+        h.contains("mass matrix M(q) (the lecture's D)") && h.contains("g(q) (the lecture's C)"),
+        "{h}"
+    );
+}
+
+// ---------------------------------------------------------------- 0-DOF models
+
+const RIGID: &str = r#"<robot name="rigid"><link name="base"/>
+  <link name="b"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="weld" type="fixed"><parent link="base"/><child link="b"/></joint></robot>"#;
+
+#[test]
+fn zero_dof_model_gives_empty_answers_or_clear_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let m = write(dir.path(), "rigid.urdf", RIGID);
+    let m = s(&m);
+    assert_eq!(json(&["info", m, "--json"])["dof"], 0);
+    assert!(ok(&["info", m]).contains("(no moving joints)"));
+    // Empty vectors, given as `--q ""` or left out.
+    for args in [
+        vec!["inverse", m, "--q", "", "--qd", "", "--qdd", "", "--json"],
+        vec!["inverse", m, "--json"],
+    ] {
+        let v = json(&args);
+        assert_eq!(v["tau"], Value::Array(vec![]), "{v}");
+    }
+    assert_eq!(json(&["forward", m, "--q", "", "--json"])["qdd"], Value::Array(vec![]));
+    assert_eq!(json(&["gravity", m, "--q", "", "--json"])["gravity"], Value::Array(vec![]));
+    assert_eq!(json(&["mass-matrix", m, "--q", "", "--json"])["mass_matrix"], Value::Array(vec![]));
+    assert_eq!(json(&["coriolis", m, "--json"])["coriolis"], Value::Array(vec![]));
+    let en = json(&["energy", m, "--q", "", "--qd", "", "--json"]);
+    assert_eq!((en["kinetic_energy"].as_f64(), en["potential_energy"].as_f64()), (Some(0.0), Some(0.0)));
+    let t = json(&["terms", m, "--q", "", "--json"]);
+    assert_eq!(t["D"], Value::Array(vec![]));
+    assert!(ok(&["inverse", m]).contains("(no joints)"));
+    assert!(ok(&["terms", m]).contains("(0 × 0: no joints)"));
+    // A value where none is expected is still an error.
+    fails(&["gravity", m, "--q", "0.1"], &["--q", "expected 0", "got 1"]);
+    fails(&["bench", m], &["rigid", "no joints", "nothing to time"]);
+    // Batches: energies are rows of zeros; a batch with no output columns is an error.
+    let input = write(dir.path(), "in.csv", "t\n1\n2\n");
+    assert_eq!(ok(&["energy", m, "--states", s(&input)]), "kinetic,potential\n0.0,0.0\n0.0,0.0\n");
+    let out = dir.path().join("out.csv");
+    fails(
+        &["inverse", m, "--states", s(&input), "--output", s(&out)],
+        &["rigid", "no joints", "no columns"],
+    );
+    assert!(!out.exists());
+}
+
+// ---------------------------------------------------------------- bench
+
+#[test]
+fn bench_samples_infinite_and_huge_limits() {
+    let dir = tempfile::tempdir().unwrap();
+    let toml = write(
+        dir.path(),
+        "huge.toml",
+        &dh_link("mass = 1.0\ninertia = [0.1, 0.1, 0.1, 0.0, 0.0, 0.0]\nqlim = [-1e308, 1e308]"),
+    );
+    let v = json(&["bench", s(&toml), "--json", "--reps", "1", "--min-rep-ms", "0", "--only", "rnea"]);
+    assert!(v["rnea"]["median_ns"].as_f64().unwrap() > 0.0, "{v}");
+    for (name, lower, upper) in [("low", "-inf", "1"), ("high", "-1", "inf"), ("both", "-1e308", "1e308")] {
+        let urdf = write(
+            dir.path(),
+            &format!("{name}.urdf"),
+            &format!(
+                r#"<robot name="x"><link name="a"/><link name="b"><inertial><mass value="1"/>
+                   <inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+                   <joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
+                   <limit lower="{lower}" upper="{upper}" effort="1" velocity="1"/></joint></robot>"#
+            ),
+        );
+        let o = rodyn(&["bench", s(&urdf), "--json", "--reps", "1", "--min-rep-ms", "0", "--only", "aba"]);
+        let err = stderr(&o);
+        assert!(!err.contains("panicked"), "{name}: {err}");
+        // A loader may refuse an infinite limit (with a message naming it); it must not panic.
+        if o.status.success() {
+            let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
+            assert!(v["aba"]["median_ns"].as_f64().unwrap() > 0.0, "{v}");
+        } else {
+            assert!(err.contains("limit") || err.contains("lower") || err.contains("upper"), "{err}");
+        }
+    }
+}
+
+#[test]
+fn bench_options_are_validated() {
+    fails(&["bench", "two-link", "--reps", "0"], &["--reps", "0", "1..=1000000"]);
+    fails(
+        &["bench", "two-link", "--min-rep-ms", "18446744073709551615"],
+        &["--min-rep-ms", "0..=600000"],
+    );
+    fails(&["bench", "two-link", "--only", "rnea,fft"], &["--only", "fft", "lagrange-euler"]);
+    fails(&["bench", "two-link", "--throughput=-1"], &["--throughput"]);
+    // The algorithm names, and the JSON's key for each, with the old spelling accepted.
+    let v = json(&[
+        "bench",
+        "two-link",
+        "--json",
+        "--reps",
+        "1",
+        "--min-rep-ms",
+        "0",
+        "--only",
+        "lagrange_euler,crba",
+    ]);
+    let keys: Vec<&String> = v.as_object().unwrap().keys().collect();
+    assert!(v["lagrange_euler"]["median_ns"].is_f64() && v["crba"]["median_ns"].is_f64(), "{v}");
+    assert!(v.get("rnea").is_none(), "{keys:?}");
+    assert!(matches!(v["clock"].as_str(), Some("thread_cpu") | Some("wall")), "{v}");
+    let text = ok(&["bench", "two-link", "--reps", "1", "--min-rep-ms", "0", "--only", "rnea"]);
+    assert!(text.contains("1 repetitions") && text.contains("thread CPU time"), "{text}");
 }
