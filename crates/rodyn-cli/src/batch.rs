@@ -382,11 +382,32 @@ pub fn run(model: &Model, quantity: Quantity, input: &Path, output: Option<&Path
     }
     let prefixes: Vec<&str> = quantity.inputs().iter().map(|b| b.flag()).collect();
     let mut states = StatesReader::open(input, &prefixes, n)?;
-    let StatesReader { name, reader, columns } = &mut states;
-    let columns = &*columns;
     let mut sink = Sink::new(output, input)?;
-    sink.write_all(format!("{}\n", quantity.output_header(n).join(",")).as_bytes())?;
     let bar = progress(input);
+    let result = stream(model, quantity, input, &mut states, &mut sink, &bar);
+    bar.finish_and_clear();
+    match result {
+        Ok(()) => sink.finish(),
+        Err(e) => {
+            sink.abandon();
+            Err(e)
+        }
+    }
+}
+
+/// Reads, evaluates and writes every row (the pipeline of [`run`]).
+fn stream(
+    model: &Model,
+    quantity: Quantity,
+    input: &Path,
+    states: &mut StatesReader<File>,
+    sink: &mut Sink,
+    bar: &ProgressBar,
+) -> Result<()> {
+    let n = model.nv();
+    let StatesReader { name, reader, columns } = states;
+    let columns = &*columns;
+    sink.write_all(format!("{}\n", quantity.output_header(n).join(",")).as_bytes())?;
     let (mut cur, mut next) = (Chunk::default(), Chunk::default());
     let (mut lines, mut done): (Vec<String>, Vec<String>) = (Vec::new(), Vec::new());
     let mut done_len = 0;
@@ -413,6 +434,5 @@ pub fn run(model: &Model, quantity: Quantity, input: &Path, output: Option<&Path
     for line in &done[..done_len] {
         sink.write_all(line.as_bytes())?;
     }
-    bar.finish_and_clear();
-    sink.finish()
+    Ok(())
 }

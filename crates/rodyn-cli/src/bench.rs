@@ -5,7 +5,7 @@
 use crate::batch::StatesReader;
 use crate::clock::Clock;
 use crate::text::clean;
-use anyhow::{bail, Result};
+use anyhow::{bail, Context, Result};
 use rand::{rngs::StdRng, Rng, SeedableRng};
 use rodyn::algorithms as alg;
 use rodyn::lagrange_euler::{self as le, LeData};
@@ -182,7 +182,10 @@ fn throughput(model: &Model, states: &[f64], calls: usize, threads: usize) -> Re
     Ok(calls as f64 / start.elapsed().as_secs_f64())
 }
 
-/// Times the algorithms of `opts` on `model` and writes the report to `w`.
+/// The context of an error writing the report.
+const OUT: &str = "writing to stdout";
+
+/// Times the algorithms of `opts` on `model` and writes the report to `w` (stdout).
 pub fn run(w: &mut dyn Write, model: &Model, states: Option<&Path>, opts: &Options) -> Result<()> {
     let Options {
         reps,
@@ -209,7 +212,7 @@ pub fn run(w: &mut dyn Write, model: &Model, states: Option<&Path>, opts: &Optio
             "{}: {n} DOF, {count} states, {reps} repetitions, median ns per call ({})",
             clean(model.name()),
             clock.describe()
-        )?;
+        ).context(OUT)?;
     }
     let mut data = Data::new(model);
     let needs_le = only.is_empty() || only.contains(&Algorithm::LagrangeEuler);
@@ -256,8 +259,8 @@ pub fn run(w: &mut dyn Write, model: &Model, states: Option<&Path>, opts: &Optio
         };
         let name = algo.key();
         if !json {
-            writeln!(w, "  {name:<15} {median:>10.1} ns   (min {min:.1}, max {max:.1})")?;
-            w.flush()?;
+            writeln!(w, "  {name:<15} {median:>10.1} ns   (min {min:.1}, max {max:.1})").context(OUT)?;
+            w.flush().context(OUT)?;
         }
         results.insert(
             name.to_string(),
@@ -270,14 +273,14 @@ pub fn run(w: &mut dyn Write, model: &Model, states: Option<&Path>, opts: &Optio
         let one = throughput(model, &states, opts.throughput, 1)?;
         by_threads.insert("1".into(), Value::from(one));
         if !json {
-            writeln!(w, "throughput, {} RNEA calls in memory (wall time):", opts.throughput)?;
-            writeln!(w, "  1 thread   {one:>14.0} states/s")?;
+            writeln!(w, "throughput, {} RNEA calls in memory (wall time):", opts.throughput).context(OUT)?;
+            writeln!(w, "  1 thread   {one:>14.0} states/s").context(OUT)?;
         }
         if cores > 1 {
             let all = throughput(model, &states, opts.throughput, cores)?;
             by_threads.insert(cores.to_string(), Value::from(all));
             if !json {
-                writeln!(w, "  {cores} threads  {all:>14.0} states/s   (speed-up {:.2})", all / one)?;
+                writeln!(w, "  {cores} threads  {all:>14.0} states/s   (speed-up {:.2})", all / one).context(OUT)?;
             }
         }
         results.insert(
@@ -290,8 +293,10 @@ pub fn run(w: &mut dyn Write, model: &Model, states: Option<&Path>, opts: &Optio
         results.insert("dof".into(), Value::from(n));
         results.insert("states".into(), Value::from(count));
         results.insert("clock".into(), Value::from(clock.key()));
-        serde_json::to_writer_pretty(&mut *w, &Value::Object(results))?;
-        writeln!(w)?;
+        serde_json::to_writer_pretty(&mut *w, &Value::Object(results))
+            .map_err(std::io::Error::from)
+            .context(OUT)?;
+        writeln!(w).context(OUT)?;
     }
     Ok(())
 }

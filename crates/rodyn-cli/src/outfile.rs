@@ -196,6 +196,14 @@ impl Sink {
         }
     }
 
+    /// Gives up after an error: output still buffered for stdout is dropped (not flushed), a
+    /// temporary file is removed.
+    pub fn abandon(self) {
+        if let Sink::Stdout(w) = self {
+            let _ = w.into_parts();
+        }
+    }
+
     /// Flushes, and for a file renames the temporary file over the target.
     pub fn finish(self) -> Result<()> {
         match self {

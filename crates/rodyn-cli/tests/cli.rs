@@ -753,3 +753,294 @@ fn bench_options_are_validated() {
     let text = ok(&["bench", "two-link", "--reps", "1", "--min-rep-ms", "0", "--only", "rnea"]);
     assert!(text.contains("1 repetitions") && text.contains("thread CPU time"), "{text}");
 }
+
+// ---------------------------------------------------------------- closed or full stdout
+
+/// Every non-batch command (and a batch to stdout), quick settings.
+fn every_command() -> Vec<Vec<&'static str>> {
+    let q = "0.1,-0.4,0.7,-1.2,0.3,0.9";
+    vec![
+        vec!["models"],
+        vec!["models", "--json"],
+        vec!["info", "panda"],
+        vec!["info", "panda", "--json"],
+        vec!["inverse", "ur5", "--q", q, "--qd", q, "--qdd", q],
+        vec!["forward", "ur5", "--q", q, "--qd", q, "--tau", q, "--json"],
+        vec!["terms", "ur5", "--q", q, "--qd", q],
+        vec!["mass-matrix", "ur5", "--q", q],
+        vec!["coriolis", "ur5", "--q", q, "--qd", q],
+        vec!["gravity", "ur5", "--q", q, "--json"],
+        vec!["energy", "ur5", "--q", q, "--qd", q],
+        vec!["bench", "two-link", "--reps", "1", "--min-rep-ms", "0", "--only", "rnea"],
+        vec!["bench", "two-link", "--reps", "1", "--min-rep-ms", "0", "--only", "rnea", "--json"],
+    ]
+}
+
+#[test]
+fn full_stdout_is_an_error_on_stderr() {
+    for args in every_command() {
+        let o = Command::new(env!("CARGO_BIN_EXE_rodyn"))
+            .args(&args)
+            .stdout(std::fs::File::create("/dev/full").unwrap())
+            .output()
+            .unwrap();
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(1), "{args:?}: {err}");
+        assert!(
+            err.starts_with("error: ") && err.contains("writing to stdout") && err.contains("No space left"),
+            "{args:?}: {err}"
+        );
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+    }
+}
+
+#[test]
+fn closed_pipe_ends_quietly_with_141() {
+    let dir = tempfile::tempdir().unwrap();
+    let mut csv = String::from("q1,q2,qd1,qd2,qdd1,qdd2\n");
+    for _ in 0..50_000 {
+        csv += "0.1,0.2,0.3,0.4,0.5,0.6\n";
+    }
+    let input = write(dir.path(), "in.csv", &csv);
+    let mut all = every_command();
+    all.push(vec!["inverse", "two-link", "--states", s(&input)]);
+    for args in all {
+        // The reading end is closed before rodyn starts: its first write fails with EPIPE.
+        let (reader, writer) = std::io::pipe().unwrap();
+        drop(reader);
+        let o = Command::new(env!("CARGO_BIN_EXE_rodyn"))
+            .args(&args)
+            .stdout(writer)
+            .output()
+            .unwrap();
+        assert_eq!(o.status.code(), Some(141), "{args:?}: {}", stderr(&o));
+        assert_eq!(stderr(&o), "", "{args:?}");
+    }
+    // And a reader that goes after the first line of a long output (`| head -1`).
+    let mut child = Command::new(env!("CARGO_BIN_EXE_rodyn"))
+        .args(["inverse", "two-link", "--states", s(&input)])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = String::new();
+    std::io::BufRead::read_line(&mut std::io::BufReader::new(child.stdout.take().unwrap()), &mut first).unwrap();
+    assert_eq!(first, "tau1,tau2\n");
+    let o = child.wait_with_output().unwrap();
+    assert_eq!(o.status.code(), Some(141), "{}", stderr(&o));
+    assert_eq!(stderr(&o), "");
+}
+
+// ---------------------------------------------------------------- non-finite results
+
+#[test]
+fn non_finite_results_are_errors_naming_the_quantity() {
+    let z = "0,0";
+    fails(
+        &["inverse", "two-link", "--q", z, "--qd", "1e200,0", "--qdd", z],
+        &["tau", "not finite", "tau1", "too large"],
+    );
+    fails(
+        &["inverse", "two-link", "--q", z, "--qd", "1e200,0", "--qdd", z, "--algo", "lagrange-euler"],
+        &["tau", "not finite"],
+    );
+    let err = fails(
+        &["forward", "two-link", "--q", z, "--qd", "1e200,0", "--tau", z],
+        &["qdd", "not finite", "nonlinear effects"],
+    );
+    assert!(!err.contains("singular"), "{err}");
+    fails(
+        &["forward", "two-link", "--q", z, "--qd", "1e200,0", "--tau", z, "--algo", "cholesky"],
+        &["qdd", "not finite"],
+    );
+    fails(
+        &["gravity", "two-link", "--q", z, "--gravity", "0,1e308,0"],
+        &["gravity torques g(q)", "not finite", "g1"],
+    );
+    fails(
+        &["energy", "two-link", "--q", z, "--qd", "1e200,0"],
+        &["energy", "not finite", "kinetic"],
+    );
+    fails(
+        &["coriolis", "two-link", "--q", "0,1", "--qd", "1e308,1e308"],
+        &["Coriolis matrix", "not finite", "c1_"],
+    );
+    fails(
+        &["terms", "two-link", "--q", z, "--qd", "1e200,0"],
+        &["not finite"],
+    );
+    // A model that is too large: a = 1e200 m.
+    let dir = tempfile::tempdir().unwrap();
+    let big = write(
+        dir.path(),
+        "big.toml",
+        &dh_link("mass = 1.0\ninertia = [0.1, 0.1, 0.1, 0.0, 0.0, 0.0]").replace("a = 1.0", "a = 1e200"),
+    );
+    fails(&["mass-matrix", s(&big), "--q", "0"], &["mass matrix M(q)", "not finite", "m1_1"]);
+    // A really singular mass matrix is still reported as such.
+    let massless = write(dir.path(), "massless.toml", &dh_link("mass = 0.0"));
+    fails(&["forward", s(&massless), "--q", "0", "--qd", "0", "--tau", "1"], &["qdd", "singular"]);
+    // Batches name the row.
+    batch_fails_cleanly(
+        &long_csv("0.1,0.2,1e200,0.4,0.5,0.6"),
+        &["line 30002", "tau", "not finite"],
+    );
+}
+
+// ---------------------------------------------------------------- output files
+
+#[cfg(unix)]
+fn mode(p: &Path) -> u32 {
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::metadata(p).unwrap().permissions().mode() & 0o7777
+}
+
+#[cfg(unix)]
+#[test]
+fn output_keeps_links_modes_and_special_files() {
+    use std::os::unix::fs::{symlink, FileTypeExt, PermissionsExt};
+    let dir = tempfile::tempdir().unwrap();
+    let input = write(dir.path(), "in.csv", STATES);
+    let want = ok(&["inverse", "two-link", "--states", s(&input)]);
+    // An existing file keeps its permissions.
+    let out = write(dir.path(), "out.csv", "old");
+    std::fs::set_permissions(&out, std::fs::Permissions::from_mode(0o640)).unwrap();
+    ok(&["inverse", "two-link", "--states", s(&input), "--output", s(&out)]);
+    assert_eq!(std::fs::read_to_string(&out).unwrap(), want);
+    assert_eq!(mode(&out), 0o640);
+    // A new file gets 0666 less the umask, like any created file.
+    let new = dir.path().join("new.csv");
+    let o = Command::new("sh")
+        .arg("-c")
+        .arg(format!(
+            "umask 027 && exec {} inverse two-link --states {} --output {}",
+            env!("CARGO_BIN_EXE_rodyn"),
+            s(&input),
+            s(&new)
+        ))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(mode(&new), 0o640);
+    // A symbolic link (relative, through a second link) stays a link; its target is written.
+    let sub = dir.path().join("sub");
+    std::fs::create_dir(&sub).unwrap();
+    let target = write(&sub, "target.csv", "old");
+    std::fs::set_permissions(&target, std::fs::Permissions::from_mode(0o604)).unwrap();
+    symlink("sub/target.csv", dir.path().join("link1.csv")).unwrap();
+    let link = dir.path().join("link2.csv");
+    symlink("link1.csv", &link).unwrap();
+    ok(&["inverse", "two-link", "--states", s(&input), "--output", s(&link)]);
+    assert!(std::fs::symlink_metadata(&link).unwrap().file_type().is_symlink());
+    assert_eq!(std::fs::read_to_string(&target).unwrap(), want);
+    assert_eq!(mode(&target), 0o604);
+    // A dangling link: its target is created.
+    let dangling = dir.path().join("dangling.csv");
+    symlink("sub/created.csv", &dangling).unwrap();
+    ok(&["inverse", "two-link", "--states", s(&input), "--output", s(&dangling)]);
+    assert_eq!(std::fs::read_to_string(sub.join("created.csv")).unwrap(), want);
+    assert!(std::fs::symlink_metadata(&dangling).unwrap().file_type().is_symlink());
+    // A FIFO is written, not replaced.
+    let fifo = dir.path().join("fifo");
+    assert!(Command::new("mkfifo").arg(&fifo).status().unwrap().success());
+    let reader = {
+        let fifo = fifo.clone();
+        std::thread::spawn(move || std::fs::read_to_string(fifo).unwrap())
+    };
+    ok(&["inverse", "two-link", "--states", s(&input), "--output", s(&fifo)]);
+    assert_eq!(reader.join().unwrap(), want);
+    assert!(std::fs::symlink_metadata(&fifo).unwrap().file_type().is_fifo());
+    // A character device is written, not replaced (as root this replaced /dev/null before).
+    ok(&["inverse", "two-link", "--states", s(&input), "--output", "/dev/null"]);
+    assert!(std::fs::metadata("/dev/null").unwrap().file_type().is_char_device());
+    // A directory is refused.
+    fails(
+        &["inverse", "two-link", "--states", s(&input), "--output", s(&sub)],
+        &["is a directory"],
+    );
+    let leftovers: Vec<PathBuf> = others(dir.path(), &[])
+        .into_iter()
+        .chain(others(&sub, &[]))
+        .filter(|p| p.to_string_lossy().contains(".partial"))
+        .collect();
+    assert!(leftovers.is_empty(), "{leftovers:?}");
+}
+
+#[cfg(unix)]
+#[test]
+fn output_equal_to_input_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = write(dir.path(), "in.csv", STATES);
+    std::os::unix::fs::symlink("in.csv", dir.path().join("alias.csv")).unwrap();
+    std::fs::hard_link(&input, dir.path().join("hard.csv")).unwrap();
+    let sub = dir.path().join("sub");
+    std::fs::create_dir(&sub).unwrap();
+    let dotted = format!("{}/../in.csv", s(&sub));
+    for out in [
+        s(&input).to_string(),
+        dotted,
+        s(&dir.path().join("alias.csv")).to_string(),
+        s(&dir.path().join("hard.csv")).to_string(),
+    ] {
+        fails(
+            &["inverse", "two-link", "--states", s(&input), "--output", &out],
+            &["--output", "is the states file", "in.csv"],
+        );
+        assert_eq!(std::fs::read_to_string(&input).unwrap(), STATES, "{out}");
+    }
+}
+
+/// Sends `signal` to a batch once its temporary file exists; the file must be removed and the
+/// exit status 128 + the signal number.
+#[cfg(unix)]
+#[test]
+fn signals_remove_the_partial_file() {
+    let dir = tempfile::tempdir().unwrap();
+    // Long enough (seconds in a debug build) to be caught running.
+    let mut csv = String::from("q1,q2,q3,q4,q5,q6,q7,q8,q9\n");
+    for k in 0..300_000 {
+        csv += &format!("{},0.2,0.3,-0.4,0.5,0.6,0.7,0.01,0.02\n", k as f64 * 1e-6);
+    }
+    let input = write(dir.path(), "in.csv", &csv);
+    let out = dir.path().join("out.csv");
+    for (signal, number) in [("TERM", 15), ("INT", 2), ("HUP", 1)] {
+        let mut child = Command::new(env!("CARGO_BIN_EXE_rodyn"))
+            .args([
+                "mass-matrix",
+                "panda",
+                "--algo",
+                "lagrange-euler",
+                "--states",
+                s(&input),
+                "--output",
+                s(&out),
+            ])
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        let partial = |d: &Path| {
+            others(d, &[&input])
+                .into_iter()
+                .find(|p| p.file_name().unwrap().to_string_lossy().starts_with(".rodyn-"))
+        };
+        let start = std::time::Instant::now();
+        let tmp = loop {
+            if let Some(p) = partial(dir.path()) {
+                break p;
+            }
+            assert!(child.try_wait().unwrap().is_none(), "the batch ended before its temporary file was seen");
+            assert!(start.elapsed().as_secs() < 60, "no temporary file appeared");
+            std::thread::sleep(std::time::Duration::from_millis(2));
+        };
+        assert!(tmp.to_string_lossy().ends_with(".partial"), "{tmp:?}");
+        let killed = Command::new("kill")
+            .args([&format!("-{signal}"), &child.id().to_string()])
+            .status()
+            .unwrap();
+        assert!(killed.success());
+        let o = child.wait_with_output().unwrap();
+        assert_eq!(o.status.code(), Some(128 + number), "SIG{signal}: {}", stderr(&o));
+        assert!(partial(dir.path()).is_none(), "SIG{signal} left {tmp:?}");
+        assert!(!out.exists(), "SIG{signal} left an output file");
+    }
+}
