@@ -1044,3 +1044,99 @@ fn signals_remove_the_partial_file() {
         assert!(!out.exists(), "SIG{signal} left an output file");
     }
 }
+
+// ---------------------------------------------------------------- CSV
+
+#[test]
+fn csv_duplicate_and_foreign_joint_columns() {
+    batch_fails_cleanly(
+        "q1,q2,qd1,qd2,qdd1,qdd2,q1\n0,0,0,0,0,0,1\n",
+        &["columns 1 and 7", "both named `q1`"],
+    );
+    // A 3-joint states file for the 2-joint arm: q3.. name joints it does not have.
+    batch_fails_cleanly(
+        "q1,q2,q3,qd1,qd2,qd3,qdd1,qdd2,qdd3,tau3\n0,0,0,0,0,0,0,0,0,0\n",
+        &["q3, qd3, qdd3, tau3", "2-joint model does not have", "1..2"],
+    );
+    batch_fails_cleanly(
+        "q0,q1,q2,qd1,qd2,qdd1,qdd2\n0,0,0,0,0,0,0\n",
+        &["column q0", "does not have"],
+    );
+    // Other extra columns stay fine (`extra`, `qx`, `tau_max`, `q1b`).
+    let dir = tempfile::tempdir().unwrap();
+    let input = write(
+        dir.path(),
+        "in.csv",
+        "time,q1,q2,qx,tau_max,q1b,qd1,qd2,qdd1,qdd2\n0,0.1,0.2,9,9,9,0,0,0,0\n",
+    );
+    let out = ok(&["inverse", "two-link", "--states", s(&input)]);
+    let row: Vec<f64> = out.lines().nth(1).unwrap().split(',').map(|x| x.parse().unwrap()).collect();
+    close(&row, &two_link_tau([0.1, 0.2], [0.0; 2], [0.0; 2]), 1e-12);
+}
+
+#[test]
+fn csv_invalid_utf8_names_row_column_and_bytes() {
+    let dir = tempfile::tempdir().unwrap();
+    let input = dir.path().join("states.csv");
+    std::fs::write(&input, b"q1,q2,qd1,qd2,qdd1,qdd2\n0,0,0,0,0,0\n0,1\xff5,0,0,0,0\n").unwrap();
+    let out = dir.path().join("out.csv");
+    fails(
+        &["inverse", "two-link", "--states", s(&input), "--output", s(&out)],
+        &["states.csv", "line 3", "column `q2`", "`1\u{fffd}5`", "not valid UTF-8"],
+    );
+    assert!(!out.exists());
+}
+
+#[test]
+fn csv_line_length_is_capped() {
+    // A 2 MiB line: an error naming it, before the reader's buffers grow with it.
+    let mut csv = String::from("q1,q2,qd1,qd2,qdd1,qdd2\n0,0,0,0,0,0\n0,0,0,0,0,");
+    csv.push_str(&"1".repeat(2 << 20));
+    csv.push('\n');
+    batch_fails_cleanly(&csv, &["line 3 is longer than 1 MiB"]);
+    // A long header too.
+    let header = format!("q1,q2,qd1,qd2,qdd1,qdd2,{}\n", "x".repeat(2 << 20));
+    batch_fails_cleanly(&header, &["line 1 is longer than 1 MiB"]);
+    // A line of just under 1 MiB is fine (an extra column holding a long note).
+    let dir = tempfile::tempdir().unwrap();
+    let row = format!("0.1,0.2,0,0,0,0,{}\n", "y".repeat((1 << 20) - 20));
+    let input = write(dir.path(), "in.csv", &format!("q1,q2,qd1,qd2,qdd1,qdd2,note\n{row}{row}"));
+    assert_eq!(ok(&["inverse", "two-link", "--states", s(&input)]).lines().count(), 3);
+}
+
+// ---------------------------------------------------------------- messages
+
+#[test]
+fn names_from_files_are_escaped_and_cut() {
+    let dir = tempfile::tempdir().unwrap();
+    let evil = "a\\n  2 forged\\u001b[31m\\u202e";
+    let long = "n".repeat(500);
+    let p = write(
+        dir.path(),
+        "evil.toml",
+        &format!(
+            "name = \"robot\\u001b]0;title\\u0007\"\nconvention = \"standard\"\n\
+             [[links]]\njoint = \"revolute\"\na = 1.0\nalpha = 0.0\nd = 0.0\ntheta = 0.0\nmass = 1.0\nname = \"{evil}\"\n\
+             [[links]]\njoint = \"revolute\"\na = 1.0\nalpha = 0.0\nd = 0.0\ntheta = 0.0\nmass = 1.0\nname = \"{long}\"\n"
+        ),
+    );
+    for text in [
+        ok(&["info", s(&p)]),
+        ok(&["gravity", s(&p), "--q", "0,0"]),
+        ok(&["terms", s(&p), "--q", "0,0", "--qd", "0,0"]),
+    ] {
+        assert!(!text.contains('\u{1b}') && !text.contains('\u{7}') && !text.contains('\u{202e}'), "{text:?}");
+        assert!(!text.contains("\n  2 forged"), "{text}");
+        assert!(text.contains("a\\n  2 forged\\u{1b}[31m\\u{202e}"), "{text}");
+        assert!(text.contains(&format!("{}…(500 bytes)", "n".repeat(80))) && !text.contains(&long), "{text}");
+    }
+    assert!(ok(&["info", s(&p)]).contains("robot\\u{1b}]0;title\\u{7}"));
+    // JSON keeps the names exactly (escaped by JSON itself).
+    let v = json(&["info", s(&p), "--json"]);
+    assert_eq!(v["joints"][0]["name"], "a\n  2 forged\u{1b}[31m\u{202e}");
+    assert_eq!(v["joints"][1]["name"], long.as_str());
+    // Errors echo CSV text escaped too.
+    let csv = write(dir.path(), "bad.csv", "q1,q2\n0,\u{1b}[2J\n");
+    let err = fails(&["gravity", s(&p), "--states", s(&csv)], &["column `q2`", "\\u{1b}[2J"]);
+    assert!(!err.contains('\u{1b}'), "{err:?}");
+}
