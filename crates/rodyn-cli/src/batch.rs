@@ -257,13 +257,6 @@ impl<R: Read> StatesReader<R> {
         }
         Ok(all)
     }
-
-    /// Rows read so far (for tests of the parser).
-    #[cfg(test)]
-    pub fn rows(&mut self) -> Result<usize> {
-        let w = self.columns.width().max(1);
-        Ok(self.read_all()?.len() / w)
-    }
 }
 
 /// Reads the next chunk of up to `CHUNK` rows or `CHUNK_BYTES` bytes (not yet parsed) into
@@ -435,4 +428,189 @@ fn stream(
         sink.write_all(line.as_bytes())?;
     }
     Ok(())
+}
+
+/// The states reader under random and mutated input: never a panic; either rows of finite
+/// numbers (exactly those written, for an unmutated file) or an error naming the file; and
+/// the line cap fails exactly on the first line that is too long.
+#[cfg(test)]
+mod fuzz {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// A reader that hands out its bytes in the given chunk sizes (as a pipe or a slow disk).
+    struct Chunked<'a> {
+        data: &'a [u8],
+        sizes: Vec<usize>,
+        k: usize,
+    }
+
+    impl Read for Chunked<'_> {
+        fn read(&mut self, buf: &mut [u8]) -> io::Result<usize> {
+            let want = self.sizes.get(self.k).copied().unwrap_or(usize::MAX).max(1);
+            self.k += 1;
+            let n = want.min(buf.len()).min(self.data.len());
+            buf[..n].copy_from_slice(&self.data[..n]);
+            self.data = &self.data[n..];
+            Ok(n)
+        }
+    }
+
+    fn csv_of(rows: &[Vec<f64>], n: usize, extra: bool) -> String {
+        let mut s = String::new();
+        let mut names: Vec<String> = ["q", "qd", "qdd", "tau"]
+            .iter()
+            .flat_map(|p| (1..=n).map(move |i| format!("{p}{i}")))
+            .collect();
+        if extra {
+            names.insert(1, "note".into());
+        }
+        s += &names.join(",");
+        s.push('\n');
+        let mut buf = ryu::Buffer::new();
+        for r in rows {
+            let mut cells: Vec<String> = r.iter().map(|x| buf.format(*x).to_string()).collect();
+            if extra {
+                cells.insert(1, "\"a, b\"".into());
+            }
+            s += &cells.join(",");
+            s.push('\n');
+        }
+        s
+    }
+
+    /// One edit of a byte string: insert, delete or replace a byte, or splice in a token
+    /// that CSV and number parsing treat specially.
+    #[derive(Debug, Clone)]
+    enum Edit {
+        Insert(usize, u8),
+        Delete(usize),
+        Replace(usize, u8),
+        Splice(usize, &'static str),
+    }
+
+    fn edit() -> impl Strategy<Value = Edit> {
+        let token = prop::sample::select(vec![
+            ",", "\n", "\r\n", "\"", "\"\"", "NaN", "inf", "-", "1e999", "q1", "q3", "tau0", "\u{feff}", "\u{1b}[2J",
+            "\u{ff}", "0x1", " ", "",
+        ]);
+        prop_oneof![
+            (any::<usize>(), any::<u8>()).prop_map(|(i, b)| Edit::Insert(i, b)),
+            any::<usize>().prop_map(Edit::Delete),
+            (any::<usize>(), any::<u8>()).prop_map(|(i, b)| Edit::Replace(i, b)),
+            (any::<usize>(), token).prop_map(|(i, t)| Edit::Splice(i, t)),
+        ]
+    }
+
+    fn apply(bytes: &mut Vec<u8>, e: &Edit) {
+        let at = |i: usize, len: usize| if len == 0 { 0 } else { i % (len + 1) };
+        match *e {
+            Edit::Insert(i, b) => bytes.insert(at(i, bytes.len()), b),
+            Edit::Delete(i) if !bytes.is_empty() => {
+                let k = i % bytes.len();
+                bytes.remove(k);
+            }
+            Edit::Replace(i, b) if !bytes.is_empty() => {
+                let k = i % bytes.len();
+                bytes[k] = b;
+            }
+            Edit::Splice(i, t) => {
+                let k = at(i, bytes.len());
+                bytes.splice(k..k, t.bytes());
+            }
+            _ => {}
+        }
+    }
+
+    /// Reads `bytes` as a states file of an `n`-joint model and checks the outcome.
+    fn check(bytes: &[u8], sizes: Vec<usize>, n: usize) -> Result<Option<Vec<f64>>, TestCaseError> {
+        let input = Chunked { data: bytes, sizes, k: 0 };
+        let result = StatesReader::new("fuzz.csv", input, &["q", "qd", "qdd", "tau"], n).and_then(|mut r| {
+            let w = r.columns.width();
+            r.read_all().map(|v| (v, w))
+        });
+        match result {
+            Ok((values, w)) => {
+                prop_assert_eq!(values.len() % w.max(1), 0);
+                prop_assert!(values.iter().all(|x| x.is_finite()));
+                Ok(Some(values))
+            }
+            Err(e) => {
+                let msg = format!("{e:#}");
+                prop_assert!(msg.starts_with("fuzz.csv: "), "{}", msg);
+                prop_assert!(msg.len() < 2000, "message too long: {}", msg.len());
+                prop_assert!(!msg.chars().any(|c| c.is_control()), "raw control character: {:?}", msg);
+                Ok(None)
+            }
+        }
+    }
+
+    fn state(n: usize) -> impl Strategy<Value = Vec<f64>> {
+        prop::collection::vec(
+            prop_oneof![-10.0..10.0f64, any::<f64>().prop_filter("finite", |x| x.is_finite())],
+            4 * n,
+        )
+    }
+
+    proptest! {
+        #[test]
+        fn valid_files_read_back_exactly(
+            rows in (1usize..4).prop_flat_map(|n| prop::collection::vec(state(n), 0..20).prop_map(move |r| (n, r))),
+            extra in any::<bool>(),
+            sizes in prop::collection::vec(1usize..64, 0..50),
+        ) {
+            let (m, rows) = rows;
+            let text = csv_of(&rows, m, extra);
+            let got = check(text.as_bytes(), sizes, m)?;
+            prop_assert_eq!(got, Some(rows.concat()));
+        }
+
+        #[test]
+        fn mutated_files_never_panic(
+            rows in prop::collection::vec(state(2), 0..8),
+            edits in prop::collection::vec(edit(), 1..8),
+            n in 0usize..4,
+            sizes in prop::collection::vec(1usize..64, 0..20),
+        ) {
+            let mut bytes = csv_of(&rows, 2, false).into_bytes();
+            for e in &edits {
+                apply(&mut bytes, e);
+            }
+            check(&bytes, sizes, n)?;
+        }
+
+        #[test]
+        fn random_bytes_never_panic(
+            bytes in prop::collection::vec(any::<u8>(), 0..512),
+            n in 0usize..3,
+        ) {
+            check(&bytes, vec![], n)?;
+        }
+
+        #[test]
+        fn line_cap_fails_exactly_on_the_first_long_line(
+            bytes in prop::collection::vec(prop_oneof![Just(b'\n'), Just(b'x'), any::<u8>()], 0..400),
+            limit in 1usize..40,
+            sizes in prop::collection::vec(1usize..50, 0..40),
+        ) {
+            let first_long = bytes
+                .split(|&b| b == b'\n')
+                .position(|line| line.len() > limit)
+                .map(|k| k as u64 + 1);
+            let mut r = LineCap::new(Chunked { data: &bytes, sizes, k: 0 }, limit);
+            let mut out = Vec::new();
+            let got = r.read_to_end(&mut out);
+            match first_long {
+                None => {
+                    prop_assert!(got.is_ok());
+                    prop_assert_eq!(&out, &bytes);
+                }
+                Some(line) => {
+                    let e = got.expect_err("a long line must fail");
+                    let long = e.get_ref().and_then(|i| i.downcast_ref::<LineTooLong>()).map(|l| l.0);
+                    prop_assert_eq!(long, Some(line));
+                }
+            }
+        }
+    }
 }
