@@ -1,18 +1,22 @@
 //! Shared by the criterion benchmarks.
 
-/// Thread CPU time in ns (`CLOCK_THREAD_CPUTIME_ID`: time the thread is descheduled is not
-/// counted, as in the Pinocchio anchor's benchmark). Falls back to wall time elsewhere.
-#[cfg(target_os = "linux")]
+/// Thread CPU time in ns (time the thread is descheduled is not counted, as in the Pinocchio
+/// anchor's benchmark), from the `cpu-time` crate — the clock `rodyn bench` uses too. Where
+/// the platform has no thread CPU clock it falls back to wall time and says so on stderr, once.
 pub fn thread_cpu_ns() -> u64 {
-    let mut ts = libc::timespec { tv_sec: 0, tv_nsec: 0 };
-    // SAFETY: clock_gettime writes one timespec into `ts`, which we own.
-    unsafe { libc::clock_gettime(libc::CLOCK_THREAD_CPUTIME_ID, &mut ts) };
-    ts.tv_sec as u64 * 1_000_000_000 + ts.tv_nsec as u64
+    #[cfg(any(unix, windows))]
+    if let Ok(t) = cpu_time::ThreadTime::try_now() {
+        return t.as_duration().as_nanos() as u64;
+    }
+    wall_ns()
 }
 
-#[cfg(not(target_os = "linux"))]
-pub fn thread_cpu_ns() -> u64 {
+fn wall_ns() -> u64 {
     use std::sync::OnceLock;
     static T0: OnceLock<std::time::Instant> = OnceLock::new();
-    T0.get_or_init(std::time::Instant::now).elapsed().as_nanos() as u64
+    let t0 = T0.get_or_init(|| {
+        eprintln!("note: no thread CPU clock here: timing wall time instead");
+        std::time::Instant::now()
+    });
+    t0.elapsed().as_nanos() as u64
 }
