@@ -33,7 +33,7 @@ use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use rodyn::algorithms::{aba, crba, rnea};
 use rodyn::lagrange_euler::{inverse_dynamics, LeData};
-use rodyn::{Data, Inertia, Joint, JointType, Model, Pose};
+use rodyn::{Data, Inertia, Joint, JointType, Model, Transform};
 use std::hint::black_box;
 use std::time::Duration;
 
@@ -68,19 +68,13 @@ fn random_chain(n: usize) -> Model {
     for i in 0..n {
         let prismatic = rng.gen_bool(0.25);
         let offset = unit_vector(&mut rng) * rng.gen_range(0.1..0.3);
-        joints.push(Joint {
-            name: format!("j{}", i + 1),
-            kind: if prismatic {
-                JointType::Prismatic
-            } else {
-                JointType::Revolute
-            },
-            axis: unit_vector(&mut rng),
-            parent: i.checked_sub(1),
-            placement: Pose::new(rotation(&mut rng), offset),
-            limits: None,
-            continuous: false,
-            mimic: None,
+        let axis = unit_vector(&mut rng);
+        let placement = Transform::new(rotation(&mut rng), offset);
+        let (name, parent) = (format!("j{}", i + 1), i.checked_sub(1));
+        joints.push(if prismatic {
+            Joint::prismatic(name, parent, placement, axis)
+        } else {
+            Joint::revolute(name, parent, placement, axis)
         });
         // Principal moments a, b, c with |a − b| ≤ c ≤ a + b (a physical body).
         let a: f64 = rng.gen_range(0.01..0.05);

@@ -29,7 +29,7 @@
 use crate::error::{Error, Result};
 use crate::inertia::{Axis, Inertia, Shape};
 use crate::model::{Joint, JointType, Model};
-use crate::pose::Pose;
+use crate::spatial::Transform;
 use nalgebra::{Matrix3, Vector3};
 use serde::Deserialize;
 use std::path::Path;
@@ -312,29 +312,28 @@ pub fn build_dh_model(name: &str, convention: Convention, rows: &[DhRow], gravit
     let mut joints = Vec::with_capacity(rows.len());
     let mut bodies = Vec::with_capacity(rows.len());
     for (i, r) in rows.iter().enumerate() {
-        let joint_offset = Pose::rot_z(r.theta).compose(&Pose::translation(0.0, 0.0, r.d));
-        let tail = Pose::translation(r.a, 0.0, 0.0).compose(&Pose::rot_x(r.alpha));
+        let joint_offset = Transform::rot_z(r.theta).compose(&Transform::translation(0.0, 0.0, r.d));
+        let tail = Transform::translation(r.a, 0.0, 0.0).compose(&Transform::rot_x(r.alpha));
         let (placement, body) = match convention {
             Convention::Standard => {
                 // From body i−1's frame to DH frame i−1 is the previous row's Tx(a) Rx(α).
                 let lead = match i {
-                    0 => Pose::identity(),
-                    _ => Pose::translation(rows[i - 1].a, 0.0, 0.0).compose(&Pose::rot_x(rows[i - 1].alpha)),
+                    0 => Transform::identity(),
+                    _ => Transform::translation(rows[i - 1].a, 0.0, 0.0).compose(&Transform::rot_x(rows[i - 1].alpha)),
                 };
                 (lead.compose(&joint_offset), r.inertia.transformed(&tail))
             }
             Convention::Modified => (tail.compose(&joint_offset), r.inertia),
         };
-        joints.push(Joint {
-            name: r.name.clone(),
-            kind: r.kind,
-            axis: Vector3::z(),
-            parent: if i == 0 { None } else { Some(i - 1) },
-            placement,
-            limits: r.limits,
-            continuous: false,
-            mimic: None,
-        });
+        let parent = if i == 0 { None } else { Some(i - 1) };
+        let mut joint = match r.kind {
+            JointType::Revolute => Joint::revolute(r.name.clone(), parent, placement, Vector3::z()),
+            JointType::Prismatic => Joint::prismatic(r.name.clone(), parent, placement, Vector3::z()),
+        };
+        if let Some((lower, upper)) = r.limits {
+            joint = joint.with_limits(lower, upper);
+        }
+        joints.push(joint);
         bodies.push(body);
     }
     Model::new(name, joints, bodies, gravity)

@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 /// The error type of every fallible rodyn call.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum Error {
     /// A file could not be read.
     #[error("{}: cannot read the file", path.display())]

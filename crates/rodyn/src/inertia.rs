@@ -7,7 +7,7 @@
 //! the positive integrals ∫xy dm; [`Inertia::pseudo_inertia`] takes care of the sign.
 
 use crate::error::{Error, Result};
-use crate::pose::Pose;
+use crate::spatial::Transform;
 use nalgebra::{Matrix3, Matrix4, SymmetricEigen, Vector3};
 
 /// The mass properties of a rigid body, in some body frame.
@@ -164,7 +164,7 @@ impl Inertia {
 
     /// The same body described in another frame: `pose` is the pose of this body frame in the
     /// new frame.
-    pub fn transformed(&self, pose: &Pose) -> Inertia {
+    pub fn transformed(&self, pose: &Transform) -> Inertia {
         Inertia {
             mass: self.mass,
             com: pose.apply(&self.com),
@@ -400,7 +400,7 @@ mod tests {
             Vector3::new(0.1, 0.2, -0.3),
             Inertia::tensor(0.02, 0.03, 0.04, 0.001, -0.002, 0.003),
         );
-        let pose = Pose::from_xyz_rpy([0.4, -0.5, 0.6], [0.3, -0.7, 1.1]);
+        let pose = Transform::from_xyz_rpy([0.4, -0.5, 0.6], [0.3, -0.7, 1.1]);
         let t = pose.to_homogeneous();
         close4(
             &body.transformed(&pose).pseudo_inertia(),

@@ -11,7 +11,7 @@
 
 use crate::error::{Error, Result};
 use crate::inertia::Inertia;
-use crate::pose::Pose;
+use crate::spatial::Transform;
 use nalgebra::Vector3;
 
 /// What a joint does.
@@ -42,7 +42,7 @@ pub struct Joint {
     /// Index of the parent body, `None` for the fixed base.
     pub parent: Option<usize>,
     /// Pose of the joint frame in the parent body frame at q = 0.
-    pub placement: Pose,
+    pub placement: Transform,
     /// Position limits (rad or m), when the model gives them.
     pub limits: Option<(f64, f64)>,
     /// A URDF `continuous` joint: a revolute joint without limits (one coordinate, the angle).
@@ -52,13 +52,77 @@ pub struct Joint {
 }
 
 impl Joint {
-    /// The motion of the joint, as a pose of the moved frame in the joint frame.
-    pub fn motion(&self, q: f64) -> Pose {
-        match self.kind {
-            JointType::Revolute => Pose::rotation(&self.axis, q),
-            JointType::Prismatic => Pose::new(nalgebra::Matrix3::identity(), self.axis * q),
+    /// A revolute joint about `axis` (joint frame; normalised by [`Model::new`]) mounted at
+    /// `placement` on body `parent` (`None`: the base), without limits.
+    pub fn revolute(name: impl Into<String>, parent: Option<usize>, placement: Transform, axis: Vector3<f64>) -> Joint {
+        Joint::of_kind(JointType::Revolute, name, parent, placement, axis)
+    }
+
+    /// A prismatic joint along `axis` (joint frame; normalised by [`Model::new`]) mounted at
+    /// `placement` on body `parent` (`None`: the base), without limits.
+    pub fn prismatic(
+        name: impl Into<String>,
+        parent: Option<usize>,
+        placement: Transform,
+        axis: Vector3<f64>,
+    ) -> Joint {
+        Joint::of_kind(JointType::Prismatic, name, parent, placement, axis)
+    }
+
+    fn of_kind(
+        kind: JointType,
+        name: impl Into<String>,
+        parent: Option<usize>,
+        placement: Transform,
+        axis: Vector3<f64>,
+    ) -> Joint {
+        Joint {
+            name: name.into(),
+            kind,
+            axis,
+            parent,
+            placement,
+            limits: None,
+            continuous: false,
+            mimic: None,
         }
     }
+
+    /// The same joint with position limits `lower ≤ q ≤ upper` (rad or m).
+    pub fn with_limits(mut self, lower: f64, upper: f64) -> Joint {
+        self.limits = Some((lower, upper));
+        self
+    }
+
+    /// The same joint marked as a URDF `continuous` joint: a revolute joint without limits.
+    pub fn with_continuous(mut self) -> Joint {
+        self.continuous = true;
+        self.limits = None;
+        self
+    }
+
+    /// The same joint recorded as mimicking joint `of` in the URDF (treated as independent).
+    pub fn with_mimic(mut self, of: impl Into<String>) -> Joint {
+        self.mimic = Some(of.into());
+        self
+    }
+
+    /// The motion of the joint, as a pose of the moved frame in the joint frame.
+    pub fn motion(&self, q: f64) -> Transform {
+        match self.kind {
+            JointType::Revolute => Transform::rotation(&self.axis, q),
+            JointType::Prismatic => Transform::new(nalgebra::Matrix3::identity(), self.axis * q),
+        }
+    }
+}
+
+/// Non-fatal findings of a loader, handed to [`Model::with_findings`].
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Findings {
+    /// Things that look wrong but still give a usable model (e.g. a joint without `<limit>`).
+    pub warnings: Vec<String>,
+    /// Remarks on how the input was read (e.g. mimic joints treated as independent).
+    pub notes: Vec<String>,
 }
 
 /// An immutable robot model. Build it with [`Model::new`], which checks it.
@@ -76,14 +140,45 @@ pub struct Model {
 
 impl Model {
     /// Checks the tree (parents before children), the axes (non-zero, normalised here), the
-    /// inertias (see [`Inertia::validate`]) and the gravity vector.
+    /// inertias (see [`Inertia::validate`]) and the gravity vector (m/s², base frame). Errors and
+    /// warnings are prefixed with `name`.
     pub fn new(
         name: impl Into<String>,
-        mut joints: Vec<Joint>,
+        joints: Vec<Joint>,
         bodies: Vec<Inertia>,
         gravity: Vector3<f64>,
     ) -> Result<Model> {
+        Model::with_findings(name, joints, bodies, gravity, Findings::default())
+    }
+
+    /// Same as [`Model::new`], carrying a loader's findings; the model's own validation warnings
+    /// are appended to `findings.warnings`.
+    pub fn with_findings(
+        name: impl Into<String>,
+        joints: Vec<Joint>,
+        bodies: Vec<Inertia>,
+        gravity: Vector3<f64>,
+        findings: Findings,
+    ) -> Result<Model> {
         let name = name.into();
+        let location = name.clone();
+        Model::with_findings_at(name, &location, joints, bodies, gravity, findings)
+    }
+
+    /// [`Model::with_findings`] for a loader whose messages name a file (`location`) rather than
+    /// the model's name.
+    pub(crate) fn with_findings_at(
+        name: String,
+        location: &str,
+        mut joints: Vec<Joint>,
+        bodies: Vec<Inertia>,
+        gravity: Vector3<f64>,
+        findings: Findings,
+    ) -> Result<Model> {
+        let Findings { mut warnings, notes } = findings;
+        // The validation below prefixes its messages with `name`: the location.
+        let model_name = name;
+        let name = location.to_string();
         if joints.len() != bodies.len() {
             return Err(Error::invalid(
                 &name,
@@ -100,7 +195,6 @@ impl Model {
         }
         let n = joints.len();
         let mut children = vec![Vec::new(); n + 1];
-        let mut warnings = Vec::new();
         for (i, j) in joints.iter_mut().enumerate() {
             let loc = format!("{name}: joint `{}`", j.name);
             if let Some(p) = j.parent {
@@ -142,13 +236,13 @@ impl Model {
             }
         }
         Ok(Model {
-            name,
+            name: model_name,
             joints,
             bodies,
             gravity,
             children,
             warnings,
-            notes: Vec::new(),
+            notes,
         })
     }
 
@@ -200,12 +294,6 @@ impl Model {
     pub fn notes(&self) -> &[String] {
         &self.notes
     }
-    pub fn push_note(&mut self, note: impl Into<String>) {
-        self.notes.push(note.into());
-    }
-    pub fn push_warning(&mut self, w: impl Into<String>) {
-        self.warnings.push(w.into());
-    }
     /// The same robot under another gravity vector (m/s², base frame).
     pub fn with_gravity(mut self, g: Vector3<f64>) -> Result<Model> {
         if g.iter().any(|v| !v.is_finite()) {
@@ -217,10 +305,6 @@ impl Model {
         }
         self.gravity = g;
         Ok(self)
-    }
-    pub fn with_name(mut self, name: impl Into<String>) -> Model {
-        self.name = name.into();
-        self
     }
 
     /// Checks that a joint-space vector has n finite entries.
@@ -238,8 +322,8 @@ impl Model {
     }
 
     /// Pose of every body in the base frame.
-    pub fn forward_kinematics(&self, q: &[f64]) -> Vec<Pose> {
-        let mut out: Vec<Pose> = Vec::with_capacity(self.nv());
+    pub fn forward_kinematics(&self, q: &[f64]) -> Vec<Transform> {
+        let mut out: Vec<Transform> = Vec::with_capacity(self.nv());
         for (i, j) in self.joints.iter().enumerate() {
             let local = j.placement.compose(&j.motion(q[i]));
             let pose = match j.parent {
@@ -249,5 +333,57 @@ impl Model {
             out.push(pose);
         }
         out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn joint_constructors_set_every_field() {
+        let p = Transform::translation(0.1, 0.2, 0.3);
+        let j = Joint::revolute("a", Some(2), p, Vector3::y()).with_limits(-1.0, 2.0);
+        assert_eq!(
+            j,
+            Joint {
+                name: "a".into(),
+                kind: JointType::Revolute,
+                axis: Vector3::y(),
+                parent: Some(2),
+                placement: p,
+                limits: Some((-1.0, 2.0)),
+                continuous: false,
+                mimic: None,
+            }
+        );
+        let c = j.clone().with_continuous().with_mimic("b");
+        assert!(c.continuous && c.limits.is_none());
+        assert_eq!(c.mimic.as_deref(), Some("b"));
+        let s = Joint::prismatic("s", None, p, Vector3::x());
+        assert_eq!((s.kind, s.limits, s.continuous), (JointType::Prismatic, None, false));
+    }
+
+    #[test]
+    fn findings_come_first_and_validation_warnings_are_appended() {
+        // Principal moments 1, 1, 3 break the triangle inequality: a validation warning.
+        let odd = Inertia::new(1.0, Vector3::zeros(), Inertia::tensor(1.0, 1.0, 3.0, 0.0, 0.0, 0.0));
+        let findings = Findings {
+            warnings: vec!["from the loader".into()],
+            notes: vec!["a note".into()],
+        };
+        let joints = vec![Joint::revolute("j", None, Transform::identity(), Vector3::z())];
+        let m = Model::with_findings("m", joints.clone(), vec![odd], Vector3::zeros(), findings).unwrap();
+        assert_eq!(m.name(), "m");
+        assert_eq!(m.notes(), ["a note"]);
+        assert_eq!(m.warnings().len(), 2);
+        assert_eq!(m.warnings()[0], "from the loader");
+        assert!(
+            m.warnings()[1].starts_with("m: body of joint `j`"),
+            "{}",
+            m.warnings()[1]
+        );
+        let plain = Model::new("p", joints, vec![Inertia::zero()], Vector3::zeros()).unwrap();
+        assert!(plain.warnings().is_empty() && plain.notes().is_empty());
     }
 }

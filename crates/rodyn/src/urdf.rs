@@ -29,8 +29,8 @@
 
 use crate::error::{Error, Result};
 use crate::inertia::Inertia;
-use crate::model::{Joint, JointType, Model};
-use crate::pose::Pose;
+use crate::model::{Findings, Joint, JointType, Model};
+use crate::spatial::Transform;
 use nalgebra::Vector3;
 use std::collections::{BTreeMap, HashMap};
 use std::path::Path;
@@ -155,7 +155,7 @@ fn finite3(v: &[f64; 3]) -> bool {
 }
 
 /// The pose of a URDF `<origin>`, checked to be finite.
-fn origin_pose(o: &urdf_rs::Pose, location: &str, field: &str) -> Result<Pose> {
+fn origin_pose(o: &urdf_rs::Pose, location: &str, field: &str) -> Result<Transform> {
     if !finite3(&o.xyz) || !finite3(&o.rpy) {
         return Err(Error::invalid(
             location,
@@ -163,7 +163,7 @@ fn origin_pose(o: &urdf_rs::Pose, location: &str, field: &str) -> Result<Pose> {
             format!("xyz and rpy must be finite, got xyz {:?} rpy {:?}", o.xyz.0, o.rpy.0),
         ));
     }
-    Ok(Pose::from_xyz_rpy(o.xyz.0, o.rpy.0))
+    Ok(Transform::from_xyz_rpy(o.xyz.0, o.rpy.0))
 }
 
 /// The link's mass properties in the link frame (checked).
@@ -197,7 +197,7 @@ fn weld(a: &Inertia, b: &Inertia) -> Inertia {
 #[derive(Clone, Copy)]
 struct Attachment {
     body: Option<usize>,
-    pose: Pose,
+    pose: Transform,
 }
 
 fn build(robot: &urdf_rs::Robot, location: &str) -> Result<Model> {
@@ -301,7 +301,7 @@ fn build(robot: &urdf_rs::Robot, location: &str) -> Result<Model> {
     let mut attach: Vec<Option<Attachment>> = vec![None; robot.links.len()];
     attach[root] = Some(Attachment {
         body: None,
-        pose: Pose::identity(),
+        pose: Transform::identity(),
     });
     let mut joints: Vec<Joint> = Vec::new();
     let mut bodies: Vec<Inertia> = Vec::new();
@@ -368,20 +368,24 @@ fn build(robot: &urdf_rs::Robot, location: &str) -> Result<Model> {
                     ));
                 }
                 let axis = Vector3::from(j.axis.xyz.0);
-                joints.push(Joint {
-                    name: j.name.clone(),
-                    kind,
-                    axis,
-                    parent: up.body,
-                    placement,
-                    limits,
-                    continuous,
-                    mimic,
-                });
+                let mut joint = match kind {
+                    JointType::Revolute => Joint::revolute(j.name.clone(), up.body, placement, axis),
+                    JointType::Prismatic => Joint::prismatic(j.name.clone(), up.body, placement, axis),
+                };
+                if let Some((lower, upper)) = limits {
+                    joint = joint.with_limits(lower, upper);
+                }
+                if continuous {
+                    joint = joint.with_continuous();
+                }
+                if let Some(m) = mimic {
+                    joint = joint.with_mimic(m);
+                }
+                joints.push(joint);
                 bodies.push(Inertia::zero());
                 Attachment {
                     body: Some(joints.len() - 1),
-                    pose: Pose::identity(),
+                    pose: Transform::identity(),
                 }
             }
         };
@@ -405,21 +409,21 @@ fn build(robot: &urdf_rs::Robot, location: &str) -> Result<Model> {
         ));
     }
 
-    // Model::new reports errors and warnings under the name it is given: the location.
-    let mut model = Model::new(location, joints, bodies, Vector3::from(GRAVITY))?;
+    // Errors and the model's own warnings name the location (the file); the model the robot.
     let name = if robot.name.is_empty() {
         location
     } else {
         robot.name.as_str()
     };
-    model = model.with_name(name);
-    for w in warnings {
-        model.push_warning(w);
-    }
-    for n in notes {
-        model.push_note(n);
-    }
-    Ok(model)
+    let findings = Findings { warnings, notes };
+    Model::with_findings_at(
+        name.to_string(),
+        location,
+        joints,
+        bodies,
+        Vector3::from(GRAVITY),
+        findings,
+    )
 }
 
 fn urdf_type_name(t: &urdf_rs::JointType) -> &'static str {
@@ -578,7 +582,8 @@ mod tests {
         let m = load_urdf_str(&xml, "inline").unwrap();
         assert_eq!(names(&m), ["j1"]);
         assert_eq!(m.bodies()[0].mass, 1.0);
-        let expected = Pose::translation(0.0, 0.0, 0.5).compose(&Pose::from_xyz_rpy([1.0, 2.0, 3.0], [0.1, 0.2, 0.3]));
+        let expected =
+            Transform::translation(0.0, 0.0, 0.5).compose(&Transform::from_xyz_rpy([1.0, 2.0, 3.0], [0.1, 0.2, 0.3]));
         assert!((m.joints()[0].placement.trans - expected.trans).norm() < 1e-12);
         assert!(close(&m.joints()[0].placement.rot, &expected.rot, 1e-12));
     }
@@ -619,7 +624,7 @@ mod tests {
         assert!(m.bodies().iter().all(|b| b.mass == 0.0));
         // A rotation about the written axis.
         let fk = m.forward_kinematics(&[0.5, 0.0]);
-        let expected = Pose::rotation(&Vector3::new(0.0, -0.6, 0.8), 0.5);
+        let expected = Transform::rotation(&Vector3::new(0.0, -0.6, 0.8), 0.5);
         assert!(close(&fk[0].rot, &expected.rot, 1e-15));
     }
 

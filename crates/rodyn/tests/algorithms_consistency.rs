@@ -11,7 +11,7 @@ use rodyn::algorithms::{
     nonlinear_effects, potential_energy, rnea, rnea_with_forces,
 };
 use rodyn::spatial::Force;
-use rodyn::{Data, Inertia, Joint, JointType, Model, Pose};
+use rodyn::{Data, Inertia, Joint, JointType, Model, Transform};
 
 const TOL: f64 = 1e-10;
 const FD_TOL: f64 = 1e-6;
@@ -89,15 +89,10 @@ fn random_model(rng: &mut StdRng, n: usize) -> Model {
         } else {
             JointType::Prismatic
         };
-        joints.push(Joint {
-            name: format!("j{i}"),
-            kind,
-            axis,
-            parent,
-            placement: Pose::new(rot, trans),
-            limits: None,
-            continuous: false,
-            mimic: None,
+        let placement = Transform::new(rot, trans);
+        joints.push(match kind {
+            JointType::Revolute => Joint::revolute(format!("j{i}"), parent, placement, axis),
+            JointType::Prismatic => Joint::prismatic(format!("j{i}"), parent, placement, axis),
         });
         let mass = if rng.gen_bool(0.2) {
             0.0
@@ -306,15 +301,9 @@ fn chains_are_consistent() {
     let mut rng = StdRng::seed_from_u64(42);
     for n in [1usize, 2, 6, 12] {
         let joints = (0..n)
-            .map(|i| Joint {
-                name: format!("j{i}"),
-                kind: JointType::Revolute,
-                axis: Vector3::z(),
-                parent: i.checked_sub(1),
-                placement: Pose::new(rotation(&mut rng), Vector3::new(0.1, 0.2, 0.3)),
-                limits: None,
-                continuous: false,
-                mimic: None,
+            .map(|i| {
+                let placement = Transform::new(rotation(&mut rng), Vector3::new(0.1, 0.2, 0.3));
+                Joint::revolute(format!("j{i}"), i.checked_sub(1), placement, Vector3::z())
             })
             .collect();
         let bodies = (0..n).map(|_| random_inertia(&mut rng, 1.5)).collect();
@@ -326,16 +315,12 @@ fn chains_are_consistent() {
 /// The potential energy is −Σ m gᵀ c with c the world centre of mass: a single body.
 #[test]
 fn potential_energy_of_one_body() {
-    let joints = vec![Joint {
-        name: "j".into(),
-        kind: JointType::Prismatic,
-        axis: Vector3::x(),
-        parent: None,
-        placement: Pose::translation(0.0, 0.0, 2.0),
-        limits: None,
-        continuous: false,
-        mimic: None,
-    }];
+    let joints = vec![Joint::prismatic(
+        "j",
+        None,
+        Transform::translation(0.0, 0.0, 2.0),
+        Vector3::x(),
+    )];
     let bodies = vec![Inertia::point(3.0, Vector3::new(0.0, 0.0, 0.5))];
     let model = Model::new("one", joints, bodies, Vector3::new(0.0, 0.0, -9.81)).unwrap();
     let mut data = Data::new(&model);

@@ -6,7 +6,7 @@ use rodyn::algorithms::{
     nonlinear_effects, potential_energy, rnea, rnea_with_forces,
 };
 use rodyn::spatial::Force;
-use rodyn::{Data, Inertia, Joint, JointType, Model, Pose};
+use rodyn::{Data, Inertia, Joint, JointType, Model, Transform};
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
@@ -49,15 +49,12 @@ fn allocations() -> usize {
 
 /// A small tree with every joint kind: a 5-joint arm with a two-finger branch.
 fn model() -> Model {
-    let joint = |i: usize, kind, axis, parent| Joint {
-        name: format!("j{i}"),
-        kind,
-        axis,
-        parent,
-        placement: Pose::from_xyz_rpy([0.1, 0.02 * i as f64, 0.3], [0.3, -0.2, 0.1 * i as f64]),
-        limits: None,
-        continuous: false,
-        mimic: None,
+    let joint = |i: usize, kind, axis, parent| {
+        let placement = Transform::from_xyz_rpy([0.1, 0.02 * i as f64, 0.3], [0.3, -0.2, 0.1 * i as f64]);
+        match kind {
+            JointType::Revolute => Joint::revolute(format!("j{i}"), parent, placement, axis),
+            JointType::Prismatic => Joint::prismatic(format!("j{i}"), parent, placement, axis),
+        }
     };
     let (x, y, z) = (nalgebra::Vector3::x(), nalgebra::Vector3::y(), nalgebra::Vector3::z());
     let joints = vec![

@@ -4,7 +4,7 @@ use nalgebra::{Matrix3, Rotation3, Vector3};
 use rand::{rngs::StdRng, Rng, SeedableRng};
 use rodyn::dh::{build_dh_model, Convention, DhRow};
 use rodyn::lagrange_euler::{self as le, LeData};
-use rodyn::{Inertia, JointType, Model, Pose};
+use rodyn::{Inertia, JointType, Model, Transform};
 
 fn random_inertia(rng: &mut StdRng) -> Inertia {
     // A random PSD tensor satisfying the triangle inequalities: R diag(p) Rᵀ.
@@ -57,7 +57,7 @@ fn to_modified(rows: &[DhRow]) -> Vec<DhRow> {
             } else {
                 (rows[i - 1].a, rows[i - 1].alpha)
             };
-            let tail = Pose::translation(r.a, 0.0, 0.0).compose(&Pose::rot_x(r.alpha));
+            let tail = Transform::translation(r.a, 0.0, 0.0).compose(&Transform::rot_x(r.alpha));
             DhRow {
                 a,
                 alpha,
@@ -123,10 +123,10 @@ fn modified_dh_frames_are_craigs_frames() {
         JointType::Revolute => (r0.theta + q[0], r0.d),
         JointType::Prismatic => (r0.theta, r0.d + q[0]),
     };
-    let want = Pose::rot_x(r0.alpha)
-        .compose(&Pose::translation(r0.a, 0.0, 0.0))
-        .compose(&Pose::rot_z(th))
-        .compose(&Pose::translation(0.0, 0.0, d));
+    let want = Transform::rot_x(r0.alpha)
+        .compose(&Transform::translation(r0.a, 0.0, 0.0))
+        .compose(&Transform::rot_z(th))
+        .compose(&Transform::translation(0.0, 0.0, d));
     assert!((poses[0].rot - want.rot).abs().max() < 1e-14);
     assert!((poses[0].trans - want.trans).abs().max() < 1e-14);
 }

@@ -7,7 +7,7 @@ use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, Vector3};
 use proptest::prelude::*;
 use rodyn::algorithms as alg;
 use rodyn::lagrange_euler::{self as le, LeData};
-use rodyn::{Data, Inertia, Joint, JointType, Model, Pose};
+use rodyn::{Data, Inertia, Joint, JointType, Model, Transform};
 
 /// A joint axis: one of the six signed coordinate axes (the fast paths) or any direction.
 fn axis() -> impl Strategy<Value = Vector3<f64>> {
@@ -46,9 +46,9 @@ fn inertia() -> impl Strategy<Value = Inertia> {
 prop_compose! {
     fn joint()(prismatic in prop::bool::weighted(0.3), axis in axis(),
                xyz in prop::array::uniform3(-0.5..0.5f64), rpy in prop::array::uniform3(-3.0..3.0f64),
-               parent_pick in 0.0..1.0f64) -> (JointType, Vector3<f64>, Pose, f64) {
+               parent_pick in 0.0..1.0f64) -> (JointType, Vector3<f64>, Transform, f64) {
         let kind = if prismatic { JointType::Prismatic } else { JointType::Revolute };
-        (kind, axis, Pose::from_xyz_rpy(xyz, rpy), parent_pick)
+        (kind, axis, Transform::from_xyz_rpy(xyz, rpy), parent_pick)
     }
 }
 
@@ -67,8 +67,11 @@ prop_compose! {
                 }
                 _ => Some(i - 1),
             };
-            js.push(Joint { name: format!("j{}", i + 1), kind, axis, parent, placement,
-                            limits: None, continuous: false, mimic: None });
+            let name = format!("j{}", i + 1);
+            js.push(match kind {
+                JointType::Revolute => Joint::revolute(name, parent, placement, axis),
+                JointType::Prismatic => Joint::prismatic(name, parent, placement, axis),
+            });
             bodies.push(body);
         }
         Model::new("random", js, bodies, Vector3::from(g)).expect("valid random model")

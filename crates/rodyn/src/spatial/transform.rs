@@ -1,18 +1,21 @@
 //! Plücker transforms stored as (rotation, translation).
 
 use super::{Force, Motion};
-use crate::pose::Pose;
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, Matrix4, Rotation3, Unit, Vector3};
 
-/// The pose of a frame B in a frame A, `x_A = rot · x_B + trans`, used as the Plücker transform
-/// between B and A coordinates of motions and forces. Applying it costs two or three 3×3
+/// A rigid transform of 3-D space: the pose of a frame B in a frame A, `x_A = rot · x_B + trans`
+/// (`rot` a rotation matrix, `trans` in metres). It is rodyn's one rigid-transform type: joint
+/// placements, body poses and the Plücker transforms between B and A coordinates of motions and
+/// forces. Applying it costs two or three 3×3
 /// products; the 6×6 matrix is never formed.
 ///
 /// With E = `rot` and r = `trans`, `act_motion` is Featherstone's ᴬX_B = [[E, 0], [r̃E, E]],
 /// `act_force` is ᴬX_B* = [[E, r̃E], [0, E]], and the `act_inv_*` functions are their inverses.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Transform {
+    /// The rotation E: the axes of B in A coordinates (columns).
     pub rot: Matrix3<f64>,
+    /// The translation r: the origin of B in A coordinates, m.
     pub trans: Vector3<f64>,
 }
 
@@ -22,27 +25,53 @@ impl Default for Transform {
     }
 }
 
-impl From<Pose> for Transform {
-    fn from(p: Pose) -> Self {
-        Transform::new(p.rot, p.trans)
-    }
-}
-
-impl From<Transform> for Pose {
-    fn from(t: Transform) -> Self {
-        Pose::new(t.rot, t.trans)
-    }
-}
-
 impl Transform {
+    /// The transform with rotation `rot` (must be a rotation matrix) and translation `trans` (m).
     #[inline(always)]
     pub fn new(rot: Matrix3<f64>, trans: Vector3<f64>) -> Transform {
         Transform { rot, trans }
     }
 
+    /// The identity: frames A and B coincide.
     #[inline(always)]
     pub fn identity() -> Transform {
         Transform::new(Matrix3::identity(), Vector3::zeros())
+    }
+
+    /// A pure translation by (x, y, z), m.
+    pub fn translation(x: f64, y: f64, z: f64) -> Transform {
+        Transform::new(Matrix3::identity(), Vector3::new(x, y, z))
+    }
+
+    /// A pure rotation by `angle` (rad) about `axis` (normalised here; must be non-zero).
+    pub fn rotation(axis: &Vector3<f64>, angle: f64) -> Transform {
+        let r = Rotation3::from_axis_angle(&Unit::new_normalize(*axis), angle);
+        Transform::new(*r.matrix(), Vector3::zeros())
+    }
+
+    /// A pure rotation by `angle` (rad) about the x axis.
+    pub fn rot_x(angle: f64) -> Transform {
+        Transform::rotation(&Vector3::x(), angle)
+    }
+
+    /// A pure rotation by `angle` (rad) about the z axis.
+    pub fn rot_z(angle: f64) -> Transform {
+        Transform::rotation(&Vector3::z(), angle)
+    }
+
+    /// URDF `<origin xyz rpy>`: rotation R = Rz(yaw) Ry(pitch) Rx(roll) (rad), then the
+    /// translation `xyz` (m).
+    pub fn from_xyz_rpy(xyz: [f64; 3], rpy: [f64; 3]) -> Transform {
+        let r = Rotation3::from_euler_angles(rpy[0], rpy[1], rpy[2]);
+        Transform::new(*r.matrix(), Vector3::from(xyz))
+    }
+
+    /// The 4×4 homogeneous matrix [[rot, trans], [0, 1]].
+    pub fn to_homogeneous(&self) -> Matrix4<f64> {
+        let mut m = Matrix4::identity();
+        m.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.rot);
+        m.fixed_view_mut::<3, 1>(0, 3).copy_from(&self.trans);
+        m
     }
 
     /// B coordinates → A coordinates of a motion: (E w, E v + r × E w).
