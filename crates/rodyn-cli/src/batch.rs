@@ -47,8 +47,7 @@ impl Chunk {
 fn joint_column(name: &str) -> Option<(&'static str, usize)> {
     Block::ALL.iter().map(|b| b.flag()).find_map(|p| {
         let rest = name.strip_prefix(p)?;
-        (!rest.is_empty() && rest.bytes().all(|c| c.is_ascii_digit()))
-            .then(|| (p, rest.parse().unwrap_or(usize::MAX)))
+        (!rest.is_empty() && rest.bytes().all(|c| c.is_ascii_digit())).then(|| (p, rest.parse().unwrap_or(usize::MAX)))
     })
 }
 
@@ -56,7 +55,10 @@ impl Columns {
     /// Finds `prefix1..prefixn` of every prefix in `header`. Errors: a joint column named
     /// twice, joint columns beyond the model's n joints (or numbered 0), a needed one missing.
     fn find(header: &csv::ByteRecord, prefixes: &[&str], n: usize) -> Result<Columns, String> {
-        let names: Vec<String> = header.iter().map(|h| String::from_utf8_lossy(h).trim().to_string()).collect();
+        let names: Vec<String> = header
+            .iter()
+            .map(|h| String::from_utf8_lossy(h).trim().to_string())
+            .collect();
         if names.is_empty() || names.iter().all(|h| h.is_empty()) {
             return Err("empty file or empty header line (a header line naming the columns is needed)".into());
         }
@@ -84,7 +86,11 @@ impl Columns {
                 beyond.join(", "),
                 if plural { "" } else { "s" },
                 if plural { "s" } else { "" },
-                if n == 0 { "it has no joints".to_string() } else { format!("joints are numbered 1..{n}") }
+                if n == 0 {
+                    "it has no joints".to_string()
+                } else {
+                    format!("joints are numbered 1..{n}")
+                }
             ));
         }
         let mut index = Vec::with_capacity(prefixes.len() * n);
@@ -491,8 +497,24 @@ mod fuzz {
 
     fn edit() -> impl Strategy<Value = Edit> {
         let token = prop::sample::select(vec![
-            ",", "\n", "\r\n", "\"", "\"\"", "NaN", "inf", "-", "1e999", "q1", "q3", "tau0", "\u{feff}", "\u{1b}[2J",
-            "\u{ff}", "0x1", " ", "",
+            ",",
+            "\n",
+            "\r\n",
+            "\"",
+            "\"\"",
+            "NaN",
+            "inf",
+            "-",
+            "1e999",
+            "q1",
+            "q3",
+            "tau0",
+            "\u{feff}",
+            "\u{1b}[2J",
+            "\u{ff}",
+            "0x1",
+            " ",
+            "",
         ]);
         prop_oneof![
             (any::<usize>(), any::<u8>()).prop_map(|(i, b)| Edit::Insert(i, b)),
@@ -524,7 +546,11 @@ mod fuzz {
 
     /// Reads `bytes` as a states file of an `n`-joint model and checks the outcome.
     fn check(bytes: &[u8], sizes: Vec<usize>, n: usize) -> Result<Option<Vec<f64>>, TestCaseError> {
-        let input = Chunked { data: bytes, sizes, k: 0 };
+        let input = Chunked {
+            data: bytes,
+            sizes,
+            k: 0,
+        };
         let result = StatesReader::new("fuzz.csv", input, &["q", "qd", "qdd", "tau"], n).and_then(|mut r| {
             let w = r.columns.width();
             r.read_all().map(|v| (v, w))

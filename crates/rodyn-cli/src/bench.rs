@@ -212,7 +212,8 @@ pub fn run(w: &mut dyn Write, model: &Model, states: Option<&Path>, opts: &Optio
             "{}: {n} DOF, {count} states, {reps} repetitions, median ns per call ({})",
             clean(model.name()),
             clock.describe()
-        ).context(OUT)?;
+        )
+        .context(OUT)?;
     }
     let mut data = Data::new(model);
     let needs_le = only.is_empty() || only.contains(&Algorithm::LagrangeEuler);
@@ -280,7 +281,12 @@ pub fn run(w: &mut dyn Write, model: &Model, states: Option<&Path>, opts: &Optio
             let all = throughput(model, &states, opts.throughput, cores)?;
             by_threads.insert(cores.to_string(), Value::from(all));
             if !json {
-                writeln!(w, "  {cores} threads  {all:>14.0} states/s   (speed-up {:.2})", all / one).context(OUT)?;
+                writeln!(
+                    w,
+                    "  {cores} threads  {all:>14.0} states/s   (speed-up {:.2})",
+                    all / one
+                )
+                .context(OUT)?;
             }
         }
         results.insert(

@@ -58,7 +58,9 @@ impl Workspace {
     }
 
     fn le(&mut self) -> &mut LeData<f64> {
-        self.le.as_mut().expect("a Lagrange–Euler workspace for a Lagrange–Euler quantity")
+        self.le
+            .as_mut()
+            .expect("a Lagrange–Euler workspace for a Lagrange–Euler quantity")
     }
 }
 
@@ -206,7 +208,9 @@ fn forward_failure(model: &Model, data: &mut Data, input: &[f64], qdd: &[f64]) -
     if alg::crba(model, data, q).iter().any(|x| !x.is_finite()) {
         return format!("{head}; the mass matrix M(q) is not finite: the state or the model is too large for f64");
     }
-    format!("{head}; the mass matrix M(q) is singular or too ill-conditioned here (massless links?), or tau is too large")
+    format!(
+        "{head}; the mass matrix M(q) is singular or too ill-conditioned here (massless links?), or tau is too large"
+    )
 }
 
 fn copy_row_major(m: &DMatrix<f64>, out: &mut [f64]) {

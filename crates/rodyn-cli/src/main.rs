@@ -464,8 +464,10 @@ fn run(cli: Cli, w: &mut dyn Write) -> Result<()> {
 
 /// Is `e` (or its cause) a write to a pipe whose reader has gone?
 fn broken_pipe(e: &anyhow::Error) -> bool {
-    e.chain()
-        .any(|c| c.downcast_ref::<io::Error>().is_some_and(|io| io.kind() == io::ErrorKind::BrokenPipe))
+    e.chain().any(|c| {
+        c.downcast_ref::<io::Error>()
+            .is_some_and(|io| io.kind() == io::ErrorKind::BrokenPipe)
+    })
 }
 
 fn main() -> ExitCode {

@@ -62,7 +62,12 @@ fn print_vector(
     let names: Vec<String> = model.joints().iter().map(|j| clean(&j.name)).collect();
     let width = names.iter().map(|s| s.chars().count()).max().unwrap_or(4).max(5);
     for ((j, name), x) in model.joints().iter().zip(&names).zip(v) {
-        writeln!(w, "  {name:<width$}  {:>16} {}", num(*x), unit(j.kind, units.0, units.1))?;
+        writeln!(
+            w,
+            "  {name:<width$}  {:>16} {}",
+            num(*x),
+            unit(j.kind, units.0, units.1)
+        )?;
     }
     Ok(())
 }

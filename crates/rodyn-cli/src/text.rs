@@ -69,7 +69,10 @@ mod tests {
         assert_eq!(clean("x\u{202e}y"), "x\\u{202e}y");
         let long = "é".repeat(100);
         let c = clean(&long);
-        assert!(c.starts_with(&"é".repeat(MAX_ECHO)) && c.ends_with("…(200 bytes)"), "{c}");
+        assert!(
+            c.starts_with(&"é".repeat(MAX_ECHO)) && c.ends_with("…(200 bytes)"),
+            "{c}"
+        );
         assert_eq!(clean_message("line 1\nline\t2\x07"), "line 1\nline\\t2\\u{7}");
         assert_eq!(clean_bytes(b"1\xff2"), "1\u{fffd}2");
     }

@@ -666,11 +666,20 @@ fn zero_dof_model_gives_empty_answers_or_clear_errors() {
         assert_eq!(v["tau"], Value::Array(vec![]), "{v}");
     }
     assert_eq!(json(&["forward", m, "--q", "", "--json"])["qdd"], Value::Array(vec![]));
-    assert_eq!(json(&["gravity", m, "--q", "", "--json"])["gravity"], Value::Array(vec![]));
-    assert_eq!(json(&["mass-matrix", m, "--q", "", "--json"])["mass_matrix"], Value::Array(vec![]));
+    assert_eq!(
+        json(&["gravity", m, "--q", "", "--json"])["gravity"],
+        Value::Array(vec![])
+    );
+    assert_eq!(
+        json(&["mass-matrix", m, "--q", "", "--json"])["mass_matrix"],
+        Value::Array(vec![])
+    );
     assert_eq!(json(&["coriolis", m, "--json"])["coriolis"], Value::Array(vec![]));
     let en = json(&["energy", m, "--q", "", "--qd", "", "--json"]);
-    assert_eq!((en["kinetic_energy"].as_f64(), en["potential_energy"].as_f64()), (Some(0.0), Some(0.0)));
+    assert_eq!(
+        (en["kinetic_energy"].as_f64(), en["potential_energy"].as_f64()),
+        (Some(0.0), Some(0.0))
+    );
     let t = json(&["terms", m, "--q", "", "--json"]);
     assert_eq!(t["D"], Value::Array(vec![]));
     assert!(ok(&["inverse", m]).contains("(no joints)"));
@@ -680,7 +689,10 @@ fn zero_dof_model_gives_empty_answers_or_clear_errors() {
     fails(&["bench", m], &["rigid", "no joints", "nothing to time"]);
     // Batches: energies are rows of zeros; a batch with no output columns is an error.
     let input = write(dir.path(), "in.csv", "t\n1\n2\n");
-    assert_eq!(ok(&["energy", m, "--states", s(&input)]), "kinetic,potential\n0.0,0.0\n0.0,0.0\n");
+    assert_eq!(
+        ok(&["energy", m, "--states", s(&input)]),
+        "kinetic,potential\n0.0,0.0\n0.0,0.0\n"
+    );
     let out = dir.path().join("out.csv");
     fails(
         &["inverse", m, "--states", s(&input), "--output", s(&out)],
@@ -699,7 +711,17 @@ fn bench_samples_infinite_and_huge_limits() {
         "huge.toml",
         &dh_link("mass = 1.0\ninertia = [0.1, 0.1, 0.1, 0.0, 0.0, 0.0]\nqlim = [-1e308, 1e308]"),
     );
-    let v = json(&["bench", s(&toml), "--json", "--reps", "1", "--min-rep-ms", "0", "--only", "rnea"]);
+    let v = json(&[
+        "bench",
+        s(&toml),
+        "--json",
+        "--reps",
+        "1",
+        "--min-rep-ms",
+        "0",
+        "--only",
+        "rnea",
+    ]);
     assert!(v["rnea"]["median_ns"].as_f64().unwrap() > 0.0, "{v}");
     for (name, lower, upper) in [("low", "-inf", "1"), ("high", "-1", "inf"), ("both", "-1e308", "1e308")] {
         let urdf = write(
@@ -712,7 +734,17 @@ fn bench_samples_infinite_and_huge_limits() {
                    <limit lower="{lower}" upper="{upper}" effort="1" velocity="1"/></joint></robot>"#
             ),
         );
-        let o = rodyn(&["bench", s(&urdf), "--json", "--reps", "1", "--min-rep-ms", "0", "--only", "aba"]);
+        let o = rodyn(&[
+            "bench",
+            s(&urdf),
+            "--json",
+            "--reps",
+            "1",
+            "--min-rep-ms",
+            "0",
+            "--only",
+            "aba",
+        ]);
         let err = stderr(&o);
         assert!(!err.contains("panicked"), "{name}: {err}");
         // A loader may refuse an infinite limit (with a message naming it); it must not panic.
@@ -720,7 +752,10 @@ fn bench_samples_infinite_and_huge_limits() {
             let v: Value = serde_json::from_str(&stdout(&o)).unwrap();
             assert!(v["aba"]["median_ns"].as_f64().unwrap() > 0.0, "{v}");
         } else {
-            assert!(err.contains("limit") || err.contains("lower") || err.contains("upper"), "{err}");
+            assert!(
+                err.contains("limit") || err.contains("lower") || err.contains("upper"),
+                "{err}"
+            );
         }
     }
 }
@@ -732,7 +767,10 @@ fn bench_options_are_validated() {
         &["bench", "two-link", "--min-rep-ms", "18446744073709551615"],
         &["--min-rep-ms", "0..=600000"],
     );
-    fails(&["bench", "two-link", "--only", "rnea,fft"], &["--only", "fft", "lagrange-euler"]);
+    fails(
+        &["bench", "two-link", "--only", "rnea,fft"],
+        &["--only", "fft", "lagrange-euler"],
+    );
     fails(&["bench", "two-link", "--throughput=-1"], &["--throughput"]);
     // The algorithm names, and the JSON's key for each, with the old spelling accepted.
     let v = json(&[
@@ -747,11 +785,26 @@ fn bench_options_are_validated() {
         "lagrange_euler,crba",
     ]);
     let keys: Vec<&String> = v.as_object().unwrap().keys().collect();
-    assert!(v["lagrange_euler"]["median_ns"].is_f64() && v["crba"]["median_ns"].is_f64(), "{v}");
+    assert!(
+        v["lagrange_euler"]["median_ns"].is_f64() && v["crba"]["median_ns"].is_f64(),
+        "{v}"
+    );
     assert!(v.get("rnea").is_none(), "{keys:?}");
     assert!(matches!(v["clock"].as_str(), Some("thread_cpu") | Some("wall")), "{v}");
-    let text = ok(&["bench", "two-link", "--reps", "1", "--min-rep-ms", "0", "--only", "rnea"]);
-    assert!(text.contains("1 repetitions") && text.contains("thread CPU time"), "{text}");
+    let text = ok(&[
+        "bench",
+        "two-link",
+        "--reps",
+        "1",
+        "--min-rep-ms",
+        "0",
+        "--only",
+        "rnea",
+    ]);
+    assert!(
+        text.contains("1 repetitions") && text.contains("thread CPU time"),
+        "{text}"
+    );
 }
 
 // ---------------------------------------------------------------- closed or full stdout
@@ -771,8 +824,27 @@ fn every_command() -> Vec<Vec<&'static str>> {
         vec!["coriolis", "ur5", "--q", q, "--qd", q],
         vec!["gravity", "ur5", "--q", q, "--json"],
         vec!["energy", "ur5", "--q", q, "--qd", q],
-        vec!["bench", "two-link", "--reps", "1", "--min-rep-ms", "0", "--only", "rnea"],
-        vec!["bench", "two-link", "--reps", "1", "--min-rep-ms", "0", "--only", "rnea", "--json"],
+        vec![
+            "bench",
+            "two-link",
+            "--reps",
+            "1",
+            "--min-rep-ms",
+            "0",
+            "--only",
+            "rnea",
+        ],
+        vec![
+            "bench",
+            "two-link",
+            "--reps",
+            "1",
+            "--min-rep-ms",
+            "0",
+            "--only",
+            "rnea",
+            "--json",
+        ],
     ]
 }
 
@@ -841,7 +913,18 @@ fn non_finite_results_are_errors_naming_the_quantity() {
         &["tau", "not finite", "tau1", "too large"],
     );
     fails(
-        &["inverse", "two-link", "--q", z, "--qd", "1e200,0", "--qdd", z, "--algo", "lagrange-euler"],
+        &[
+            "inverse",
+            "two-link",
+            "--q",
+            z,
+            "--qd",
+            "1e200,0",
+            "--qdd",
+            z,
+            "--algo",
+            "lagrange-euler",
+        ],
         &["tau", "not finite"],
     );
     let err = fails(
@@ -850,7 +933,9 @@ fn non_finite_results_are_errors_naming_the_quantity() {
     );
     assert!(!err.contains("singular"), "{err}");
     fails(
-        &["forward", "two-link", "--q", z, "--qd", "1e200,0", "--tau", z, "--algo", "cholesky"],
+        &[
+            "forward", "two-link", "--q", z, "--qd", "1e200,0", "--tau", z, "--algo", "cholesky",
+        ],
         &["qdd", "not finite"],
     );
     fails(
@@ -865,10 +950,7 @@ fn non_finite_results_are_errors_naming_the_quantity() {
         &["coriolis", "two-link", "--q", "0,1", "--qd", "1e308,1e308"],
         &["Coriolis matrix", "not finite", "c1_"],
     );
-    fails(
-        &["terms", "two-link", "--q", z, "--qd", "1e200,0"],
-        &["not finite"],
-    );
+    fails(&["terms", "two-link", "--q", z, "--qd", "1e200,0"], &["not finite"]);
     // A model that is too large: a = 1e200 m.
     let dir = tempfile::tempdir().unwrap();
     let big = write(
@@ -876,10 +958,16 @@ fn non_finite_results_are_errors_naming_the_quantity() {
         "big.toml",
         &dh_link("mass = 1.0\ninertia = [0.1, 0.1, 0.1, 0.0, 0.0, 0.0]").replace("a = 1.0", "a = 1e200"),
     );
-    fails(&["mass-matrix", s(&big), "--q", "0"], &["mass matrix M(q)", "not finite", "m1_1"]);
+    fails(
+        &["mass-matrix", s(&big), "--q", "0"],
+        &["mass matrix M(q)", "not finite", "m1_1"],
+    );
     // A really singular mass matrix is still reported as such.
     let massless = write(dir.path(), "massless.toml", &dh_link("mass = 0.0"));
-    fails(&["forward", s(&massless), "--q", "0", "--qd", "0", "--tau", "1"], &["qdd", "singular"]);
+    fails(
+        &["forward", s(&massless), "--q", "0", "--qd", "0", "--tau", "1"],
+        &["qdd", "singular"],
+    );
     // Batches name the row.
     batch_fails_cleanly(
         &long_csv("0.1,0.2,1e200,0.4,0.5,0.6"),
@@ -1028,7 +1116,10 @@ fn signals_remove_the_partial_file() {
             if let Some(p) = partial(dir.path()) {
                 break p;
             }
-            assert!(child.try_wait().unwrap().is_none(), "the batch ended before its temporary file was seen");
+            assert!(
+                child.try_wait().unwrap().is_none(),
+                "the batch ended before its temporary file was seen"
+            );
             assert!(start.elapsed().as_secs() < 60, "no temporary file appeared");
             std::thread::sleep(std::time::Duration::from_millis(2));
         };
@@ -1070,7 +1161,13 @@ fn csv_duplicate_and_foreign_joint_columns() {
         "time,q1,q2,qx,tau_max,q1b,qd1,qd2,qdd1,qdd2\n0,0.1,0.2,9,9,9,0,0,0,0\n",
     );
     let out = ok(&["inverse", "two-link", "--states", s(&input)]);
-    let row: Vec<f64> = out.lines().nth(1).unwrap().split(',').map(|x| x.parse().unwrap()).collect();
+    let row: Vec<f64> = out
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .map(|x| x.parse().unwrap())
+        .collect();
     close(&row, &two_link_tau([0.1, 0.2], [0.0; 2], [0.0; 2]), 1e-12);
 }
 
@@ -1100,7 +1197,11 @@ fn csv_line_length_is_capped() {
     // A line of just under 1 MiB is fine (an extra column holding a long note).
     let dir = tempfile::tempdir().unwrap();
     let row = format!("0.1,0.2,0,0,0,0,{}\n", "y".repeat((1 << 20) - 20));
-    let input = write(dir.path(), "in.csv", &format!("q1,q2,qd1,qd2,qdd1,qdd2,note\n{row}{row}"));
+    let input = write(
+        dir.path(),
+        "in.csv",
+        &format!("q1,q2,qd1,qd2,qdd1,qdd2,note\n{row}{row}"),
+    );
     assert_eq!(ok(&["inverse", "two-link", "--states", s(&input)]).lines().count(), 3);
 }
 
@@ -1125,10 +1226,16 @@ fn names_from_files_are_escaped_and_cut() {
         ok(&["gravity", s(&p), "--q", "0,0"]),
         ok(&["terms", s(&p), "--q", "0,0", "--qd", "0,0"]),
     ] {
-        assert!(!text.contains('\u{1b}') && !text.contains('\u{7}') && !text.contains('\u{202e}'), "{text:?}");
+        assert!(
+            !text.contains('\u{1b}') && !text.contains('\u{7}') && !text.contains('\u{202e}'),
+            "{text:?}"
+        );
         assert!(!text.contains("\n  2 forged"), "{text}");
         assert!(text.contains("a\\n  2 forged\\u{1b}[31m\\u{202e}"), "{text}");
-        assert!(text.contains(&format!("{}…(500 bytes)", "n".repeat(80))) && !text.contains(&long), "{text}");
+        assert!(
+            text.contains(&format!("{}…(500 bytes)", "n".repeat(80))) && !text.contains(&long),
+            "{text}"
+        );
     }
     assert!(ok(&["info", s(&p)]).contains("robot\\u{1b}]0;title\\u{7}"));
     // JSON keeps the names exactly (escaped by JSON itself).
