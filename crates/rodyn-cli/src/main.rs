@@ -317,7 +317,7 @@ fn load(m: &ModelArgs) -> Result<Model> {
 
 /// A warning on stderr (escaped; a failing stderr is not an error).
 fn warn(w: &str) {
-    let _ = writeln!(io::stderr(), "warning: {}", text::clean_message(w));
+    let _ = writeln!(io::stderr(), "warning: {}", text::clean_line(w));
 }
 
 /// The result of writing to stdout, naming it in the error.

@@ -185,7 +185,7 @@ pub fn print_info(w: &mut dyn Write, model: &Model, json: bool) -> io::Result<()
         )?;
     }
     for note in model.notes() {
-        writeln!(w, "note: {}", crate::text::clean_message(note))?;
+        writeln!(w, "note: {}", crate::text::clean_line(note))?;
     }
     Ok(())
 }

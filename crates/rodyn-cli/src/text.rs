@@ -40,6 +40,19 @@ pub fn clean(s: &str) -> String {
     out
 }
 
+/// One line of text (a warning, a note): every control character escaped, nothing cut.
+pub fn clean_line(s: &str) -> String {
+    let mut out = String::with_capacity(s.len());
+    for c in s.chars() {
+        if unsafe_char(c) {
+            push_escaped(&mut out, c);
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
 /// A message for stderr: control characters other than newlines escaped (messages of the
 /// loaders may span lines), nothing cut.
 pub fn clean_message(s: &str) -> String {
@@ -74,6 +87,7 @@ mod tests {
             "{c}"
         );
         assert_eq!(clean_message("line 1\nline\t2\x07"), "line 1\nline\\t2\\u{7}");
+        assert_eq!(clean_line("a\nb"), "a\\nb");
         assert_eq!(clean_bytes(b"1\xff2"), "1\u{fffd}2");
     }
 }
