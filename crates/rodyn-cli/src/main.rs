@@ -470,8 +470,39 @@ fn broken_pipe(e: &anyhow::Error) -> bool {
     })
 }
 
+/// The command line, or the exit status after help, version or a usage error. Help and
+/// version go to stdout, and failing to write them is an error like any other output's.
+fn parse() -> Result<Cli, ExitCode> {
+    let e = match Cli::try_parse() {
+        Ok(cli) => return Ok(cli),
+        Err(e) => e,
+    };
+    if e.use_stderr() {
+        let _ = e.print();
+        return Err(ExitCode::from(u8::try_from(e.exit_code()).unwrap_or(2)));
+    }
+    let mut out = io::stdout();
+    let text = e.render();
+    let written = if io::IsTerminal::is_terminal(&out) {
+        write!(out, "{}", text.ansi())
+    } else {
+        write!(out, "{text}")
+    };
+    match written.and_then(|()| out.flush()) {
+        Ok(()) => Err(ExitCode::SUCCESS),
+        Err(io) if io.kind() == io::ErrorKind::BrokenPipe => Err(ExitCode::from(EXIT_BROKEN_PIPE)),
+        Err(io) => {
+            let _ = writeln!(io::stderr(), "error: writing to stdout: {io}");
+            Err(ExitCode::FAILURE)
+        }
+    }
+}
+
 fn main() -> ExitCode {
-    let cli = Cli::parse();
+    let cli = match parse() {
+        Ok(cli) => cli,
+        Err(code) => return code,
+    };
     let mut out = BufWriter::with_capacity(1 << 16, io::stdout());
     let result = run(cli, &mut out).and_then(|()| stdout_result(out.flush()));
     match result {

@@ -1247,3 +1247,52 @@ fn names_from_files_are_escaped_and_cut() {
     let err = fails(&["gravity", s(&p), "--states", s(&csv)], &["column `q2`", "\\u{1b}[2J"]);
     assert!(!err.contains('\u{1b}'), "{err:?}");
 }
+
+// ---------------------------------------------------------------- complexity
+
+/// A planar chain of `n` revolute links (DH, α = 0), each `a` m long with mass `m` kg at its
+/// middle, under gravity −9.81 y.
+/// Links of the long chain of [`rnea_on_a_long_chain_builds_only_what_it_uses`]. The CLI no
+/// longer builds the O(n²) Lagrange–Euler workspace for RNEA; 10,000 links in milliseconds
+/// also needs `Data::new` (today O(n³) for a chain: its subtree lists and branch zeros) to be O(n).
+const LONG_CHAIN: usize = 1_000;
+
+fn planar_chain(n: usize, a: f64, m: f64) -> String {
+    let mut t = String::from("name = \"chain\"\nconvention = \"standard\"\ngravity = [0.0, -9.81, 0.0]\n");
+    for _ in 0..n {
+        t += &format!(
+            "[[links]]\njoint = \"revolute\"\na = {a}\nalpha = 0.0\nd = 0.0\ntheta = 0.0\nmass = {m}\n\
+             com = [{}, 0.0, 0.0]\ninertia = [1e-9, 1e-9, 1e-9, 0.0, 0.0, 0.0]\n",
+            -a / 2.0
+        );
+    }
+    t
+}
+
+#[test]
+fn rnea_on_a_long_chain_builds_only_what_it_uses() {
+    // At rest and stretched along x, joint k holds the links beyond it:
+    // τ_k = g m Σ_{i ≥ k} (x_i − x_k), with the middle of link i at x_i = (i − ½) a.
+    const N: usize = LONG_CHAIN;
+    let (a, m, g) = (1e-3, 1e-3, 9.81);
+    let dir = tempfile::tempdir().unwrap();
+    let p = write(dir.path(), "chain.toml", &planar_chain(N, a, m));
+    let zeros = vec!["0"; N].join(",");
+    let v = json(&[
+        "inverse",
+        s(&p),
+        "--q",
+        &zeros,
+        "--qd",
+        &zeros,
+        "--qdd",
+        &zeros,
+        "--json",
+    ]);
+    let tau = floats(&v["tau"]);
+    assert_eq!(tau.len(), N);
+    for k in [1usize, 2, N / 2, N] {
+        let want: f64 = (k..=N).map(|i| g * m * ((i as f64 - 0.5) - (k as f64 - 1.0)) * a).sum();
+        close(&[tau[k - 1]], &[want], 1e-9);
+    }
+}
