@@ -1,5 +1,4 @@
 //! `rodyn`: robot dynamics from the command line.
-
 //!
 //! Exit status: 0 on success; 1 on an error (message on stderr); 2 on a usage error (from the
 //! argument parser); 141 (128 + SIGPIPE), silently, when stdout is a pipe whose reader has
