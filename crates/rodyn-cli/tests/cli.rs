@@ -1242,6 +1242,17 @@ fn names_from_files_are_escaped_and_cut() {
     let v = json(&["info", s(&p), "--json"]);
     assert_eq!(v["joints"][0]["name"], "a\n  2 forged\u{1b}[31m\u{202e}");
     assert_eq!(v["joints"][1]["name"], long.as_str());
+    // Warnings about a named part are one line, escaped.
+    let w = write(
+        dir.path(),
+        "warn.toml",
+        &dh_link("mass = 1.0\ninertia = [1.0, 1.0, 3.0, 0.0, 0.0, 0.0]\nname = \"x\\nwarning: forged\\u001b[2J\""),
+    );
+    let o = rodyn(&["info", s(&w)]);
+    let err = stderr(&o);
+    assert!(o.status.success(), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("x\\nwarning: forged\\u{1b}[2J") && !err.contains('\u{1b}'), "{err:?}");
     // Errors echo CSV text escaped too.
     let csv = write(dir.path(), "bad.csv", "q1,q2\n0,\u{1b}[2J\n");
     let err = fails(&["gravity", s(&p), "--states", s(&csv)], &["column `q2`", "\\u{1b}[2J"]);
