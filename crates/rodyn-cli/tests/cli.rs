@@ -1252,7 +1252,10 @@ fn names_from_files_are_escaped_and_cut() {
     let err = stderr(&o);
     assert!(o.status.success(), "{err}");
     assert_eq!(err.lines().count(), 1, "{err}");
-    assert!(err.contains("x\\nwarning: forged\\u{1b}[2J") && !err.contains('\u{1b}'), "{err:?}");
+    assert!(
+        err.contains("x\\nwarning: forged\\u{1b}[2J") && !err.contains('\u{1b}'),
+        "{err:?}"
+    );
     // Errors echo CSV text escaped too.
     let csv = write(dir.path(), "bad.csv", "q1,q2\n0,\u{1b}[2J\n");
     let err = fails(&["gravity", s(&p), "--states", s(&csv)], &["column `q2`", "\\u{1b}[2J"]);
