@@ -1310,3 +1310,52 @@ fn rnea_on_a_long_chain_builds_only_what_it_uses() {
         close(&[tau[k - 1]], &[want], 1e-9);
     }
 }
+
+// ---------------------------------------------------------------- fuzzing end to end
+
+proptest::proptest! {
+    // 48 runs of the binary by default; PROPTEST_CASES sets a longer campaign.
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(
+        std::env::var("PROPTEST_CASES").ok().and_then(|v| v.parse().ok()).unwrap_or(48)
+    ))]
+
+    /// Mutated states files through the whole binary: exit 0 with one output row per input
+    /// row, or exit 1 with a message and no output file; never a panic.
+    #[test]
+    fn mutated_batches_succeed_or_fail_cleanly(
+        edits in proptest::collection::vec(
+            (0usize..400, proptest::sample::select(vec![",", "\n", "\"", "x", "1e308", "-", "", "\u{ff}", "q3"]), 0usize..3),
+            0..6,
+        ),
+        command in proptest::sample::select(vec!["inverse", "forward", "mass-matrix", "coriolis", "gravity", "energy"]),
+    ) {
+        let mut text = String::from(STATES).into_bytes();
+        for (at, token, deletes) in edits {
+            let k = at % (text.len() + 1);
+            let end = (k + deletes).min(text.len());
+            text.splice(k..end, token.bytes());
+        }
+        let dir = tempfile::tempdir().unwrap();
+        let input = dir.path().join("in.csv");
+        std::fs::write(&input, &text).unwrap();
+        let out = dir.path().join("out.csv");
+        let o = rodyn(&[command, "two-link", "--states", s(&input), "--output", s(&out)]);
+        let err = stderr(&o);
+        proptest::prop_assert!(!err.contains("panicked"), "{}", err);
+        match o.status.code() {
+            Some(0) => {
+                // One output row per input record (csv counts records; a quoted field may span lines).
+                let rows = std::fs::read_to_string(&out).unwrap().lines().count();
+                let records = csv::Reader::from_reader(&text[..]).byte_records().count();
+                proptest::prop_assert_eq!(rows, records + 1);
+            }
+            Some(1) => {
+                proptest::prop_assert!(err.starts_with("error: "), "{}", err);
+                proptest::prop_assert!(!out.exists());
+            }
+            code => proptest::prop_assert!(false, "exit {:?}: {}", code, err),
+        }
+        let left: Vec<PathBuf> = others(dir.path(), &[&input, &out]);
+        proptest::prop_assert!(left.is_empty(), "{:?}", left);
+    }
+}
