@@ -9,6 +9,7 @@ use rodyn::symbolic::print::{Printer, Style};
 use rodyn::symbolic::{derive_with, Equations, Expr, HMethod, ParamMode, Wanted};
 use serde_json::{json, Value};
 use std::fmt::Write as _;
+use std::io::Write;
 
 /// `rodyn equations` arguments.
 #[derive(Args, Clone)]
@@ -57,11 +58,11 @@ enum What {
     All,
 }
 
-/// Runs `rodyn equations`.
-pub fn run(a: &EquationsArgs) -> Result<()> {
+/// Runs `rodyn equations`, writing to `w`.
+pub fn run(w: &mut dyn Write, a: &EquationsArgs) -> Result<()> {
     let model = rodyn::bundled::load_model(&a.model)?;
-    for w in model.warnings() {
-        eprintln!("warning: {w}");
+    for warning in model.warnings() {
+        crate::warn(warning);
     }
     let mode = match a.params {
         Params::Numeric => ParamMode::Numeric,
@@ -99,7 +100,7 @@ pub fn run(a: &EquationsArgs) -> Result<()> {
     let method = if a.steps { HMethod::Traces } else { HMethod::Christoffel };
     let eq = derive_with(&model, mode, dh, wanted, method)?;
     for note in &eq.setup.notes {
-        eprintln!("note: {note}");
+        let _ = writeln!(std::io::stderr(), "note: {}", crate::text::clean_line(note));
     }
     let out = if a.steps {
         steps(&eq, a.params)
@@ -111,8 +112,7 @@ pub fn run(a: &EquationsArgs) -> Result<()> {
             Format::Json => serde_json::to_string_pretty(&to_json(&eq, a.what, a.params))? + "\n",
         }
     };
-    print!("{out}");
-    Ok(())
+    w.write_all(out.as_bytes()).context("writing to stdout")
 }
 
 fn shows(what: What, w: What) -> bool {
