@@ -302,3 +302,23 @@ fn h_icd_traces_equal_christoffel_symbols_exactly() {
         assert_eq!(a.h, b.h, "{name}");
     }
 }
+
+fn puma(file: &str) -> (rodyn::Model, String) {
+    let path = format!("{}/../../models/{file}", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).expect("model file");
+    (rodyn::dh::load_dh_str(&text, &path, file).expect("puma"), text)
+}
+
+/// The Puma 560 tables (standard DH, Corke; modified DH, Armstrong–Khatib–Burdick), numeric and
+/// symbolic parameters, against the engines.
+#[test]
+fn puma560_both_conventions_agree_with_the_engines() {
+    for file in ["puma560.toml", "puma560-akb.toml"] {
+        let (model, text) = puma(file);
+        for mode in [ParamMode::Numeric, ParamMode::Symbolic] {
+            let eq = derive(&model, mode, Some(&text), Wanted::ALL).unwrap();
+            let worst = check_numeric(file, &model, &eq, 3, 13);
+            println!("{file} {mode:?}: worst relative error {worst:.2e}");
+        }
+    }
+}
