@@ -5,6 +5,7 @@
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use nalgebra::Matrix4;
+use rodyn::symbolic::codegen::{generate, Lang};
 use rodyn::symbolic::print::{Printer, Style};
 use rodyn::symbolic::{derive_with, Equations, Expr, HMethod, ParamMode, Wanted};
 use serde_json::{json, Value};
@@ -44,6 +45,10 @@ enum Format {
     Latex,
     Python,
     Json,
+    /// A self-contained Rust function `tau` (with --what all also `mass_matrix`, `h`, `gravity`)
+    Rust,
+    /// A self-contained C function `rodyn_tau` (with --what all also `rodyn_mass_matrix`, `rodyn_h`, `rodyn_gravity`)
+    C,
 }
 
 #[derive(Copy, Clone, ValueEnum, PartialEq, Eq, Debug)]
@@ -77,7 +82,24 @@ pub fn run(w: &mut dyn Write, a: &EquationsArgs) -> Result<()> {
         }
         None => None,
     };
+    let codegen = matches!(a.format, Format::Rust | Format::C);
+    if codegen {
+        anyhow::ensure!(
+            a.params == Params::Numeric,
+            "--format {}: generated code uses the model's numbers; use --params numeric",
+            if a.format == Format::Rust { "rust" } else { "c" }
+        );
+        anyhow::ensure!(
+            matches!(a.what, What::Tau | What::All),
+            "--format rust|c generates τ (--what tau) or τ, M, h and g (--what all)"
+        );
+        anyhow::ensure!(
+            !a.steps,
+            "--steps prints the derivation as text; it cannot be combined with --format rust|c"
+        );
+    }
     let wanted = match (a.what, a.steps) {
+        _ if codegen => Wanted::ALL,
         (_, true) | (What::Tau, _) | (What::All, _) => Wanted::ALL,
         (What::D, _) => Wanted {
             d: true,
@@ -110,6 +132,21 @@ pub fn run(w: &mut dyn Write, a: &EquationsArgs) -> Result<()> {
             Format::Python => text(&eq, a.what, Style::Python, a.params),
             Format::Latex => latex(&eq, a.what, a.params),
             Format::Json => serde_json::to_string_pretty(&to_json(&eq, a.what, a.params))? + "\n",
+            Format::Rust | Format::C => {
+                let lang = if a.format == Format::Rust { Lang::Rust } else { Lang::C };
+                let g = generate(&eq, lang, a.what == What::All);
+                let mut report = String::new();
+                for (name, o) in &g.functions {
+                    let _ = writeln!(
+                        report,
+                        "operations: {name}: {} mul, {} add, {} neg, {} sin/cos",
+                        o.mul, o.add, o.neg, o.trig
+                    );
+                }
+                let _ = write!(std::io::stderr(), "{report}");
+                let comment: String = report.lines().map(|l| format!("// {l}\n")).collect();
+                comment + &g.code
+            }
         }
     };
     w.write_all(out.as_bytes()).context("writing to stdout")

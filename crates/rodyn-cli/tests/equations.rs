@@ -248,8 +248,175 @@ fn bad_input_fails_cleanly() {
     assert!(o.stdout.is_empty());
     let o = rodyn(&["equations", "two-link", "--what", "nope"]);
     assert_eq!(o.status.code(), Some(2));
+    let o = rodyn(&["equations", "two-link", "--format", "c", "--params", "symbolic"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("use --params numeric"));
+    assert!(o.stdout.is_empty());
+    let o = rodyn(&["equations", "two-link", "--format", "rust", "--what", "D"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--what all"));
     // A URDF with symbolic parameters keeps its numbers, and says so.
     let o = rodyn(&["equations", "double-pendulum", "--params", "symbolic"]);
     assert!(o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("this model's numbers are used"));
+}
+
+/// The generated Rust and C (τ, M, h, g), compiled with rustc and cc, against RNEA, CRBA,
+/// nonlinear_effects − gravity and gravity, to 1e-12 relative, on random states, for every bundled
+/// model but the Panda (minutes to derive in a debug build) — a prismatic one (scara) included —
+/// and the two Puma 560 tables.
+#[test]
+fn generated_rust_and_c_match_the_numeric_engines() {
+    use rodyn::algorithms as alg;
+    let dir = tempfile::tempdir().expect("tempdir");
+    let root = format!("{}/../..", env!("CARGO_MANIFEST_DIR"));
+    let models = [
+        "two-link".to_string(),
+        "scara".to_string(),
+        "double-pendulum".to_string(),
+        "finger-edu".to_string(),
+        "ur5".to_string(),
+        "kinova".to_string(),
+        format!("{root}/models/puma560.toml"),
+        format!("{root}/models/puma560-akb.toml"),
+    ];
+    let cc = Command::new("cc")
+        .arg("--version")
+        .output()
+        .map(|o| o.status.success())
+        .unwrap_or(false);
+    let mut rng = StdRng::seed_from_u64(9);
+    for spec in &models {
+        let model = rodyn::bundled::load_model(spec).expect("model");
+        let n = model.nv();
+        let states: Vec<Vec<f64>> = (0..5)
+            .map(|_| (0..3 * n).map(|_| rng.gen_range(-2.0..2.0)).collect())
+            .collect();
+        let input: String = states
+            .iter()
+            .map(|s| s.iter().map(|x| format!("{x:.17e}")).collect::<Vec<_>>().join(" ") + "\n")
+            .collect();
+        let mut outputs = vec![];
+        // Rust
+        let code = ok(&["equations", spec, "--format", "rust", "--what", "all"]);
+        assert!(code.contains("// operations: tau:"), "operation counts are reported");
+        let main = format!(
+            "{code}\nfn main() {{\n    use std::io::BufRead;\n    for line in std::io::stdin().lock().lines() {{\n        \
+             let v: Vec<f64> = line.unwrap().split_whitespace().map(|x| x.parse().unwrap()).collect();\n        \
+             let q: [f64; {n}] = v[0..{n}].try_into().unwrap();\n        let qd: [f64; {n}] = v[{n}..{n2}].try_into().unwrap();\n        \
+             let qdd: [f64; {n}] = v[{n2}..{n3}].try_into().unwrap();\n        \
+             let mut out: Vec<f64> = tau(&q, &qd, &qdd).to_vec();\n        out.extend(mass_matrix(&q));\n        out.extend(h(&q, &qd));\n        out.extend(gravity(&q));\n        \
+             println!(\"{{}}\", out.iter().map(|x| format!(\"{{x:e}}\")).collect::<Vec<_>>().join(\" \"));\n    }}\n}}\n",
+            n2 = 2 * n,
+            n3 = 3 * n
+        );
+        let src = dir.path().join("gen.rs");
+        std::fs::write(&src, main).unwrap();
+        let bin = dir.path().join("gen_rs");
+        let o = Command::new("rustc")
+            .args(["--edition", "2021", "-C", "opt-level=1", "-o"])
+            .arg(&bin)
+            .arg(&src)
+            .output()
+            .expect("rustc");
+        assert!(
+            o.status.success(),
+            "{spec}: rustc failed: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        outputs.push(("rust", run_with_input(&bin, &input)));
+        // C
+        if cc {
+            let code = ok(&["equations", spec, "--format", "c", "--what", "all"]);
+            let main = format!(
+                "#include <stdio.h>\n{code}\nint main(void) {{\n    double v[{n3}], out[{len}];\n    for (;;) {{\n        \
+                 for (int k = 0; k < {n3}; k++) if (scanf(\"%lf\", &v[k]) != 1) return 0;\n        \
+                 rodyn_tau(v, v + {n}, v + {n2}, out);\n        rodyn_mass_matrix(v, out + {n});\n        \
+                 rodyn_h(v, v + {n}, out + {n} + {nn});\n        rodyn_gravity(v, out + {n2} + {nn});\n        \
+                 for (int k = 0; k < {len}; k++) printf(\"%.17g \", out[k]);\n        printf(\"\\n\");\n    }}\n}}\n",
+                n2 = 2 * n,
+                n3 = 3 * n,
+                nn = n * n,
+                len = 3 * n + n * n
+            );
+            let src = dir.path().join("gen.c");
+            std::fs::write(&src, main).unwrap();
+            let bin = dir.path().join("gen_c");
+            let o = Command::new("cc")
+                .args(["-O1", "-std=c99", "-o"])
+                .arg(&bin)
+                .arg(&src)
+                .arg("-lm")
+                .output()
+                .expect("cc");
+            assert!(
+                o.status.success(),
+                "{spec}: cc failed: {}",
+                String::from_utf8_lossy(&o.stderr)
+            );
+            outputs.push(("c", run_with_input(&bin, &input)));
+        }
+        // The reference: the model as the derivation reads it (rotation entries within 1e-9 of
+        // 0 or ±1 exact, which `rodyn equations` notes; UR5 and Kinova change by < 5e-12).
+        let model = snapped(&model);
+        let mut data = rodyn::Data::new(&model);
+        for (lang, out) in outputs {
+            let rows: Vec<Vec<f64>> = out
+                .lines()
+                .map(|l| l.split_whitespace().map(|x| x.parse().unwrap()).collect())
+                .collect();
+            assert_eq!(rows.len(), states.len(), "{spec} {lang}: one output line per state");
+            for (s, row) in states.iter().zip(&rows) {
+                let (q, qd, qdd) = (&s[..n], &s[n..2 * n], &s[2 * n..]);
+                let mut expect: Vec<f64> = alg::rnea(&model, &mut data, q, qd, qdd).iter().copied().collect();
+                let m = alg::crba(&model, &mut data, q).clone();
+                for i in 0..n {
+                    for c in 0..n {
+                        expect.push(m[(i, c)]);
+                    }
+                }
+                let g: Vec<f64> = alg::gravity(&model, &mut data, q).iter().copied().collect();
+                let nle: Vec<f64> = alg::nonlinear_effects(&model, &mut data, q, qd)
+                    .iter()
+                    .copied()
+                    .collect();
+                expect.extend(nle.iter().zip(&g).map(|(a, b)| a - b));
+                expect.extend(g);
+                let scale = expect.iter().fold(1e-9f64, |a, x| a.max(x.abs()));
+                for (k, (x, y)) in row.iter().zip(&expect).enumerate() {
+                    let e = (x - y).abs() / scale;
+                    assert!(
+                        e < 1e-12,
+                        "{spec} {lang}: output {k}: generated {x} vs engine {y} ({e:.1e})"
+                    );
+                }
+            }
+        }
+    }
+}
+
+fn snapped(model: &rodyn::Model) -> rodyn::Model {
+    let mut joints = model.joints().to_vec();
+    for j in &mut joints {
+        for x in j.placement.rot.iter_mut() {
+            for t in [0.0, 1.0, -1.0] {
+                if (*x - t).abs() < rodyn::symbolic::params::SNAP {
+                    *x = t;
+                }
+            }
+        }
+    }
+    rodyn::Model::new(model.name(), joints, model.bodies().to_vec(), model.gravity()).expect("snapped model")
+}
+
+fn run_with_input(bin: &std::path::Path, input: &str) -> String {
+    let mut child = Command::new(bin)
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .spawn()
+        .expect("run generated program");
+    child.stdin.take().unwrap().write_all(input.as_bytes()).unwrap();
+    let o = child.wait_with_output().unwrap();
+    assert!(o.status.success());
+    String::from_utf8(o.stdout).unwrap()
 }
