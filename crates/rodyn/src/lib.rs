@@ -5,6 +5,8 @@
 //! * [`inertia`]: link mass properties, shapes, the parallel-axis theorem, pseudo-inertia.
 //! * [`lagrange_euler`]: the Lagrange–Euler formulation in the lecture's notation (U, J, D, h, C),
 //!   generic over the scalar.
+//! * [`symbolic`]: closed-form equations of motion — the Lagrange–Euler engine run on exact
+//!   symbolic expressions ([`symbolic::Expr`]), printed as text/LaTeX/SymPy or generated as Rust/C.
 //! * [`algorithms`]: Featherstone's O(n) algorithms (RNEA, CRBA, ABA, ...) on [`spatial`]
 //!   algebra, with the reusable workspace [`Data`].
 //!
