@@ -144,6 +144,13 @@ impl<'a> Printer<'a> {
             .map(|(m, c)| (m.divide(&g).expect("gcd divides"), c / &k))
             .collect();
         let mut sum = self.recognise(inner);
+        // Angle sums can leave every term negative: pull the sign out too.
+        if sum.0.len() > 1 && sum.0.iter().all(|t| t.coef.is_negative()) {
+            for t in &mut sum.0 {
+                t.coef = -t.coef.clone();
+            }
+            k = -k;
+        }
         if k.is_one() && g.is_one() {
             return flatten(sum);
         }
@@ -318,19 +325,22 @@ impl<'a> Printer<'a> {
                     factors: self.mono_factors(&full, tr),
                 });
             } else {
+                // (−m4 − m5) x prints as −(m4 + m5) x.
+                let sign = if masses.iter().all(|(_, c)| c.is_negative()) {
+                    -Q::one()
+                } else {
+                    Q::one()
+                };
                 let inner = Sum(masses
                     .into_iter()
                     .map(|(ms, c)| Term {
-                        coef: c,
+                        coef: c * &sign,
                         factors: self.mono_factors(&ms, vec![]),
                     })
                     .collect());
                 let mut factors = vec![Factor::Group(inner)];
                 factors.extend(self.mono_factors(&rest, tr));
-                out.push(Term {
-                    coef: Q::one(),
-                    factors,
-                });
+                out.push(Term { coef: sign, factors });
             }
         }
         Sum(out)
