@@ -1,6 +1,8 @@
 //! Code generation: self-contained Rust or C functions computing τ(q, q̇, q̈) and, on request,
 //! M(q) (row-major), h(q, q̇) = C(q, q̇) q̇ and g(q) from the closed-form expressions.
 //!
+//! τ is generated from whichever of two forms needs fewer operations: the expanded τ_i, or
+//! Σ_c D_ic q̈_c + Σ_{c≤d} (2 − δ_cd) h_icd q̇_c q̇_d + C_i with each coefficient computed once.
 //! Each expression is turned into a multivariate Horner scheme (greedily factoring out the
 //! variable present in most terms: p = v·p₁ + p₀, recursively), into one expression graph per
 //! function whose nodes are hash-consed — so a subexpression shared by several terms or outputs
@@ -207,9 +209,74 @@ fn literal(x: f64) -> String {
 
 /// Emits one function: `inputs` the array parameters used, `outputs` the expressions.
 fn function(eq: &Equations, lang: Lang, name: &str, inputs: &[&str], out: &str, exprs: &[Expr]) -> (String, OpCount) {
-    let n = eq.n();
     let mut dag = Dag::default();
     let roots: Vec<usize> = exprs.iter().map(|e| build(&mut dag, eq, e)).collect();
+    emit(eq, lang, name, inputs, out, dag, roots)
+}
+
+/// τ in its structured form: τ_i = Σ_c D_ic q̈_c + Σ_{c≤d} (2 − δ_cd) h_icd q̇_c q̇_d + C_i, each
+/// coefficient a Horner scheme, D_ic = D_ci and the q̇_c q̇_d products shared.
+// Index loops on purpose: the lecture's subscripts (i, c, d).
+#[allow(clippy::needless_range_loop)]
+fn structured_tau(eq: &Equations) -> (Dag, Vec<usize>) {
+    let n = eq.n();
+    let mut dag = Dag::default();
+    let mut d = vec![vec![None; n]; n];
+    for i in 0..n {
+        for c in i..n {
+            let e = &eq.d[i][c];
+            if !e.is_zero() {
+                let k = build(&mut dag, eq, e);
+                d[i][c] = Some(k);
+                d[c][i] = Some(k);
+            }
+        }
+    }
+    let two = super::Q::from_integer(2.into());
+    let mut roots = vec![];
+    for i in 0..n {
+        let mut acc: Option<usize> = (!eq.c[i].is_zero()).then(|| build(&mut dag, eq, &eq.c[i]));
+        let add = |dag: &mut Dag, acc: &mut Option<usize>, x: usize| {
+            *acc = Some(match *acc {
+                Some(a) => dag.add(a, x),
+                None => x,
+            });
+        };
+        for c in 0..n {
+            if let Some(k) = d[i][c] {
+                let qdd = dag.intern(Node::Input(2, c));
+                let t = dag.mul(k, qdd);
+                add(&mut dag, &mut acc, t);
+            }
+            for dd in c..n {
+                let h = &eq.h[i][c][dd];
+                if h.is_zero() {
+                    continue;
+                }
+                let h = if c == dd { h.clone() } else { h.scale(&two) };
+                let k = build(&mut dag, eq, &h);
+                let (a, b) = (dag.intern(Node::Input(1, c)), dag.intern(Node::Input(1, dd)));
+                let rates = dag.mul(a, b);
+                let t = dag.mul(k, rates);
+                add(&mut dag, &mut acc, t);
+            }
+        }
+        roots.push(acc.unwrap_or_else(|| dag.constant(0.0)));
+    }
+    (dag, roots)
+}
+
+/// Emits a function computing the graph nodes `roots`.
+fn emit(
+    eq: &Equations,
+    lang: Lang,
+    name: &str,
+    inputs: &[&str],
+    out: &str,
+    dag: Dag,
+    roots: Vec<usize>,
+) -> (String, OpCount) {
+    let n = eq.n();
     // Nodes reachable from the outputs.
     let mut used = vec![false; dag.nodes.len()];
     let mut stack = roots.clone();
@@ -283,7 +350,7 @@ fn function(eq: &Equations, lang: Lang, name: &str, inputs: &[&str], out: &str, 
             var[k] = expr;
         }
     }
-    let m = exprs.len();
+    let m = roots.len();
     let mut s = String::new();
     match lang {
         Lang::Rust => {
@@ -324,13 +391,25 @@ pub fn generate(eq: &Equations, lang: Lang, all: bool) -> Generated {
         code += "#include <math.h>\n";
     }
     let tau: Vec<Expr> = (0..n).map(|i| eq.tau(i)).collect();
+    // τ from whichever form needs fewer operations: the expanded τ_i, or D, h, C assembled.
+    let expanded = function(eq, lang, "tau", &["q", "qd", "qdd"], "tau", &tau);
+    let (dag, roots) = structured_tau(eq);
+    let structured = emit(eq, lang, "tau", &["q", "qd", "qdd"], "tau", dag, roots);
+    let cost = |o: &OpCount| o.mul + o.add + o.neg;
+    let (s, ops) = if cost(&structured.1) < cost(&expanded.1) {
+        structured
+    } else {
+        expanded
+    };
+    code.push('\n');
+    code += &s;
+    functions.push(("tau".to_string(), ops));
     let mut push = |name: &str, inputs: &[&str], out: &str, exprs: &[Expr]| {
         let (s, ops) = function(eq, lang, name, inputs, out, exprs);
         code.push('\n');
         code += &s;
         functions.push((name.to_string(), ops));
     };
-    push("tau", &["q", "qd", "qdd"], "tau", &tau);
     if all {
         let m: Vec<Expr> = (0..n * n).map(|k| eq.d[k / n][k % n].clone()).collect();
         push("mass_matrix", &["q"], "m", &m);
