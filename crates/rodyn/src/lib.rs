@@ -6,7 +6,8 @@
 //! * [`lagrange_euler`]: the Lagrange–Euler formulation in the lecture's notation (U, J, D, h, C),
 //!   generic over the scalar.
 //! * [`algorithms`]: Featherstone's O(n) algorithms (RNEA, CRBA, ABA, ...) on [`spatial`]
-//!   algebra, with the reusable workspace [`Data`].
+//!   algebra, with the reusable workspace [`Data`]; `batch` (feature `parallel`) runs them over
+//!   many states on every core.
 //!
 //! ```
 //! use rodyn::{algorithms as alg, bundled::load_model, lagrange_euler as le, Data};
@@ -31,6 +32,8 @@
 //! ```
 
 pub mod algorithms;
+#[cfg(feature = "parallel")]
+pub mod batch;
 pub mod bundled;
 pub mod data;
 pub mod dh;
