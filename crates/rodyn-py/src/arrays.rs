@@ -6,48 +6,106 @@
 use crate::errors::{rodyn_err, value_error};
 use crate::model::PyModel;
 use crate::threads;
+use numpy::ndarray::{Dimension, IxDyn};
 use numpy::{PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyReadwriteArrayDyn, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::PyFloat;
 use rodyn::Data;
 
-/// `numpy.ascontiguousarray`, looked up once.
-static ASCONTIGUOUS: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+/// `numpy.require`, looked up once.
+static REQUIRE: PyOnceLock<Py<PyAny>> = PyOnceLock::new();
+
+/// An input array's values, C-contiguous float64, and its shape.
+pub enum Input<'a, 'py> {
+    /// A single state's array read in place without the numpy crate's borrow tracking (see
+    /// [`read`]).
+    Direct { values: &'a [f64], shape: &'a [usize] },
+    /// Borrowed through the numpy crate's borrow tracking (batches, `out=` given, conversions).
+    Tracked(PyReadonlyArrayDyn<'py, f64>),
+}
+
+impl Input<'_, '_> {
+    /// The shape.
+    pub fn shape(&self) -> &[usize] {
+        match self {
+            Input::Direct { shape, .. } => shape,
+            Input::Tracked(a) => a.shape(),
+        }
+    }
+    /// The values, row-major.
+    pub fn values(&self) -> &[f64] {
+        match self {
+            Input::Direct { values, .. } => values,
+            // `read` only keeps arrays whose values are one aligned slice.
+            Input::Tracked(a) => a.as_slice().expect("read() keeps only contiguous aligned arrays"),
+        }
+    }
+}
 
 /// Reads `obj` as a C-contiguous float64 array: the array itself (no copy) when it already is
-/// one, else `numpy.ascontiguousarray(obj, float64)` (lists, other dtypes, strided, F-order).
-pub fn read<'py>(obj: &Bound<'py, PyAny>, name: &str) -> PyResult<PyReadonlyArrayDyn<'py, f64>> {
+/// one (and aligned), else `numpy.require(obj, float64, "CA")` (lists, other dtypes, strided,
+/// F-order).
+///
+/// `direct`: the caller computes one state with the GIL held from start to end and writes no
+/// result into memory it does not own (no `out=`). A one-dimensional array is then read without
+/// the numpy crate's borrow tracking, which costs more than the dynamics of a small robot; any
+/// other input is borrowed through it.
+pub fn read<'a, 'py>(obj: &'a Bound<'py, PyAny>, name: &str, direct: bool) -> PyResult<Input<'a, 'py>> {
     if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
         if a.is_c_contiguous() {
-            return a.try_readonly().map_err(|e| value_error(format!("{name}: {e}")));
+            if direct && a.ndim() == 1 {
+                // SAFETY: no Python code can modify the array while the GIL is held, which the
+                // caller holds until it is done with the values (`direct`); native code that
+                // writes into a NumPy array without the GIL breaks the same contract for every
+                // extension that reads arrays, and rodyn-py never does (it writes only into
+                // arrays it creates, or into `out=` through a tracked borrow).
+                if let Ok(values) = unsafe { a.as_slice() } {
+                    return Ok(Input::Direct {
+                        values,
+                        shape: a.shape(),
+                    });
+                }
+            } else {
+                let r = a.try_readonly().map_err(|e| value_error(format!("{name}: {e}")))?;
+                if r.as_slice().is_ok() {
+                    return Ok(Input::Tracked(r));
+                }
+            }
         }
     }
     let py = obj.py();
-    let f = ASCONTIGUOUS.get_or_try_init(py, || -> PyResult<Py<PyAny>> {
-        Ok(py.import("numpy")?.getattr("ascontiguousarray")?.unbind())
+    let f = REQUIRE.get_or_try_init(py, || -> PyResult<Py<PyAny>> {
+        Ok(py.import("numpy")?.getattr("require")?.unbind())
     })?;
     let converted = f
         .bind(py)
-        .call1((obj, numpy::dtype::<f64>(py)))
+        .call1((obj, numpy::dtype::<f64>(py), "CA"))
         .map_err(|e| value_error(format!("{name}: cannot be read as an array of numbers: {e}")))?;
     let a = converted
         .cast_into::<PyArrayDyn<f64>>()
         .map_err(|_| value_error(format!("{name}: cannot be read as an array of float64")))?;
-    a.try_readonly().map_err(|e| value_error(format!("{name}: {e}")))
+    let r = a.try_readonly().map_err(|e| value_error(format!("{name}: {e}")))?;
+    match r.as_slice() {
+        Ok(_) => Ok(Input::Tracked(r)),
+        Err(_) => Err(value_error(format!("{name}: cannot be read as a contiguous array"))),
+    }
 }
 
 /// `(a, b)` as Python prints a shape.
 pub fn fmt_shape(shape: &[usize]) -> String {
     match shape {
         [a] => format!("({a},)"),
-        _ => format!("({})", shape.iter().map(|s| s.to_string()).collect::<Vec<_>>().join(", ")),
+        _ => format!(
+            "({})",
+            shape.iter().map(|s| s.to_string()).collect::<Vec<_>>().join(", ")
+        ),
     }
 }
 
 /// Checks that the inputs are one state (all of shape (n,)) or a batch (all of shape (N, n)) of
 /// finite values; returns `None` for one state, `Some(N)` for a batch.
-pub fn check_states(n: usize, inputs: &[(&str, &PyReadonlyArrayDyn<'_, f64>)]) -> PyResult<Option<usize>> {
+pub fn check_states(n: usize, inputs: &[(&str, &Input<'_, '_>)]) -> PyResult<Option<usize>> {
     let (first, a0) = inputs[0];
     let shape = a0.shape();
     let count = match *shape {
@@ -70,7 +128,7 @@ pub fn check_states(n: usize, inputs: &[(&str, &PyReadonlyArrayDyn<'_, f64>)]) -
         }
     }
     for (name, a) in inputs {
-        let values = slice(a);
+        let values = a.values();
         if let Some(i) = values.iter().position(|x| !x.is_finite()) {
             let at = match count {
                 None => format!("{i}"),
@@ -80,12 +138,6 @@ pub fn check_states(n: usize, inputs: &[(&str, &PyReadonlyArrayDyn<'_, f64>)]) -
         }
     }
     Ok(count)
-}
-
-/// The values of a C-contiguous array read by [`read`].
-pub fn slice<'a>(a: &'a PyReadonlyArrayDyn<'_, f64>) -> &'a [f64] {
-    // `read` only returns C-contiguous arrays, whose values are one slice.
-    a.as_slice().expect("read() returns C-contiguous arrays")
 }
 
 /// What a function returns per state.
@@ -100,14 +152,17 @@ pub enum Kind {
 }
 
 impl Kind {
-    fn shape(self, count: Option<usize>, n: usize) -> Vec<usize> {
-        let mut s: Vec<usize> = count.into_iter().collect();
-        match self {
-            Kind::Vector => s.push(n),
-            Kind::Matrix => s.extend([n, n]),
-            Kind::Scalar => {}
+    /// The result's shape: (n,), (n, n) or () for one state, with a leading N for a batch
+    /// (no heap allocation: an `IxDyn` of up to 4 axes is stored inline).
+    fn shape(self, count: Option<usize>, n: usize) -> IxDyn {
+        match (self, count) {
+            (Kind::Vector, None) => IxDyn(&[n]),
+            (Kind::Vector, Some(c)) => IxDyn(&[c, n]),
+            (Kind::Matrix, None) => IxDyn(&[n, n]),
+            (Kind::Matrix, Some(c)) => IxDyn(&[c, n, n]),
+            (Kind::Scalar, None) => IxDyn(&[]),
+            (Kind::Scalar, Some(c)) => IxDyn(&[c]),
         }
-        s
     }
 }
 
@@ -166,24 +221,32 @@ where
 {
     let n = model.model.nv();
     let shape = kind.shape(count, n);
-    let (result, mut buffer) = match out {
-        Some(o) => (o.clone(), writable(o, &shape)?),
+    let fresh;
+    let mut tracked;
+    let (result, values): (Bound<'py, PyAny>, &mut [f64]) = match out {
+        Some(o) => {
+            tracked = writable(o, shape.slice())?;
+            (
+                o.clone(),
+                tracked.as_slice_mut().expect("writable() checks C-contiguity"),
+            )
+        }
         None if count.is_none() && matches!(kind, Kind::Scalar) => {
             let mut x = [0.0];
             model.with_data(|d| single(d, &mut x));
             return Ok(PyFloat::new(py, x[0]).into_any());
         }
         None => {
-            let a = PyArrayDyn::<f64>::zeros(py, shape, false);
-            let w = a.readwrite();
-            (a.into_any(), w)
+            fresh = PyArrayDyn::<f64>::zeros(py, shape, false);
+            // SAFETY: the array was just created and no one else has a reference to it until
+            // it is returned.
+            let values = unsafe { fresh.as_slice_mut() }.expect("a new array is contiguous");
+            (fresh.clone().into_any(), values)
         }
     };
-    let values = buffer.as_slice_mut().expect("C-contiguous output");
     match count {
         None => model.with_data(|d| single(d, values)),
         Some(_) => py.detach(|| threads::install(|| batch(values))).map_err(rodyn_err)?,
     }
-    drop(buffer);
     Ok(result)
 }

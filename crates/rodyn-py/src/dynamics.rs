@@ -4,7 +4,7 @@
 //! [`arrays::check_states`] (GIL held), then runs the single-state algorithm on the model's
 //! workspace or the `rodyn::batch` function with the GIL released.
 
-use crate::arrays::{self, check_states, compute, read, Kind};
+use crate::arrays::{check_states, compute, read, Kind};
 use crate::model::PyModel;
 use nalgebra::DMatrix;
 use pyo3::prelude::*;
@@ -36,10 +36,14 @@ pub fn rnea<'py>(
     qdd: &Bound<'py, PyAny>,
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let m = model.get();
-    let (q, qd, qdd) = (read(q, "q")?, read(qd, "qd")?, read(qdd, "qdd")?);
+    let (m, direct) = (model.get(), out.is_none());
+    let (q, qd, qdd) = (
+        read(q, "q", direct)?,
+        read(qd, "qd", direct)?,
+        read(qdd, "qdd", direct)?,
+    );
     let count = check_states(m.model.nv(), &[("q", &q), ("qd", &qd), ("qdd", &qdd)])?;
-    let (q, qd, qdd) = (arrays::slice(&q), arrays::slice(&qd), arrays::slice(&qdd));
+    let (q, qd, qdd) = (q.values(), qd.values(), qdd.values());
     compute(
         model.py(),
         m,
@@ -65,10 +69,14 @@ pub fn aba<'py>(
     tau: &Bound<'py, PyAny>,
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let m = model.get();
-    let (q, qd, tau) = (read(q, "q")?, read(qd, "qd")?, read(tau, "tau")?);
+    let (m, direct) = (model.get(), out.is_none());
+    let (q, qd, tau) = (
+        read(q, "q", direct)?,
+        read(qd, "qd", direct)?,
+        read(tau, "tau", direct)?,
+    );
     let count = check_states(m.model.nv(), &[("q", &q), ("qd", &qd), ("tau", &tau)])?;
-    let (q, qd, tau) = (arrays::slice(&q), arrays::slice(&qd), arrays::slice(&tau));
+    let (q, qd, tau) = (q.values(), qd.values(), tau.values());
     compute(
         model.py(),
         m,
@@ -93,10 +101,14 @@ pub fn forward_dynamics_cholesky<'py>(
     tau: &Bound<'py, PyAny>,
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let m = model.get();
-    let (q, qd, tau) = (read(q, "q")?, read(qd, "qd")?, read(tau, "tau")?);
+    let (m, direct) = (model.get(), out.is_none());
+    let (q, qd, tau) = (
+        read(q, "q", direct)?,
+        read(qd, "qd", direct)?,
+        read(tau, "tau", direct)?,
+    );
     let count = check_states(m.model.nv(), &[("q", &q), ("qd", &qd), ("tau", &tau)])?;
-    let (q, qd, tau) = (arrays::slice(&q), arrays::slice(&qd), arrays::slice(&tau));
+    let (q, qd, tau) = (q.values(), qd.values(), tau.values());
     compute(
         model.py(),
         m,
@@ -120,10 +132,10 @@ pub fn crba<'py>(
     q: &Bound<'py, PyAny>,
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let m = model.get();
-    let q = read(q, "q")?;
+    let (m, direct) = (model.get(), out.is_none());
+    let q = read(q, "q", direct)?;
     let count = check_states(m.model.nv(), &[("q", &q)])?;
-    let q = arrays::slice(&q);
+    let q = q.values();
     compute(
         model.py(),
         m,
@@ -146,10 +158,10 @@ pub fn mass_matrix_inverse<'py>(
     q: &Bound<'py, PyAny>,
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let m = model.get();
-    let q = read(q, "q")?;
+    let (m, direct) = (model.get(), out.is_none());
+    let q = read(q, "q", direct)?;
     let count = check_states(m.model.nv(), &[("q", &q)])?;
-    let q = arrays::slice(&q);
+    let q = q.values();
     compute(
         model.py(),
         m,
@@ -174,10 +186,10 @@ pub fn coriolis_matrix<'py>(
     qd: &Bound<'py, PyAny>,
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let m = model.get();
-    let (q, qd) = (read(q, "q")?, read(qd, "qd")?);
+    let (m, direct) = (model.get(), out.is_none());
+    let (q, qd) = (read(q, "q", direct)?, read(qd, "qd", direct)?);
     let count = check_states(m.model.nv(), &[("q", &q), ("qd", &qd)])?;
-    let (q, qd) = (arrays::slice(&q), arrays::slice(&qd));
+    let (q, qd) = (q.values(), qd.values());
     compute(
         model.py(),
         m,
@@ -200,10 +212,10 @@ pub fn gravity<'py>(
     q: &Bound<'py, PyAny>,
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let m = model.get();
-    let q = read(q, "q")?;
+    let (m, direct) = (model.get(), out.is_none());
+    let q = read(q, "q", direct)?;
     let count = check_states(m.model.nv(), &[("q", &q)])?;
-    let q = arrays::slice(&q);
+    let q = q.values();
     compute(
         model.py(),
         m,
@@ -227,10 +239,10 @@ pub fn nonlinear_effects<'py>(
     qd: &Bound<'py, PyAny>,
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let m = model.get();
-    let (q, qd) = (read(q, "q")?, read(qd, "qd")?);
+    let (m, direct) = (model.get(), out.is_none());
+    let (q, qd) = (read(q, "q", direct)?, read(qd, "qd", direct)?);
     let count = check_states(m.model.nv(), &[("q", &q), ("qd", &qd)])?;
-    let (q, qd) = (arrays::slice(&q), arrays::slice(&qd));
+    let (q, qd) = (q.values(), qd.values());
     compute(
         model.py(),
         m,
@@ -254,10 +266,10 @@ pub fn kinetic_energy<'py>(
     qd: &Bound<'py, PyAny>,
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let m = model.get();
-    let (q, qd) = (read(q, "q")?, read(qd, "qd")?);
+    let (m, direct) = (model.get(), out.is_none());
+    let (q, qd) = (read(q, "q", direct)?, read(qd, "qd", direct)?);
     let count = check_states(m.model.nv(), &[("q", &q), ("qd", &qd)])?;
-    let (q, qd) = (arrays::slice(&q), arrays::slice(&qd));
+    let (q, qd) = (q.values(), qd.values());
     compute(
         model.py(),
         m,
@@ -280,10 +292,10 @@ pub fn potential_energy<'py>(
     q: &Bound<'py, PyAny>,
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let m = model.get();
-    let q = read(q, "q")?;
+    let (m, direct) = (model.get(), out.is_none());
+    let q = read(q, "q", direct)?;
     let count = check_states(m.model.nv(), &[("q", &q)])?;
-    let q = arrays::slice(&q);
+    let q = q.values();
     compute(
         model.py(),
         m,

@@ -1,6 +1,6 @@
 //! The lecture's Lagrange–Euler engine: D, h, C, tau, K, P (and h_icd on request).
 
-use crate::arrays::{self, check_states, read};
+use crate::arrays::{check_states, read};
 use crate::errors::rodyn_err;
 use crate::model::PyModel;
 use crate::threads;
@@ -125,16 +125,16 @@ pub fn lagrange_euler_terms<'py>(
     let py = model.py();
     let m = &model.get().model;
     let n = m.nv();
-    let (q, qd) = (read(q, "q")?, read(qd, "qd")?);
-    let qdd = qdd.map(|a| read(a, "qdd")).transpose()?;
+    let (q, qd) = (read(q, "q", false)?, read(qd, "qd", false)?);
+    let qdd = qdd.map(|a| read(a, "qdd", false)).transpose()?;
     let mut inputs = vec![("q", &q), ("qd", &qd)];
     if let Some(a) = &qdd {
         inputs.push(("qdd", a));
     }
     let count = check_states(n, &inputs)?;
-    let (q, qd) = (arrays::slice(&q), arrays::slice(&qd));
+    let (q, qd) = (q.values(), qd.values());
     let zeros = vec![0.0; n];
-    let qdd: &[f64] = qdd.as_ref().map(arrays::slice).unwrap_or(&zeros);
+    let qdd: &[f64] = qdd.as_ref().map(|a| a.values()).unwrap_or(&zeros);
     let stride = width(n, h_icd);
     let mut packed = vec![0.0; count.unwrap_or(1) * stride];
     match count {
@@ -143,10 +143,16 @@ pub fn lagrange_euler_terms<'py>(
             let qdd_k = |k: usize| if qdd.len() == n { qdd } else { &qdd[k * n..(k + 1) * n] };
             py.detach(|| {
                 threads::install(|| {
-                    rodyn::batch::for_each_state(c, &mut packed, stride, || LeData::new(m), |led, k, out| {
-                        let s = k * n..(k + 1) * n;
-                        fill(led, &q[s.clone()], &qd[s], qdd_k(k), h_icd, out)
-                    })
+                    rodyn::batch::for_each_state(
+                        c,
+                        &mut packed,
+                        stride,
+                        || LeData::new(m),
+                        |led, k, out| {
+                            let s = k * n..(k + 1) * n;
+                            fill(led, &q[s.clone()], &qd[s], qdd_k(k), h_icd, out)
+                        },
+                    )
                 })
             })
             .map_err(rodyn_err)?;

@@ -39,7 +39,7 @@ pub fn set_num_threads(threads: Option<usize>) -> PyResult<()> {
     Ok(())
 }
 
-/// The number of threads batched calls use.
+/// The number of threads batched calls use (``set_num_threads``; by default every core).
 #[pyfunction]
 pub fn get_num_threads() -> usize {
     match pool() {

@@ -79,24 +79,33 @@ def test_lagrange_euler_terms(fx, batched):
     tau = fx.vectors("rnea.csv", "tau")
     h = tau - np.einsum("kij,kj->ki", m, fx.qdd) - g
     k, p = fx.energies()
-    states = slice(None) if batched else slice(0, 20)  # the O(n^4) h_icd: 20 states one by one
-    if batched:
-        t = rodyn.lagrange_euler_terms(fx.model, fx.q, fx.qd, fx.qdd, h_icd=True)
-        terms = {name: getattr(t, name) for name in ("D", "h", "C", "tau", "K", "P", "h_icd")}
-    else:
-        ts = [
-            rodyn.lagrange_euler_terms(fx.model, *s, h_icd=True)
-            for s in zip(fx.q[states], fx.qd[states], fx.qdd[states])
-        ]
-        terms = {name: np.stack([getattr(t, name) for t in ts]) for name in ("D", "h", "C", "tau", "K", "P", "h_icd")}
-    check(terms["D"], m[states], "L-E D", fx)
-    check(terms["C"], g[states], "L-E C (gravity term)", fx)
-    check(terms["h"], h[states], "L-E h", fx)
-    check(terms["tau"], tau[states], "L-E tau", fx)
-    check(terms["K"], k[states], "L-E K", fx)
-    check(terms["P"], p[states], "L-E P", fx)
-    # h_i = sum_cd h_icd qd_c qd_d
-    check(np.einsum("kicd,kc,kd->ki", terms["h_icd"], fx.qd[states], fx.qd[states]), h[states], "L-E h_icd", fx)
+    names = ("D", "h", "C", "tau", "K", "P")
+    if batched:  # all 200 states in one call
+        rows = slice(None)
+        t = rodyn.lagrange_euler_terms(fx.model, fx.q, fx.qd, fx.qdd)
+        terms = {name: getattr(t, name) for name in names}
+    else:  # 20 states one by one
+        rows = slice(0, 20)
+        ts = [rodyn.lagrange_euler_terms(fx.model, *s) for s in zip(fx.q[rows], fx.qd[rows], fx.qdd[rows])]
+        terms = {name: np.stack([getattr(t, name) for t in ts]) for name in names}
+    check(terms["D"], m[rows], "L-E D", fx)
+    check(terms["C"], g[rows], "L-E C (gravity term)", fx)
+    check(terms["h"], h[rows], "L-E h", fx)
+    check(terms["tau"], tau[rows], "L-E tau", fx)
+    check(terms["K"], k[rows], "L-E K", fx)
+    check(terms["P"], p[rows], "L-E P", fx)
+
+
+def test_lagrange_euler_h_icd(fx):
+    """h_i = sum_cd h_icd qd_c qd_d (O(n^4) per state: 30 states, batched and one by one)."""
+    m = fx.matrices("crba.csv", "m")
+    h = fx.vectors("rnea.csv", "tau") - np.einsum("kij,kj->ki", m, fx.qdd) - fx.vectors("gravity.csv", "tau")
+    q, qd = fx.q[:30], fx.qd[:30]
+    batch = rodyn.lagrange_euler_terms(fx.model, q, qd, h_icd=True).h_icd
+    assert batch.shape == (30, fx.n, fx.n, fx.n)
+    check(np.einsum("kicd,kc,kd->ki", batch, qd, qd), h[:30], "L-E h_icd", fx)
+    for i in (0, 29):
+        np.testing.assert_array_equal(rodyn.lagrange_euler_terms(fx.model, q[i], qd[i], h_icd=True).h_icd, batch[i])
 
 
 def test_lagrange_euler_terms_without_qdd(fx):
