@@ -202,7 +202,8 @@ def main():
         p.error("--rounds must be at least 3")
     print(
         f"rodyn {rodyn.__version__} ({Path(rodyn.__file__).parent}), pin {pin.__version__}, numpy {np.__version__}, "
-        f"python {sys.version.split()[0]}, {os.cpu_count()} CPUs"
+        f"python {sys.version.split()[0]}, {os.cpu_count()} CPUs, load average {os.getloadavg()[0]:.1f}, "
+        f"{time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}"
     )
     per_call(a)
     batch(a)

@@ -237,7 +237,12 @@ where
             return Ok(PyFloat::new(py, x[0]).into_any());
         }
         None => {
-            fresh = PyArrayDyn::<f64>::zeros(py, shape, false);
+            fresh = match count {
+                // SAFETY: `single` writes every value (the result of one state) before the
+                // array is returned; a panic in between would drop it unread.
+                None => unsafe { PyArrayDyn::<f64>::new(py, shape, false) },
+                Some(_) => PyArrayDyn::<f64>::zeros(py, shape, false),
+            };
             // SAFETY: the array was just created and no one else has a reference to it until
             // it is returned.
             let values = unsafe { fresh.as_slice_mut() }.expect("a new array is contiguous");

@@ -142,7 +142,8 @@ pub fn crba<'py>(
         count,
         Kind::Matrix,
         out,
-        |d, r| row_major(alg::crba(&m.model, d, q), r),
+        // M is symmetric with both triangles filled: its column-major storage is row-major.
+        |d, r| r.copy_from_slice(alg::crba(&m.model, d, q).as_slice()),
         |r| batch::crba(&m.model, q, r),
     )
 }

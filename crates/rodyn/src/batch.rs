@@ -190,7 +190,8 @@ pub fn crba(model: &Model, q: &[f64], m: &mut [f64]) -> Result<()> {
         m,
         n * n,
         || Data::new(model),
-        |d, k, out| copy_row_major(alg::crba(model, d, row(q, k, n)), out),
+        // M is symmetric with both triangles filled: its column-major storage is row-major.
+        |d, k, out| out.copy_from_slice(alg::crba(model, d, row(q, k, n)).as_slice()),
     )
 }
 
