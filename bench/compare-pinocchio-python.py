@@ -22,7 +22,9 @@ before timing. Prints markdown tables.
 """
 
 import argparse
+import json
 import os
+import subprocess
 import sys
 import time
 from pathlib import Path
@@ -147,6 +149,18 @@ def batch(args):
     out_r = np.zeros((N, n))
     out_p = np.zeros((N, n)).T
     rows = []
+    rust = {}
+
+    def rust_round():
+        r = subprocess.run(
+            [args.rodyn_cli, "bench", "ur5", "--only", "rnea", "--throughput", "1000000", "--json"],
+            check=True,
+            capture_output=True,
+            text=True,
+        )
+        for threads, x in json.loads(r.stdout)["throughput"]["states_per_s"].items():
+            rust[int(threads)] = max(rust.get(int(threads), 0.0), x)
+
     default_threads = rodyn.get_num_threads()
     for t in args.threads:
         pool = pin.ModelPool(mp, t)
@@ -168,7 +182,10 @@ def batch(args):
                 lambda: pin.abaInParallel(t, pool, Qp, Vp, Tp, out_p),
             ),
         ):
-            r, p = best_interleaved([ours, theirs], args.rounds, time.perf_counter)
+            fns = [ours, theirs]
+            if args.rodyn_cli and algo == "rnea" and t == args.threads[0]:
+                fns.append(rust_round)  # rodyn's Rust throughput, alternating with these rounds
+            r, p = best_interleaved(fns, args.rounds, time.perf_counter)[:2]
             rows.append((algo, t, N / r, N / p))
     rodyn.set_num_threads(None)
     assert rodyn.get_num_threads() == default_threads
@@ -187,6 +204,14 @@ def batch(args):
     print("|---|---:|---:|---:|---:|")
     for algo, t, r, p in rows:
         print(f"| {algo} | {t} | {r / 1e6:.2f} M/s | {p / 1e6:.2f} M/s | {r / p:.2f}× |")
+    if rust:
+        print("\nrodyn's in-memory Rust RNEA throughput in the same run (`rodyn bench ur5 --only rnea --throughput")
+        print("1000000`, best of the rounds, run alternating with the 1-thread rnea rounds; 1000 states in cache, nothing written) and the Python batch's share of it:\n")
+        print("| threads | Rust in memory | Python batch rnea | Python / Rust |")
+        print("|---:|---:|---:|---:|")
+        for algo, t, r, p in rows:
+            if algo == "rnea" and t in rust:
+                print(f"| {t} | {rust[t] / 1e6:.2f} M/s | {r / 1e6:.2f} M/s | {100 * r / rust[t]:.0f} % |")
     print(f"\n(A Python loop over `pin.rnea`: {k / loop_s / 1e6:.2f} M states/s.)")
     return rows
 
@@ -197,6 +222,11 @@ def main():
     p.add_argument("--batch", type=int, default=100_000)
     p.add_argument("--rounds", type=int, default=5)
     p.add_argument("--threads", default="1,2", type=lambda s: [int(x) for x in s.split(",")])
+    p.add_argument(
+        "--rodyn-cli",
+        help="the release `rodyn` binary: also run `rodyn bench ur5 --only rnea --throughput 1000000 --json` "
+        "once per round, to compare the batch with rodyn's in-memory Rust throughput measured in the same run",
+    )
     a = p.parse_args()
     if a.rounds < 3:
         p.error("--rounds must be at least 3")
