@@ -47,10 +47,10 @@ impl Input<'_, '_> {
 /// one (and aligned), else `numpy.require(obj, float64, "CA")` (lists, other dtypes, strided,
 /// F-order).
 ///
-/// `direct`: the caller computes one state with the GIL held from start to end and writes no
-/// result into memory it does not own (no `out=`). A one-dimensional array is then read without
-/// the numpy crate's borrow tracking, which costs more than the dynamics of a small robot; any
-/// other input is borrowed through it.
+/// `direct`: a one-dimensional array (one state, which the caller computes with the GIL held
+/// from start to end, writing only into a new array or an `out=` checked not to overlap it) is
+/// read without the numpy crate's borrow tracking, which costs more than the dynamics of a
+/// small robot; any other input is borrowed through it.
 pub fn read<'a, 'py>(obj: &'a Bound<'py, PyAny>, name: &str, direct: bool) -> PyResult<Input<'a, 'py>> {
     if let Ok(a) = obj.cast::<PyArrayDyn<f64>>() {
         if a.is_c_contiguous() {
@@ -203,14 +203,72 @@ pub fn writable<'py>(out: &Bound<'py, PyAny>, shape: &[usize]) -> PyResult<PyRea
     })
 }
 
+/// `out=` for one state: the same checks as [`writable`], plus the writeable flag and no
+/// overlap with any input, then its values in place without the numpy crate's borrow tracking
+/// (one state is computed with the GIL held throughout, see [`read`]).
+///
+/// # Safety
+///
+/// The caller holds the GIL for as long as it uses the slice, and no other reference to the
+/// array's memory is used meanwhile (the inputs are checked to be disjoint from it).
+#[allow(clippy::mut_from_ref)] // the slice is NumPy's memory, not the Bound's (like numpy's as_slice_mut)
+unsafe fn writable_direct<'a>(
+    out: &'a Bound<'_, PyAny>,
+    shape: &[usize],
+    inputs: &[&[f64]],
+) -> PyResult<&'a mut [f64]> {
+    let a = out.cast::<PyArrayDyn<f64>>().map_err(|_| {
+        value_error(format!(
+            "out: must be a numpy array of dtype float64 and shape {}, got {}",
+            fmt_shape(shape),
+            describe(out)
+        ))
+    })?;
+    if a.shape() != shape {
+        return Err(value_error(format!(
+            "out: expected shape {}, got {}",
+            fmt_shape(shape),
+            fmt_shape(a.shape())
+        )));
+    }
+    if !a.is_c_contiguous() {
+        return Err(value_error("out: must be C-contiguous"));
+    }
+    // SAFETY: reads the flags of a live array object.
+    let flags = unsafe { (*numpy::npyffi::_PyArray_GET_ITEM_DATA(a.as_array_ptr())).flags };
+    if flags & numpy::npyffi::flags::NPY_ARRAY_WRITEABLE == 0 {
+        return Err(value_error(
+            "out: cannot be written (the array is not writeable): it must be writeable and share no memory with an input",
+        ));
+    }
+    // The byte range of `out`, against each input's.
+    let start = a.data() as usize;
+    let end = start + a.len() * std::mem::size_of::<f64>();
+    for v in inputs {
+        let (s, e) = (v.as_ptr() as usize, v.as_ptr() as usize + std::mem::size_of_val(*v));
+        if s < end && start < e {
+            return Err(value_error(
+                "out: cannot be written (it overlaps an input): it must be writeable and share no memory with an input",
+            ));
+        }
+    }
+    // SAFETY: `out` is writeable, C-contiguous and disjoint from every input; the caller holds
+    // the GIL until it is done with it, so no Python code touches it meanwhile (the same
+    // contract as the inputs in `read`).
+    unsafe { a.as_slice_mut() }.map_err(|_| value_error("out: must be aligned"))
+}
+
 /// Runs a computation on the checked inputs: `single(data, result)` for one state (GIL held,
 /// the model's workspace), `batch(results)` for N states (GIL released, on rodyn's thread pool).
 /// The result goes into `out` when given (and `out` is returned), else into a new array.
+/// `inputs` are the input values (`out` must not overlap them).
+#[allow(clippy::too_many_arguments)]
 pub fn compute<'py, S, B>(
     py: Python<'py>,
     model: &PyModel,
     count: Option<usize>,
     kind: Kind,
+    inputs: &[&[f64]],
     out: Option<&Bound<'py, PyAny>>,
     single: S,
     batch: B,
@@ -221,37 +279,42 @@ where
 {
     let n = model.model.nv();
     let shape = kind.shape(count, n);
-    let fresh;
-    let mut tracked;
-    let (result, values): (Bound<'py, PyAny>, &mut [f64]) = match out {
-        Some(o) => {
-            tracked = writable(o, shape.slice())?;
-            (
-                o.clone(),
-                tracked.as_slice_mut().expect("writable() checks C-contiguity"),
-            )
+    match (out, count) {
+        (Some(o), None) => {
+            // SAFETY: the GIL is held until `single` returns; `values` is not used after.
+            let values = unsafe { writable_direct(o, shape.slice(), inputs) }?;
+            model.with_data(|d| single(d, values));
+            Ok(o.clone())
         }
-        None if count.is_none() && matches!(kind, Kind::Scalar) => {
+        (Some(o), Some(_)) => {
+            // GIL released: the output is borrowed through the numpy crate's tracking, which
+            // also refuses an overlap with the (tracked) inputs.
+            let mut tracked = writable(o, shape.slice())?;
+            let values = tracked.as_slice_mut().expect("writable() checks C-contiguity");
+            py.detach(|| threads::install(|| batch(values))).map_err(rodyn_err)?;
+            Ok(o.clone())
+        }
+        (None, None) if matches!(kind, Kind::Scalar) => {
             let mut x = [0.0];
             model.with_data(|d| single(d, &mut x));
-            return Ok(PyFloat::new(py, x[0]).into_any());
+            Ok(PyFloat::new(py, x[0]).into_any())
         }
-        None => {
-            fresh = match count {
-                // SAFETY: `single` writes every value (the result of one state) before the
-                // array is returned; a panic in between would drop it unread.
-                None => unsafe { PyArrayDyn::<f64>::new(py, shape, false) },
-                Some(_) => PyArrayDyn::<f64>::zeros(py, shape, false),
-            };
-            // SAFETY: the array was just created and no one else has a reference to it until
-            // it is returned.
+        (None, None) => {
+            // SAFETY: `single` writes every value (the result of one state) before the array is
+            // returned; a panic in between would drop it unread.
+            let fresh = unsafe { PyArrayDyn::<f64>::new(py, shape, false) };
+            // SAFETY: the array was just created; no one else has a reference to it.
             let values = unsafe { fresh.as_slice_mut() }.expect("a new array is contiguous");
-            (fresh.clone().into_any(), values)
+            model.with_data(|d| single(d, values));
+            Ok(fresh.into_any())
         }
-    };
-    match count {
-        None => model.with_data(|d| single(d, values)),
-        Some(_) => py.detach(|| threads::install(|| batch(values))).map_err(rodyn_err)?,
+        (None, Some(_)) => {
+            let fresh = PyArrayDyn::<f64>::zeros(py, shape, false);
+            // SAFETY: the array was just created; no one else has a reference to it until it
+            // is returned.
+            let values = unsafe { fresh.as_slice_mut() }.expect("a new array is contiguous");
+            py.detach(|| threads::install(|| batch(values))).map_err(rodyn_err)?;
+            Ok(fresh.into_any())
+        }
     }
-    Ok(result)
 }

@@ -36,12 +36,8 @@ pub fn rnea<'py>(
     qdd: &Bound<'py, PyAny>,
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let (m, direct) = (model.get(), out.is_none());
-    let (q, qd, qdd) = (
-        read(q, "q", direct)?,
-        read(qd, "qd", direct)?,
-        read(qdd, "qdd", direct)?,
-    );
+    let m = model.get();
+    let (q, qd, qdd) = (read(q, "q", true)?, read(qd, "qd", true)?, read(qdd, "qdd", true)?);
     let count = check_states(m.model.nv(), &[("q", &q), ("qd", &qd), ("qdd", &qdd)])?;
     let (q, qd, qdd) = (q.values(), qd.values(), qdd.values());
     compute(
@@ -49,6 +45,7 @@ pub fn rnea<'py>(
         m,
         count,
         Kind::Vector,
+        &[q, qd, qdd],
         out,
         |d, r| r.copy_from_slice(alg::rnea(&m.model, d, q, qd, qdd).as_slice()),
         |r| batch::rnea(&m.model, q, qd, qdd, r),
@@ -69,12 +66,8 @@ pub fn aba<'py>(
     tau: &Bound<'py, PyAny>,
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let (m, direct) = (model.get(), out.is_none());
-    let (q, qd, tau) = (
-        read(q, "q", direct)?,
-        read(qd, "qd", direct)?,
-        read(tau, "tau", direct)?,
-    );
+    let m = model.get();
+    let (q, qd, tau) = (read(q, "q", true)?, read(qd, "qd", true)?, read(tau, "tau", true)?);
     let count = check_states(m.model.nv(), &[("q", &q), ("qd", &qd), ("tau", &tau)])?;
     let (q, qd, tau) = (q.values(), qd.values(), tau.values());
     compute(
@@ -82,6 +75,7 @@ pub fn aba<'py>(
         m,
         count,
         Kind::Vector,
+        &[q, qd, tau],
         out,
         |d, r| r.copy_from_slice(alg::aba(&m.model, d, q, qd, tau).as_slice()),
         |r| batch::aba(&m.model, q, qd, tau, r),
@@ -101,12 +95,8 @@ pub fn forward_dynamics_cholesky<'py>(
     tau: &Bound<'py, PyAny>,
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let (m, direct) = (model.get(), out.is_none());
-    let (q, qd, tau) = (
-        read(q, "q", direct)?,
-        read(qd, "qd", direct)?,
-        read(tau, "tau", direct)?,
-    );
+    let m = model.get();
+    let (q, qd, tau) = (read(q, "q", true)?, read(qd, "qd", true)?, read(tau, "tau", true)?);
     let count = check_states(m.model.nv(), &[("q", &q), ("qd", &qd), ("tau", &tau)])?;
     let (q, qd, tau) = (q.values(), qd.values(), tau.values());
     compute(
@@ -114,6 +104,7 @@ pub fn forward_dynamics_cholesky<'py>(
         m,
         count,
         Kind::Vector,
+        &[q, qd, tau],
         out,
         |d, r| r.copy_from_slice(alg::forward_dynamics_cholesky(&m.model, d, q, qd, tau).as_slice()),
         |r| batch::forward_dynamics_cholesky(&m.model, q, qd, tau, r),
@@ -132,8 +123,8 @@ pub fn crba<'py>(
     q: &Bound<'py, PyAny>,
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let (m, direct) = (model.get(), out.is_none());
-    let q = read(q, "q", direct)?;
+    let m = model.get();
+    let q = read(q, "q", true)?;
     let count = check_states(m.model.nv(), &[("q", &q)])?;
     let q = q.values();
     compute(
@@ -141,6 +132,7 @@ pub fn crba<'py>(
         m,
         count,
         Kind::Matrix,
+        &[q],
         out,
         // M is symmetric with both triangles filled: its column-major storage is row-major.
         |d, r| r.copy_from_slice(alg::crba(&m.model, d, q).as_slice()),
@@ -159,8 +151,8 @@ pub fn mass_matrix_inverse<'py>(
     q: &Bound<'py, PyAny>,
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let (m, direct) = (model.get(), out.is_none());
-    let q = read(q, "q", direct)?;
+    let m = model.get();
+    let q = read(q, "q", true)?;
     let count = check_states(m.model.nv(), &[("q", &q)])?;
     let q = q.values();
     compute(
@@ -168,6 +160,7 @@ pub fn mass_matrix_inverse<'py>(
         m,
         count,
         Kind::Matrix,
+        &[q],
         out,
         |d, r| row_major(alg::mass_matrix_inverse(&m.model, d, q), r),
         |r| batch::mass_matrix_inverse(&m.model, q, r),
@@ -187,8 +180,8 @@ pub fn coriolis_matrix<'py>(
     qd: &Bound<'py, PyAny>,
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let (m, direct) = (model.get(), out.is_none());
-    let (q, qd) = (read(q, "q", direct)?, read(qd, "qd", direct)?);
+    let m = model.get();
+    let (q, qd) = (read(q, "q", true)?, read(qd, "qd", true)?);
     let count = check_states(m.model.nv(), &[("q", &q), ("qd", &qd)])?;
     let (q, qd) = (q.values(), qd.values());
     compute(
@@ -196,6 +189,7 @@ pub fn coriolis_matrix<'py>(
         m,
         count,
         Kind::Matrix,
+        &[q, qd],
         out,
         |d, r| row_major(alg::coriolis_matrix(&m.model, d, q, qd), r),
         |r| batch::coriolis_matrix(&m.model, q, qd, r),
@@ -213,8 +207,8 @@ pub fn gravity<'py>(
     q: &Bound<'py, PyAny>,
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let (m, direct) = (model.get(), out.is_none());
-    let q = read(q, "q", direct)?;
+    let m = model.get();
+    let q = read(q, "q", true)?;
     let count = check_states(m.model.nv(), &[("q", &q)])?;
     let q = q.values();
     compute(
@@ -222,6 +216,7 @@ pub fn gravity<'py>(
         m,
         count,
         Kind::Vector,
+        &[q],
         out,
         |d, r| r.copy_from_slice(alg::gravity(&m.model, d, q).as_slice()),
         |r| batch::gravity(&m.model, q, r),
@@ -240,8 +235,8 @@ pub fn nonlinear_effects<'py>(
     qd: &Bound<'py, PyAny>,
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let (m, direct) = (model.get(), out.is_none());
-    let (q, qd) = (read(q, "q", direct)?, read(qd, "qd", direct)?);
+    let m = model.get();
+    let (q, qd) = (read(q, "q", true)?, read(qd, "qd", true)?);
     let count = check_states(m.model.nv(), &[("q", &q), ("qd", &qd)])?;
     let (q, qd) = (q.values(), qd.values());
     compute(
@@ -249,6 +244,7 @@ pub fn nonlinear_effects<'py>(
         m,
         count,
         Kind::Vector,
+        &[q, qd],
         out,
         |d, r| r.copy_from_slice(alg::nonlinear_effects(&m.model, d, q, qd).as_slice()),
         |r| batch::nonlinear_effects(&m.model, q, qd, r),
@@ -267,8 +263,8 @@ pub fn kinetic_energy<'py>(
     qd: &Bound<'py, PyAny>,
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let (m, direct) = (model.get(), out.is_none());
-    let (q, qd) = (read(q, "q", direct)?, read(qd, "qd", direct)?);
+    let m = model.get();
+    let (q, qd) = (read(q, "q", true)?, read(qd, "qd", true)?);
     let count = check_states(m.model.nv(), &[("q", &q), ("qd", &qd)])?;
     let (q, qd) = (q.values(), qd.values());
     compute(
@@ -276,6 +272,7 @@ pub fn kinetic_energy<'py>(
         m,
         count,
         Kind::Scalar,
+        &[q, qd],
         out,
         |d, r| r[0] = alg::kinetic_energy(&m.model, d, q, qd),
         |r| batch::kinetic_energy(&m.model, q, qd, r),
@@ -293,8 +290,8 @@ pub fn potential_energy<'py>(
     q: &Bound<'py, PyAny>,
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let (m, direct) = (model.get(), out.is_none());
-    let q = read(q, "q", direct)?;
+    let m = model.get();
+    let q = read(q, "q", true)?;
     let count = check_states(m.model.nv(), &[("q", &q)])?;
     let q = q.values();
     compute(
@@ -302,6 +299,7 @@ pub fn potential_energy<'py>(
         m,
         count,
         Kind::Scalar,
+        &[q],
         out,
         |d, r| r[0] = alg::potential_energy(&m.model, d, q),
         |r| batch::potential_energy(&m.model, q, r),

@@ -155,3 +155,23 @@ def test_results_are_new_arrays(ur5, state):
     assert not np.shares_memory(a, b)
     a[:] = 0  # writeable, and the model's workspace is not affected
     np.testing.assert_array_equal(b, rodyn.rnea(ur5, *state))
+
+
+def test_single_state_out_overlap_and_read_only(ur5, state):
+    q, qd, qdd = state
+    buf = np.zeros(20)
+    buf[:6] = q
+    want = rodyn.rnea(ur5, q, qd, qdd)
+    with pytest.raises(ValueError, match="overlaps an input"):
+        rodyn.rnea(ur5, buf[:6], qd, qdd, out=buf[5:11])  # one value in common
+    assert rodyn.rnea(ur5, buf[:6], qd, qdd, out=buf[6:12]) is not None  # adjacent, disjoint
+    np.testing.assert_array_equal(buf[6:12], want)
+    np.testing.assert_array_equal(buf[:6], q)  # the input is untouched
+    ro = np.zeros(6)
+    ro.flags.writeable = False
+    with pytest.raises(ValueError, match="not writeable"):
+        rodyn.rnea(ur5, q, qd, qdd, out=ro)
+    assert not ro.any()
+    m = np.zeros((6, 6))
+    with pytest.raises(ValueError, match="overlaps an input"):
+        rodyn.crba(ur5, m[0], out=m)
