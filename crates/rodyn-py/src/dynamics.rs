@@ -25,8 +25,8 @@ fn row_major(m: &DMatrix<f64>, out: &mut [f64]) {
 ///
 /// q (rad or m), qd (rad/s or m/s), qdd (rad/s² or m/s²): shape (n,) for one state or (N, n) for
 /// N states (computed in parallel). Returns tau (N·m or N) of the same shape, into ``out`` if
-/// given (a C-contiguous float64 array of that shape, which is returned). Same as Pinocchio's
-/// ``pin.rnea(model, data, q, v, a)``.
+/// given (a writeable C-contiguous float64 array of that shape sharing no memory with the
+/// inputs, which is returned). Same as Pinocchio's ``pin.rnea(model, data, q, v, a)``.
 #[pyfunction]
 #[pyo3(signature = (model, q, qd, qdd, *, out=None))]
 pub fn rnea<'py>(

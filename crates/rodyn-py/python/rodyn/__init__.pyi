@@ -99,7 +99,8 @@ def get_num_threads() -> int:
     """Threads batched calls use."""
 
 # Every function takes one state (arrays of shape (n,)) or a batch (shape (N, n)) and returns the
-# matching shape; ``out`` is a C-contiguous float64 array of the result's shape, filled and returned.
+# matching shape; ``out`` is a writeable C-contiguous float64 array of the result's shape sharing no
+# memory with the inputs, filled and returned.
 
 def rnea(model: Model, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike, *, out: Optional[FloatArray] = None) -> FloatArray:
     """Inverse dynamics tau = M(q) qdd + C(q, qd) qd + g(q) (RNEA). (n,) or (N, n), N·m or N."""
