@@ -9,7 +9,8 @@ runs this with the Pinocchio venv of ../shared/anchors):
 1. Per call, UR5 and Panda: rnea, aba, crba on `--states` random states, each a Python `for`
    loop over pre-built float64 arrays calling `rodyn.rnea(model, q, qd, qdd)` /
    `pin.rnea(model, data, q, v, a)` (so the time includes the binding overhead and the loop);
-   thread CPU time per call. Pinocchio's aba and crba are timed in both of its conventions
+   thread CPU time per call; rodyn also with `out=` (a reused result buffer). Pinocchio's aba
+   and crba are timed in both of its conventions
    (LOCAL, WORLD) and the faster one is kept.
 2. Batch, UR5, `--batch` states: `rodyn.rnea(model, Q, Qd, Qdd, out=T)` ((N, n) arrays, after
    `rodyn.set_num_threads(t)`) against `pin.rneaInParallel(t, pin.ModelPool(model, t), q, v, a,
@@ -87,6 +88,20 @@ def per_call(args):
             for q, v, a, t in S:
                 rodyn.rnea(mr, q, v, a)
 
+        o_vec, o_mat = np.zeros(n), np.zeros((n, n))
+
+        def r_rnea_out():
+            for q, v, a, t in S:
+                rodyn.rnea(mr, q, v, a, out=o_vec)
+
+        def r_aba_out():
+            for q, v, a, t in S:
+                rodyn.aba(mr, q, v, t, out=o_vec)
+
+        def r_crba_out():
+            for q, v, a, t in S:
+                rodyn.crba(mr, q, out=o_mat)
+
         def p_rnea():
             for q, v, a, t in S:
                 pin.rnea(mp, dp, q, v, a)
@@ -120,21 +135,21 @@ def per_call(args):
                 pass
 
         cases = {
-            "rnea": (r_rnea, [p_rnea]),
-            "aba": (r_aba, [p_aba_local, p_aba_world]),
-            "crba": (r_crba, [p_crba_local, p_crba_world]),
+            "rnea": (r_rnea, r_rnea_out, [p_rnea]),
+            "aba": (r_aba, r_aba_out, [p_aba_local, p_aba_world]),
+            "crba": (r_crba, r_crba_out, [p_crba_local, p_crba_world]),
         }
         empty = best_interleaved([empty_loop], args.rounds, time.thread_time_ns)[0]
-        for algo, (ours, theirs) in cases.items():
-            times = best_interleaved([ours, *theirs], args.rounds, time.thread_time_ns)
-            r_ns, p_ns = times[0] / args.states, min(times[1:]) / args.states
-            rows.append((label, algo, r_ns, p_ns, empty / args.states))
+        for algo, (ours, ours_out, theirs) in cases.items():
+            times = best_interleaved([ours, ours_out, *theirs], args.rounds, time.thread_time_ns)
+            r_ns, o_ns, p_ns = times[0] / args.states, times[1] / args.states, min(times[2:]) / args.states
+            rows.append((label, algo, r_ns, o_ns, p_ns, empty / args.states))
     print(f"\n### Per call ({args.states} states, best of {args.rounds} interleaved rounds, thread CPU time)\n")
-    print("| robot | algorithm | rodyn (Python) | Pinocchio (Python) | rodyn / Pinocchio |")
-    print("|---|---|---:|---:|---:|")
-    for label, algo, r, p, _ in rows:
-        print(f"| {label} | {algo} | {r:.0f} ns | {p:.0f} ns | {r / p:.2f} |")
-    print(f"\n(The bare Python loop over the states costs {rows[0][4]:.0f} ns per state, included in both.)")
+    print("| robot | algorithm | rodyn (Python) | Pinocchio (Python) | rodyn / Pinocchio | rodyn, `out=` | ratio with `out=` |")
+    print("|---|---|---:|---:|---:|---:|---:|")
+    for label, algo, r, o, p, _ in rows:
+        print(f"| {label} | {algo} | {r:.0f} ns | {p:.0f} ns | {r / p:.2f} | {o:.0f} ns | {o / p:.2f} |")
+    print(f"\n(The bare Python loop over the states costs {rows[0][5]:.0f} ns per state, included in all.)")
     return rows
 
 
