@@ -112,3 +112,26 @@ def test_gravity_scales_with_the_model_gravity(ur5):
     np.testing.assert_allclose(rodyn.gravity(stronger, q), 2 * rodyn.gravity(ur5, q), rtol=1e-12, atol=1e-12)
     zero_g = ur5.with_gravity([0, 0, 0])
     np.testing.assert_allclose(rodyn.gravity(zero_g, q), 0, atol=1e-15)
+
+
+RIGID = """<robot name="rigid"><link name="base"/>
+  <link name="b"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+  <joint name="weld" type="fixed"><parent link="base"/><child link="b"/></joint></robot>"""
+
+
+def test_model_without_joints(tmp_path):
+    p = tmp_path / "rigid.urdf"
+    p.write_text(RIGID)
+    m = rodyn.Model.from_urdf(p)
+    assert m.nv == 0 and m.joint_names == [] and m.masses.shape == (0,)
+    e, b = np.zeros(0), np.zeros((4, 0))
+    assert rodyn.rnea(m, e, e, e).shape == (0,)
+    assert rodyn.rnea(m, b, b, b).shape == (4, 0)
+    assert rodyn.crba(m, e).shape == (0, 0) and rodyn.crba(m, b).shape == (4, 0, 0)
+    assert rodyn.kinetic_energy(m, e, e) == 0.0
+    np.testing.assert_array_equal(rodyn.kinetic_energy(m, b, b), np.zeros(4))
+    assert rodyn.potential_energy(m, b).shape == (4,)
+    t = rodyn.lagrange_euler_terms(m, b, b)
+    assert t.D.shape == (4, 0, 0) and t.K.shape == (4,)
+    with pytest.raises(ValueError, match=r"q: expected shape \(0,\)"):
+        rodyn.gravity(m, [0.1])

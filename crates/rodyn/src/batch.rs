@@ -72,12 +72,20 @@ where
 }
 
 /// The number of states N of the row-major (N, n) inputs, after checking that they all have the
-/// same length, a multiple of n.
-fn state_count(model: &Model, inputs: &[(&str, &[f64])]) -> Result<usize> {
+/// same length, a multiple of n. A model without joints (n = 0) has empty inputs: N is then
+/// that of the output (`out_len / out_width`, e.g. one energy per state; 0 if a state's output
+/// is empty too).
+fn state_count(model: &Model, inputs: &[(&str, &[f64])], out_len: usize, out_width: usize) -> Result<usize> {
     let n = model.nv();
     let (first, len) = (inputs[0].0, inputs[0].1.len());
     if n == 0 {
-        return Err(Error::input("model", "has no joints: nothing to compute"));
+        if let Some((what, v)) = inputs.iter().find(|(_, v)| !v.is_empty()) {
+            return Err(Error::input(
+                *what,
+                format!("has {} values, but the model has no joints", v.len()),
+            ));
+        }
+        return Ok(out_len.checked_div(out_width).unwrap_or(0));
     }
     if len % n != 0 {
         return Err(Error::input(
@@ -115,8 +123,8 @@ fn copy_row_major(m: &DMatrix<f64>, out: &mut [f64]) {
 
 /// Inverse dynamics τ = rnea(q, q̇, q̈) of every state into `tau` (N, n).
 pub fn rnea(model: &Model, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) -> Result<()> {
-    let count = state_count(model, &[("q", q), ("qd", qd), ("qdd", qdd)])?;
     let n = model.nv();
+    let count = state_count(model, &[("q", q), ("qd", qd), ("qdd", qdd)], tau.len(), n)?;
     for_each_state(
         count,
         tau,
@@ -128,8 +136,8 @@ pub fn rnea(model: &Model, q: &[f64], qd: &[f64], qdd: &[f64], tau: &mut [f64]) 
 
 /// Forward dynamics q̈ = aba(q, q̇, τ) of every state into `qdd` (N, n).
 pub fn aba(model: &Model, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]) -> Result<()> {
-    let count = state_count(model, &[("q", q), ("qd", qd), ("tau", tau)])?;
     let n = model.nv();
+    let count = state_count(model, &[("q", q), ("qd", qd), ("tau", tau)], qdd.len(), n)?;
     for_each_state(
         count,
         qdd,
@@ -141,8 +149,8 @@ pub fn aba(model: &Model, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]) -
 
 /// Forward dynamics by the mass matrix's LTDL factorization of every state into `qdd` (N, n).
 pub fn forward_dynamics_cholesky(model: &Model, q: &[f64], qd: &[f64], tau: &[f64], qdd: &mut [f64]) -> Result<()> {
-    let count = state_count(model, &[("q", q), ("qd", qd), ("tau", tau)])?;
     let n = model.nv();
+    let count = state_count(model, &[("q", q), ("qd", qd), ("tau", tau)], qdd.len(), n)?;
     for_each_state(
         count,
         qdd,
@@ -157,8 +165,8 @@ pub fn forward_dynamics_cholesky(model: &Model, q: &[f64], qd: &[f64], tau: &[f6
 
 /// Gravity torques g(q) of every state into `g` (N, n).
 pub fn gravity(model: &Model, q: &[f64], g: &mut [f64]) -> Result<()> {
-    let count = state_count(model, &[("q", q)])?;
     let n = model.nv();
+    let count = state_count(model, &[("q", q)], g.len(), n)?;
     for_each_state(
         count,
         g,
@@ -170,8 +178,8 @@ pub fn gravity(model: &Model, q: &[f64], g: &mut [f64]) -> Result<()> {
 
 /// Nonlinear effects C(q, q̇) q̇ + g(q) of every state into `nle` (N, n).
 pub fn nonlinear_effects(model: &Model, q: &[f64], qd: &[f64], nle: &mut [f64]) -> Result<()> {
-    let count = state_count(model, &[("q", q), ("qd", qd)])?;
     let n = model.nv();
+    let count = state_count(model, &[("q", q), ("qd", qd)], nle.len(), n)?;
     for_each_state(
         count,
         nle,
@@ -183,8 +191,8 @@ pub fn nonlinear_effects(model: &Model, q: &[f64], qd: &[f64], nle: &mut [f64]) 
 
 /// Mass matrices M(q) of every state into `m` (N, n·n), each row-major (M is symmetric).
 pub fn crba(model: &Model, q: &[f64], m: &mut [f64]) -> Result<()> {
-    let count = state_count(model, &[("q", q)])?;
     let n = model.nv();
+    let count = state_count(model, &[("q", q)], m.len(), n * n)?;
     for_each_state(
         count,
         m,
@@ -197,8 +205,8 @@ pub fn crba(model: &Model, q: &[f64], m: &mut [f64]) -> Result<()> {
 
 /// Inverse mass matrices M(q)⁻¹ of every state into `minv` (N, n·n), each row-major.
 pub fn mass_matrix_inverse(model: &Model, q: &[f64], minv: &mut [f64]) -> Result<()> {
-    let count = state_count(model, &[("q", q)])?;
     let n = model.nv();
+    let count = state_count(model, &[("q", q)], minv.len(), n * n)?;
     for_each_state(
         count,
         minv,
@@ -210,8 +218,8 @@ pub fn mass_matrix_inverse(model: &Model, q: &[f64], minv: &mut [f64]) -> Result
 
 /// Coriolis matrices C(q, q̇) of every state into `c` (N, n·n), each row-major.
 pub fn coriolis_matrix(model: &Model, q: &[f64], qd: &[f64], c: &mut [f64]) -> Result<()> {
-    let count = state_count(model, &[("q", q), ("qd", qd)])?;
     let n = model.nv();
+    let count = state_count(model, &[("q", q), ("qd", qd)], c.len(), n * n)?;
     for_each_state(
         count,
         c,
@@ -223,8 +231,8 @@ pub fn coriolis_matrix(model: &Model, q: &[f64], qd: &[f64], c: &mut [f64]) -> R
 
 /// Kinetic energies ½ q̇ᵀ M q̇ (J) of every state into `kinetic` (N).
 pub fn kinetic_energy(model: &Model, q: &[f64], qd: &[f64], kinetic: &mut [f64]) -> Result<()> {
-    let count = state_count(model, &[("q", q), ("qd", qd)])?;
     let n = model.nv();
+    let count = state_count(model, &[("q", q), ("qd", qd)], kinetic.len(), 1)?;
     for_each_state(
         count,
         kinetic,
@@ -236,8 +244,8 @@ pub fn kinetic_energy(model: &Model, q: &[f64], qd: &[f64], kinetic: &mut [f64])
 
 /// Potential energies (J, zero at the base origin) of every state into `potential` (N).
 pub fn potential_energy(model: &Model, q: &[f64], potential: &mut [f64]) -> Result<()> {
-    let count = state_count(model, &[("q", q)])?;
     let n = model.nv();
+    let count = state_count(model, &[("q", q)], potential.len(), 1)?;
     for_each_state(
         count,
         potential,

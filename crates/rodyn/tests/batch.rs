@@ -225,3 +225,29 @@ fn batch_runs_on_a_chosen_thread_pool() {
     assert_eq!(one, two);
     assert!(one.iter().all(|x| x.is_finite()));
 }
+
+#[test]
+fn batch_of_a_model_without_joints() {
+    // A rigid robot (one fixed joint): no joint values, energies of zero, empty results.
+    let rigid = rodyn::urdf::load_urdf_str(
+        r#"<robot name="rigid"><link name="base"/>
+          <link name="b"><inertial><mass value="1"/><inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link>
+          <joint name="weld" type="fixed"><parent link="base"/><child link="b"/></joint></robot>"#,
+        "rigid.urdf",
+    )
+    .unwrap();
+    assert_eq!(rigid.nv(), 0);
+    let mut e = vec![f64::NAN; 3];
+    batch::kinetic_energy(&rigid, &[], &[], &mut e).unwrap();
+    assert_eq!(e, [0.0; 3]);
+    let mut e = vec![f64::NAN; 3];
+    batch::potential_energy(&rigid, &[], &mut e).unwrap();
+    assert!(e.iter().all(|p| p.is_finite()), "{e:?}");
+    batch::rnea(&rigid, &[], &[], &[], &mut []).unwrap();
+    batch::crba(&rigid, &[], &mut []).unwrap();
+    let err = batch::gravity(&rigid, &[0.1], &mut []).unwrap_err();
+    assert!(
+        err.to_string().contains("q: has 1 values, but the model has no joints"),
+        "{err}"
+    );
+}
