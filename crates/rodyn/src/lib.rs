@@ -8,7 +8,8 @@
 //! * [`symbolic`]: closed-form equations of motion — the Lagrange–Euler engine run on exact
 //!   symbolic expressions ([`symbolic::Expr`]), printed as text/LaTeX/SymPy or generated as Rust/C.
 //! * [`algorithms`]: Featherstone's O(n) algorithms (RNEA, CRBA, ABA, ...) on [`spatial`]
-//!   algebra, with the reusable workspace [`Data`].
+//!   algebra, with the reusable workspace [`Data`]; `batch` (feature `parallel`) runs them over
+//!   many states on every core.
 //!
 //! ```
 //! use rodyn::{algorithms as alg, bundled::load_model, lagrange_euler as le, Data};
@@ -33,6 +34,8 @@
 //! ```
 
 pub mod algorithms;
+#[cfg(feature = "parallel")]
+pub mod batch;
 pub mod bundled;
 pub mod data;
 pub mod dh;
