@@ -49,7 +49,11 @@ fn python(script: &str, input: &str) -> Option<String> {
     Some(String::from_utf8(o.stdout).expect("utf-8"))
 }
 
+/// Is SymPy importable? (`RODYN_TEST_NO_SYMPY=1` exercises the plain-`math` fallback.)
 fn has_sympy() -> bool {
+    if std::env::var_os("RODYN_TEST_NO_SYMPY").is_some() {
+        return false;
+    }
     Command::new("python3")
         .args(["-c", "import sympy"])
         .output()
