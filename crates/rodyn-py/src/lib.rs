@@ -9,6 +9,7 @@
 mod arrays;
 mod dynamics;
 mod errors;
+mod fastcall;
 mod lagrange;
 mod model;
 mod threads;
@@ -37,5 +38,6 @@ fn _rodyn(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(lagrange::lagrange_euler_terms, m)?)?;
     m.add_function(wrap_pyfunction!(threads::set_num_threads, m)?)?;
     m.add_function(wrap_pyfunction!(threads::get_num_threads, m)?)?;
+    fastcall::install(m)?;
     Ok(())
 }

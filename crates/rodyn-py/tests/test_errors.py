@@ -172,3 +172,42 @@ def test_bad_gravity_and_threads(ur5):
         rodyn.set_num_threads(0)
     with pytest.raises(OverflowError):
         rodyn.set_num_threads(-1)
+
+
+# rnea, aba and crba have their own argument parsing on CPython >= 3.10 (vectorcall entry points,
+# src/fastcall.rs): the same rules as pyo3's for every other function.
+ARGS = [(rodyn.rnea, ["q", "qd", "qdd"]), (rodyn.aba, ["q", "qd", "tau"]), (rodyn.crba, ["q"])]
+
+
+@pytest.mark.parametrize("f, names", ARGS, ids=[f.__name__ for f, _ in ARGS])
+def test_arguments_by_position_and_name(ur5, f, names):
+    rng = np.random.default_rng(7)
+    values = [rng.uniform(-1, 1, 6) for _ in names]
+    expected = f(ur5, *values)
+    assert np.array_equal(f(model=ur5, **dict(zip(names, values))), expected)
+    assert np.array_equal(f(ur5, *values[:-1], **{names[-1]: values[-1]}), expected)
+    assert np.array_equal(f(ur5, *values, out=None), expected)
+    out = np.empty_like(expected)
+    assert f(ur5, *values, out=out) is out
+    assert np.array_equal(out, expected)
+    assert f.__text_signature__ == "(model, " + ", ".join(names) + ", *, out=None)"
+    assert f.__doc__ and "Pinocchio" in f.__doc__
+
+
+@pytest.mark.parametrize("f, names", ARGS, ids=[f.__name__ for f, _ in ARGS])
+def test_bad_arguments_are_type_errors(ur5, f, names):
+    z = [Z6] * len(names)
+    with pytest.raises(TypeError, match=rf"missing 1 required positional argument: '{names[-1]}'$"):
+        f(ur5, *z[:-1])
+    with pytest.raises(TypeError, match="positional arguments"):
+        f(ur5, *z, Z6)
+    with pytest.raises(TypeError, match="positional arguments"):
+        f(ur5, *z, np.empty(6 if len(names) > 1 else (6, 6)))  # out is keyword-only
+    with pytest.raises(TypeError, match="unexpected keyword argument 'bogus'"):
+        f(ur5, *z, bogus=1)
+    with pytest.raises(TypeError, match="multiple values for argument 'q'"):
+        f(ur5, *z, q=Z6)
+    with pytest.raises(TypeError, match="Model"):
+        f("ur5", *z)
+    with pytest.raises(TypeError, match=r"missing \d required positional arguments: 'model'"):
+        f()
