@@ -9,10 +9,18 @@
 //! body i's frame is the joint frame after that motion:
 //! ⁰T_i = ⁰T_parent · placement_i · motion_i(q_i). Body i's inertia is expressed in that frame.
 
+mod canonical;
+
+pub(crate) use canonical::{CanonicalJoint, CanonicalTree};
+
 use crate::error::{Error, Result};
 use crate::inertia::Inertia;
 use crate::spatial::Transform;
 use nalgebra::Vector3;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// The source of [`Model`] ids: every constructed model gets the next value.
+static NEXT_MODEL_ID: AtomicU64 = AtomicU64::new(1);
 
 /// What a joint does.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -136,6 +144,11 @@ pub struct Model {
     children: Vec<Vec<usize>>,
     warnings: Vec<String>,
     notes: Vec<String>,
+    /// Identifies the robot for [`Data`](crate::Data): unique per constructed model, kept by
+    /// clones and by [`Model::with_gravity`] (same tree, same bodies).
+    id: u64,
+    /// The canonical joint frames the algorithms run on.
+    tree: CanonicalTree,
 }
 
 impl Model {
@@ -235,6 +248,7 @@ impl Model {
                 warnings.push(w);
             }
         }
+        let tree = CanonicalTree::new(&joints, &bodies);
         Ok(Model {
             name: model_name,
             joints,
@@ -243,6 +257,8 @@ impl Model {
             children,
             warnings,
             notes,
+            id: NEXT_MODEL_ID.fetch_add(1, Ordering::Relaxed),
+            tree,
         })
     }
 
@@ -305,6 +321,18 @@ impl Model {
         }
         self.gravity = g;
         Ok(self)
+    }
+
+    /// The id [`Data`](crate::Data) records to recognise its model.
+    #[inline(always)]
+    pub(crate) fn id(&self) -> u64 {
+        self.id
+    }
+
+    /// The canonical joint frames and tree sparsity (see [`canonical`]).
+    #[inline(always)]
+    pub(crate) fn tree(&self) -> &CanonicalTree {
+        &self.tree
     }
 
     /// Checks that a joint-space vector has n finite entries.

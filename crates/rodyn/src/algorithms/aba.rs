@@ -10,7 +10,7 @@
 //!                     q̈_i = D_i⁻¹ (u_i − U_iᵀ a');   a_i = a' + S_i q̈_i
 //! ```
 
-use super::kinematics::{add_s, cross_s, joint_transform, s_dot};
+use super::jcalc::{add_s_times, cross_s_times, pose_in_parent, s_tr_mul};
 use super::sincos::sin_cos_all;
 use crate::data::Data;
 use crate::model::{JointType, Model};
@@ -32,12 +32,15 @@ fn articulated_times_s(kind: JointType, y: &ArticulatedInertia) -> Force {
 ///
 /// `q`, `qd`, `tau` have length nv (only debug-checked). Needs every joint to carry some
 /// inertia (D_i > 0), like M(q) positive definite.
+///
+/// # Panics
+/// If `data` was not made for `model` (see [`Data::new`]); on inputs shorter than nv.
 pub fn aba<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f64], tau: &[f64]) -> &'a DVector<f64> {
+    data.check_model(model);
     let n = data.nv;
-    debug_assert_eq!(model.nv(), n, "Data was made for another model");
     debug_assert!(q.len() == n && qd.len() == n && tau.len() == n);
+    let joints = &model.tree().joints;
     let Data {
-        joints,
         sin,
         cos,
         x,
@@ -46,9 +49,9 @@ pub fn aba<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f64], tau: &[
         c,
         ia,
         pa,
-        u_col,
+        ia_s,
         d_inv,
-        u,
+        u_bias,
         qdd,
         ..
     } = data;
@@ -58,10 +61,10 @@ pub fn aba<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f64], tau: &[
     for i in 1..=n {
         let k = i - 1;
         let j = &joints[i];
-        let xi = joint_transform(j, q[k], sin[k], cos[k]);
+        let xi = pose_in_parent(j, q[k], sin[k], cos[k]);
         let mut vi = xi.act_inv_motion(&v[j.parent]);
-        add_s(j.kind, &mut vi, qd[k]);
-        c[i] = cross_s(j.kind, &vi, qd[k]);
+        add_s_times(j.kind, &mut vi, qd[k]);
+        c[i] = cross_s_times(j.kind, &vi, qd[k]);
         ia[i] = j.inertia.to_articulated();
         pa[i] = vi.cross_force(&j.inertia.mul_motion(&vi));
         x[i] = xi;
@@ -70,15 +73,15 @@ pub fn aba<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f64], tau: &[
 
     for i in (1..=n).rev() {
         let j = &joints[i];
-        let ui = articulated_times_s(j.kind, &ia[i]);
-        let di = 1.0 / s_dot(j.kind, &ui);
-        let uu = tau[i - 1] - s_dot(j.kind, &pa[i]);
-        u_col[i] = ui;
-        d_inv[i] = di;
-        u[i] = uu;
+        let u_i = articulated_times_s(j.kind, &ia[i]); // U_i = I^A_i S_i
+        let d_inv_i = 1.0 / s_tr_mul(j.kind, &u_i); // 1 / D_i, D_i = S_iᵀ U_i
+        let u_bias_i = tau[i - 1] - s_tr_mul(j.kind, &pa[i]); // u_i = τ_i − S_iᵀ p^A_i
+        ia_s[i] = u_i;
+        d_inv[i] = d_inv_i;
+        u_bias[i] = u_bias_i;
         if j.parent != 0 {
-            let iai = ia[i].sub_rank_one(&ui, di);
-            let pai = pa[i] + iai.mul_motion(&c[i]) + ui * (di * uu);
+            let iai = ia[i].sub_rank_one(&u_i, d_inv_i);
+            let pai = pa[i] + iai.mul_motion(&c[i]) + u_i * (d_inv_i * u_bias_i);
             let xi = &x[i];
             ia[j.parent] += iai.transformed(xi);
             pa[j.parent] += xi.act_force(&pai);
@@ -89,8 +92,8 @@ pub fn aba<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f64], tau: &[
     for i in 1..=n {
         let j = &joints[i];
         let mut ai = x[i].act_inv_motion(&a[j.parent]) + c[i];
-        let qddi = d_inv[i] * (u[i] - ai.dot(&u_col[i]));
-        add_s(j.kind, &mut ai, qddi);
+        let qddi = d_inv[i] * (u_bias[i] - ai.dot(&ia_s[i]));
+        add_s_times(j.kind, &mut ai, qddi);
         qdd[i - 1] = qddi;
         a[i] = ai;
     }

@@ -16,8 +16,8 @@
 
 use super::crba::crba;
 use super::nle::nonlinear_effects;
-use crate::data::{CanonicalJoint, Data};
-use crate::model::Model;
+use crate::data::Data;
+use crate::model::{CanonicalJoint, Model};
 use nalgebra::{DMatrix, DVector};
 
 /// Overwrites the lower triangle of `h` (a copy of M) with its LTDL factors.
@@ -69,6 +69,9 @@ fn ltdl_solve(joints: &[CanonicalJoint], h: &DMatrix<f64>, x: &mut [f64]) {
 
 /// Forward dynamics q̈ = M⁻¹ (τ − nle) from [`crba`], [`nonlinear_effects`] and the LTDL
 /// factorization, into `data.qdd` (also leaves M in `data.m` and nle in `data.nle`).
+///
+/// # Panics
+/// If `data` was not made for `model` (see [`Data::new`]); on inputs shorter than nv.
 pub fn forward_dynamics_cholesky<'a>(
     model: &Model,
     data: &'a mut Data,
@@ -79,14 +82,8 @@ pub fn forward_dynamics_cholesky<'a>(
     debug_assert_eq!(tau.len(), model.nv());
     crba(model, data, q);
     nonlinear_effects(model, data, q, qd);
-    let Data {
-        joints,
-        m,
-        nle,
-        ldl,
-        qdd,
-        ..
-    } = data;
+    let joints = &model.tree().joints;
+    let Data { m, nle, ldl, qdd, .. } = data;
     ldl.copy_from(m);
     ltdl(joints, ldl);
     for (k, x) in qdd.iter_mut().enumerate() {
@@ -97,11 +94,13 @@ pub fn forward_dynamics_cholesky<'a>(
 }
 
 /// The inverse mass matrix M(q)⁻¹ (symmetric), into `data.minv` (also leaves M in `data.m`).
+///
+/// # Panics
+/// If `data` was not made for `model` (see [`Data::new`]); on inputs shorter than nv.
 pub fn mass_matrix_inverse<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64> {
     crba(model, data, q);
-    let Data {
-        joints, m, ldl, minv, ..
-    } = data;
+    let joints = &model.tree().joints;
+    let Data { m, ldl, minv, .. } = data;
     ldl.copy_from(m);
     ltdl(joints, ldl);
     minv.fill_with_identity();

@@ -22,43 +22,25 @@
 //! and B₁₁ = ½ (w̃ Ī − Ī w̃ − (h̃ ṽ + ṽ h̃) − l̃) (Ī: rotational inertia about the origin,
 //! h: first moment), so a composite B is one 3×3 block and one momentum vector.
 
-use super::kinematics::joint_transform;
+use super::jcalc::pose_in_parent;
 use super::sincos::sin_cos_all;
 use crate::data::Data;
 use crate::model::{JointType, Model};
-use crate::spatial::{Force, Motion};
+use crate::spatial::{CoriolisBlock, Motion};
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
-/// The Coriolis/centrifugal 6×6 operator B = [[B₁₁, 0], [−p̃, 0]] of a body or subtree, in the
-/// base frame (see the module documentation): B (w, v) = (B₁₁ w, w × p).
-#[derive(Clone, Copy, Debug, Default)]
-pub(crate) struct CoriolisBlock {
-    /// B₁₁ (angular-angular block).
-    pub b11: Matrix3<f64>,
-    /// The linear momentum p: the lower-left block is −p̃.
-    pub p: Vector3<f64>,
-}
-
-impl CoriolisBlock {
-    /// B m = (B₁₁ w, −p × w).
-    #[inline(always)]
-    fn mul(&self, m: &Motion) -> Force {
-        Force::new(self.b11 * m.w, m.w.cross(&self.p))
-    }
-    /// Bᵀ m = (B₁₁ᵀ w + p × v, 0).
-    #[inline(always)]
-    fn tr_mul(&self, m: &Motion) -> Force {
-        Force::new(self.b11.tr_mul(&m.w) + self.p.cross(&m.v), Vector3::zeros())
-    }
-}
-
-/// The Coriolis matrix C(q, q̇) (C q̇ = nle − g, Ṁ − 2C skew), into `data.coriolis`.
+/// The Coriolis matrix C(q, q̇) (C q̇ = nle − g, Ṁ − 2C skew), into `data.coriolis`. `q` and
+/// `qd` have length nv.
+///
+/// # Panics
+/// If `data` was not made for `model` (see [`Data::new`]); on inputs shorter than nv.
 pub fn coriolis_matrix<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f64]) -> &'a DMatrix<f64> {
+    data.check_model(model);
     let n = data.nv;
-    debug_assert_eq!(model.nv(), n, "Data was made for another model");
     debug_assert!(q.len() == n && qd.len() == n);
+    let tree = model.tree();
+    let joints = &tree.joints;
     let Data {
-        joints,
         sin,
         cos,
         x,
@@ -69,11 +51,10 @@ pub fn coriolis_matrix<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f
         ods,
         ob,
         coriolis: cm,
-        branch_zeros,
         ..
     } = data;
     sin_cos_all(q, sin, cos);
-    for &rc in branch_zeros.iter() {
+    for &rc in tree.branch_zeros.iter() {
         cm[rc] = 0.0;
     }
 
@@ -82,7 +63,7 @@ pub fn coriolis_matrix<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f
     for i in 1..=n {
         let j = &joints[i];
         let p = j.parent;
-        x[i] = joint_transform(j, q[i - 1], sin[i - 1], cos[i - 1]);
+        x[i] = pose_in_parent(j, q[i - 1], sin[i - 1], cos[i - 1]);
         let oxi = ox[p].compose(&x[i]);
         let axis = oxi.rot.column(2).into_owned();
         let si = match j.kind {
@@ -110,9 +91,9 @@ pub fn coriolis_matrix<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f
     // Backward: the entries of joint i with its ancestors, then the composite sums.
     for i in (1..=n).rev() {
         let (si, dsi) = (os[i], ods[i]);
-        let f1 = ic[i].mul_motion(&dsi) + ob[i].mul(&si);
+        let f1 = ic[i].mul_motion(&dsi) + ob[i].mul_motion(&si);
         let f2 = ic[i].mul_motion(&si);
-        let f3 = ob[i].tr_mul(&si);
+        let f3 = ob[i].tr_mul_motion(&si);
         cm[(i - 1, i - 1)] = si.dot(&f1);
         let mut j = joints[i].parent;
         while j != 0 {

@@ -15,7 +15,7 @@
 //! (^iX_λ S_λ)ᵀ F. M is written in full (both triangles); entries of joints on different branches
 //! are zero.
 
-use super::kinematics::{joint_transform, s_dot, s_motion};
+use super::jcalc::{pose_in_parent, s_motion, s_tr_mul};
 use super::sincos::sin_cos_all;
 use crate::data::Data;
 use crate::model::{JointType, Model};
@@ -33,35 +33,37 @@ pub(crate) fn inertia_times_s(kind: JointType, y: &SpatialInertia) -> Force {
     }
 }
 
-/// The joint-space mass matrix M(q) (symmetric, both triangles), into `data.m`.
+/// The joint-space mass matrix M(q) (symmetric, both triangles; kg·m², kg or kg·m by joint
+/// kinds), into `data.m`. `q` has length nv.
+///
+/// # Panics
+/// If `data` was not made for `model` (see [`Data::new`]); on inputs shorter than nv.
 pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64> {
+    data.check_model(model);
     let n = data.nv;
-    debug_assert_eq!(model.nv(), n, "Data was made for another model");
     debug_assert_eq!(q.len(), n);
+    let tree = model.tree();
+    let (joints, subtree, subtree_start) = (&tree.joints, &tree.subtree, &tree.subtree_start);
     let Data {
-        joints,
         sin,
         cos,
         x,
         ic,
         m,
-        fcol,
+        ic_s,
         m_root,
-        subtree,
-        subtree_start,
-        branch_zeros,
         ..
     } = data;
     sin_cos_all(q, sin, cos);
     // Entries of joints on different branches are zero and written by nobody below.
-    for &rc in branch_zeros.iter() {
+    for &rc in tree.branch_zeros.iter() {
         m[rc] = 0.0;
     }
 
     for i in 1..=n {
         if joints[i].parent != 0 {
             // (M does not depend on the coordinates of the root joints.)
-            x[i] = joint_transform(&joints[i], q[i - 1], sin[i - 1], cos[i - 1]);
+            x[i] = pose_in_parent(&joints[i], q[i - 1], sin[i - 1], cos[i - 1]);
         }
         ic[i] = joints[i].inertia;
         m_root[i] = 0.0;
@@ -70,13 +72,13 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
     for i in (1..=n).rev() {
         let ji = &joints[i];
         let fi = inertia_times_s(ji.kind, &ic[i]);
-        fcol[i] = fi;
+        ic_s[i] = fi;
         let p = ji.parent;
         if p == 0 {
-            m[(i - 1, i - 1)] = s_dot(ji.kind, &fi) + m_root[i];
+            m[(i - 1, i - 1)] = s_tr_mul(ji.kind, &fi) + m_root[i];
             continue;
         }
-        m[(i - 1, i - 1)] = s_dot(ji.kind, &fi);
+        m[(i - 1, i - 1)] = s_tr_mul(ji.kind, &fi);
         let xi = &x[i];
         let kp = joints[p].kind;
         let sub = &subtree[subtree_start[i]..subtree_start[i + 1]];
@@ -86,16 +88,16 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
             // needed, which gets S_pᵀ (^pX_i* I^c_i ^iX_p) S_p = uᵀ I^c_i u.
             let u = xi.act_inv_motion(&s_motion(kp));
             for &k in sub {
-                let mpk = u.dot(&fcol[k]);
+                let mpk = u.dot(&ic_s[k]);
                 m[(p - 1, k - 1)] = mpk;
                 m[(k - 1, p - 1)] = mpk;
             }
             m_root[p] += u.dot(&ic[i].mul_motion(&u));
         } else {
             for &k in sub {
-                let fk = xi.act_force(&fcol[k]);
-                fcol[k] = fk;
-                let mpk = s_dot(kp, &fk);
+                let fk = xi.act_force(&ic_s[k]);
+                ic_s[k] = fk;
+                let mpk = s_tr_mul(kp, &fk);
                 m[(p - 1, k - 1)] = mpk;
                 m[(k - 1, p - 1)] = mpk;
             }

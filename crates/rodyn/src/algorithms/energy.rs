@@ -5,28 +5,30 @@
 //! P = −Σ_i m_i gᵀ c_i      (c_i: centre of mass of body i in the base frame; 0 at the base origin)
 //! ```
 
-use super::kinematics::{add_s, joint_transform};
+use super::jcalc::{add_s_times, pose_in_parent};
 use super::sincos::sin_cos_all;
 use crate::data::Data;
 use crate::model::Model;
 use crate::spatial::Motion;
 
 /// Kinetic energy ½ q̇ᵀ M(q) q̇ (J). Uses `data`'s per-body buffers only.
+///
+/// # Panics
+/// If `data` was not made for `model` (see [`Data::new`]); on inputs shorter than nv.
 pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]) -> f64 {
+    data.check_model(model);
     let n = data.nv;
-    debug_assert_eq!(model.nv(), n, "Data was made for another model");
     debug_assert!(q.len() == n && qd.len() == n);
-    let Data {
-        joints, sin, cos, x, v, ..
-    } = data;
+    let joints = &model.tree().joints;
+    let Data { sin, cos, x, v, .. } = data;
     sin_cos_all(q, sin, cos);
     v[0] = Motion::zero();
     let mut t = 0.0;
     for i in 1..=n {
         let j = &joints[i];
-        x[i] = joint_transform(j, q[i - 1], sin[i - 1], cos[i - 1]);
+        x[i] = pose_in_parent(j, q[i - 1], sin[i - 1], cos[i - 1]);
         let mut vi = x[i].act_inv_motion(&v[j.parent]);
-        add_s(j.kind, &mut vi, qd[i - 1]);
+        add_s_times(j.kind, &mut vi, qd[i - 1]);
         t += j.inertia.kinetic_energy(&vi);
         v[i] = vi;
     }
@@ -35,24 +37,21 @@ pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]) -> 
 
 /// Potential energy of gravity −Σ m_i gᵀ c_i (J): zero with every centre of mass at the base
 /// origin's height (for g = (0, 0, −9.81): Σ m_i 9.81 z_i).
+///
+/// # Panics
+/// If `data` was not made for `model` (see [`Data::new`]); on inputs shorter than nv.
 pub fn potential_energy(model: &Model, data: &mut Data, q: &[f64]) -> f64 {
+    data.check_model(model);
     let n = data.nv;
-    debug_assert_eq!(model.nv(), n, "Data was made for another model");
     debug_assert_eq!(q.len(), n);
-    let Data {
-        joints,
-        sin,
-        cos,
-        x,
-        ox,
-        ..
-    } = data;
+    let joints = &model.tree().joints;
+    let Data { sin, cos, x, ox, .. } = data;
     sin_cos_all(q, sin, cos);
     let g = model.gravity();
     let mut p = 0.0;
     for i in 1..=n {
         let j = &joints[i];
-        x[i] = joint_transform(j, q[i - 1], sin[i - 1], cos[i - 1]);
+        x[i] = pose_in_parent(j, q[i - 1], sin[i - 1], cos[i - 1]);
         ox[i] = ox[j.parent].compose(&x[i]);
         // m c in the base frame = R h + m r.
         let y = &j.inertia;

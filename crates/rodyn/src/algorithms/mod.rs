@@ -15,21 +15,24 @@
 //! | [`mass_matrix_inverse`] | M(q)⁻¹ | `data.minv` |
 //! | [`kinetic_energy`], [`potential_energy`] | ½ q̇ᵀ M q̇, −Σ mᵢ gᵀ cᵢ | return value |
 //!
-//! **Inputs** q, q̇, q̈, τ are slices of length nv, in model joint order. The functions assume
-//! it (checked by `debug_assert!` only): validate untrusted inputs first, e.g. with
-//! [`Model::check_vector`](crate::Model::check_vector). `data` must come from
-//! [`Data::new`] of the same model.
-//!
-//! **Inputs** of the wrong length panic (index out of bounds) in release builds; nothing is
+//! **Inputs** q, q̇, q̈, τ are slices of length nv, in model joint order (rad or m, and their
+//! time derivatives; τ in N·m or N). The functions assume it (checked by `debug_assert!` only):
+//! validate untrusted inputs first, e.g. with [`Model::check_vector`](crate::Model::check_vector).
+//! Inputs of the wrong length panic (index out of bounds) in release builds; nothing is
 //! undefined.
+//!
+//! **Model and data**: the robot is read from `model` only; `data` holds buffers. `data` must
+//! come from [`Data::new`] of the same model (or of a clone of it): every function checks this
+//! first (one integer comparison) and panics with a message naming both models otherwise.
 //!
 //! **Frames**: the recursions run in body (local) frames, like Pinocchio's `LOCAL` convention,
 //! except the Coriolis matrix, which runs in the base frame (composite quantities are then plain
 //! sums). Gravity enters as a fictitious upward acceleration of the base, a₀ = −g.
 //!
-//! **Speed** (see `benches/dynamics.rs`): every joint is turned, once in [`Data::new`], into a
-//! joint about or along the z axis of a rotated body frame, so the motion subspaces S are unit
-//! vectors and the joint transform is placement · Rz(q) (see [`crate::data`]); transforms are
+//! **Speed** (see `benches/dynamics.rs`): every joint is turned, once in
+//! [`Model::new`](crate::Model::new), into a joint about or along the z axis of a rotated body
+//! frame, so the motion subspaces S are unit vectors and the joint transform is
+//! placement · Rz(q) (see [`crate::model`], and `jcalc.rs` for the products with S); transforms are
 //! (rotation, translation) pairs and inertias compact (mass, first moment, 3×3), never dense
 //! 6×6 products; the sines and cosines of all joints are computed first, two per SIMD register
 //! (`sincos.rs`); the CRBA moves the force columns of a subtree together and skips what a root
@@ -37,11 +40,11 @@
 
 mod aba;
 mod cholesky;
-pub(crate) mod coriolis;
+mod coriolis;
 mod crba;
 mod energy;
 mod gravity;
-mod kinematics;
+mod jcalc;
 mod nle;
 mod rnea;
 mod sincos;

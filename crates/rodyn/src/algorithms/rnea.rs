@@ -10,7 +10,7 @@
 //!
 //! Backward pass, from the leaves in:  τ_i = S_iᵀ f_i,  f_λ += ^λX_i* f_i.
 
-use super::kinematics::{add_s, cross_s, joint_transform, s_dot};
+use super::jcalc::{add_s_times, cross_s_times, pose_in_parent, s_tr_mul};
 use super::sincos::sin_cos_all;
 use crate::data::Data;
 use crate::model::Model;
@@ -24,7 +24,10 @@ pub(crate) const OUT_NLE: u8 = 2;
 
 /// Inverse dynamics: τ = M(q) q̈ + C(q, q̇) q̇ + g(q), written into `data.tau`.
 ///
-/// `q`, `qd`, `qdd` have length nv (only debug-checked).
+/// `q` (rad or m), `qd`, `qdd` have length nv (only debug-checked); τ in N·m or N.
+///
+/// # Panics
+/// If `data` was not made for `model` (see [`Data::new`]); on inputs shorter than nv.
 pub fn rnea<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f64], qdd: &[f64]) -> &'a DVector<f64> {
     debug_assert!(qd.len() == model.nv() && qdd.len() == model.nv());
     rnea_pass::<true, true, OUT_TAU>(model, data, q, qd, qdd, None);
@@ -37,6 +40,9 @@ pub fn rnea<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f64], qdd: &
 /// body moved by joint i), expressed in body i's frame: moment about the body-frame origin and
 /// force, in body-frame axes (Pinocchio's convention for `rnea(model, data, q, v, a, fext)`, its
 /// joint frame being rodyn's body frame).
+///
+/// # Panics
+/// If `data` was not made for `model` (see [`Data::new`]); on inputs shorter than nv.
 pub fn rnea_with_forces<'a>(
     model: &Model,
     data: &'a mut Data,
@@ -61,11 +67,11 @@ pub(crate) fn rnea_pass<const VEL: bool, const ACC: bool, const OUT: u8>(
     qdd: &[f64],
     fext: Option<&[Force]>,
 ) {
+    data.check_model(model);
     let n = data.nv;
-    debug_assert_eq!(model.nv(), n, "Data was made for another model");
     debug_assert_eq!(q.len(), n);
+    let joints = &model.tree().joints;
     let Data {
-        joints,
         sin,
         cos,
         x,
@@ -90,16 +96,16 @@ pub(crate) fn rnea_pass<const VEL: bool, const ACC: bool, const OUT: u8>(
         let k = i - 1;
         let j = &joints[i];
         let p = j.parent;
-        let xi = joint_transform(j, q[k], sin[k], cos[k]);
+        let xi = pose_in_parent(j, q[k], sin[k], cos[k]);
         let mut ai = xi.act_inv_motion(&a[p]);
         if ACC {
-            add_s(j.kind, &mut ai, qdd[k]);
+            add_s_times(j.kind, &mut ai, qdd[k]);
         }
         let inertia = &j.inertia;
         let mut fi = if VEL {
             let mut vi = xi.act_inv_motion(&v[p]);
-            add_s(j.kind, &mut vi, qd[k]);
-            ai += cross_s(j.kind, &vi, qd[k]);
+            add_s_times(j.kind, &mut vi, qd[k]);
+            ai += cross_s_times(j.kind, &vi, qd[k]);
             v[i] = vi;
             inertia.mul_motion(&ai) + vi.cross_force(&inertia.mul_motion(&vi))
         } else {
@@ -118,7 +124,7 @@ pub(crate) fn rnea_pass<const VEL: bool, const ACC: bool, const OUT: u8>(
     for i in (1..=n).rev() {
         let j = &joints[i];
         let fi = f[i];
-        out[i - 1] = s_dot(j.kind, &fi);
+        out[i - 1] = s_tr_mul(j.kind, &fi);
         if j.parent != 0 {
             let fp = x[i].act_force(&fi);
             f[j.parent] += fp;

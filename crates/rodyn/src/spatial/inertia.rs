@@ -1,7 +1,6 @@
 //! Rigid-body spatial inertia in compact form.
 
 use super::{ArticulatedInertia, Force, Motion, Transform};
-use crate::inertia::Inertia;
 use nalgebra::{Matrix3, Vector3};
 use std::ops::{Add, AddAssign};
 
@@ -33,13 +32,13 @@ impl SpatialInertia {
         }
     }
 
-    /// From mass, centre of mass and inertia tensor about the centre of mass (same frame).
-    pub fn from_inertia(b: &Inertia) -> SpatialInertia {
-        let c = b.com;
+    /// From the mass (kg), the centre of mass c (m) and the rotational inertia about the centre
+    /// of mass (kg·m²), all in the same frame: h = m c, i = I_c + m (|c|² 1 − c cᵀ).
+    pub fn from_mass_com(mass: f64, com: Vector3<f64>, inertia_com: Matrix3<f64>) -> SpatialInertia {
         SpatialInertia {
-            mass: b.mass,
-            h: c * b.mass,
-            i: b.inertia + (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * b.mass,
+            mass,
+            h: com * mass,
+            i: inertia_com + (Matrix3::identity() * com.norm_squared() - com * com.transpose()) * mass,
         }
     }
 

@@ -16,12 +16,14 @@
 //! coordinates to A coordinates, the `act_inv_*` functions map A coordinates to B coordinates.
 
 mod articulated;
+mod coriolis_block;
 mod force;
 mod inertia;
 mod motion;
 mod transform;
 
-pub use articulated::ArticulatedInertia;
+pub(crate) use articulated::ArticulatedInertia;
+pub(crate) use coriolis_block::CoriolisBlock;
 pub use force::Force;
 pub use inertia::SpatialInertia;
 pub use motion::Motion;
