@@ -17,9 +17,37 @@
 //! i (and c, d) move: for a chain j ≥ max(i, c, d); for a tree, the links downstream of all of
 //! them. A term whose joint does not move the link is zero and is skipped.
 //!
-//! Products are reused rather than recomputed (see each step), which keeps the engine fast:
-//! Δ_j = ⁰T_{j−1} Q_j (⁰T_{j−1})⁻¹ is the derivative operator of joint j in base coordinates, so
-//! U_ij = Δ_j ⁰T_i and U_ijk = Δ_a Δ_b ⁰T_i with a the joint nearer the base of the two.
+//! ## What is computed literally and what is reused
+//!
+//! The terms are the lecture's, but the products are shared rather than recomputed per term;
+//! every reuse below is an identity, so the numbers are the lecture's up to rounding (the tests
+//! compare them with the literal forms, the closed-form two-link arm and Pinocchio):
+//!
+//! * **Poses**, [`kinematics`]: ⁰T_i = ⁰T_{λ(i)} · placement_i · motion_i(q_i) (λ: parent), each
+//!   built once from its parent's instead of as the product A_1 ⋯ A_i.
+//! * **U_ij**: with Δ_j = ⁰T_{j−1} Q_j (⁰T_{j−1})⁻¹ (the derivative operator of joint j in base
+//!   coordinates, one per joint), U_ij = Δ_j ⁰T_i, which equals ⁰T_{j−1} Q_j ʲ⁻¹T_i because
+//!   ⁰T_{j−1} ʲ⁻¹T_i = ⁰T_i. The products U_ij J_i are stored once and shared by D and h.
+//! * **D**, [`inertia_term`]: the lecture's sum D_ic = Σ_j Tr(U_jc J_j U_jiᵀ) term by term, each
+//!   trace evaluated as Σ_kl (U_jc)_kl (U_ji J_j)_kl (J_j symmetric); the lower triangle is
+//!   computed and mirrored (D is symmetric).
+//! * **h**, [`coriolis_centrifugal_term`]: *not* as Σ_c Σ_d h_icd q̇_c q̇_d. With
+//!   U_jcd = Δ_a Δ_b ⁰T_j (a the one of c, d nearer the base, b the other), the velocity-weighted
+//!   sum A_j = Σ_c Σ_d U_jcd q̇_c q̇_d (= ⁰T̈_j at q̈ = 0) is B_j ⁰T_j with the recursion
+//!   B_j = B_λ + q̇_j (2 Ω_λ + q̇_j Δ_j) Δ_j, Ω_j = Ω_λ + q̇_j Δ_j, and then
+//!   h_i = Σ_j Tr(A_j J_j U_jiᵀ): O(n²) traces instead of the O(n⁴) of the triple sum.
+//! * **C**, [`gravity_term`]: the lecture's sum C_i = Σ_j −m_j g U_ji r̄_j term by term.
+//! * **τ**, [`inverse_dynamics`]: τ_i = Σ_c D_ic q̈_c + h_i + C_i.
+//! * **K, P**, [`kinetic_energy`], [`potential_energy`]: the lecture's formulas, with
+//!   ⁰Ṫ_i = Σ_a U_ia q̇_a.
+//!
+//! The literal forms are there too, for display and as a check: [`LeData::u_ij_literal`]
+//! (U_ij = ⁰T_{j−1} Q_j ʲ⁻¹T_i from link transforms), [`LeData::u_ijk`] (U_ijk as the product
+//! ⁰T_{a−1} Q_a ᵃ⁻¹T_{b−1} Q_b ᵇ⁻¹T_i) and [`LeData::h_icd`] (h_icd = Σ_j Tr(U_jcd J_j U_jiᵀ)
+//! term by term from those), tested against the fast h_i = Σ_cd h_icd q̇_c q̇_d on random trees.
+//!
+//! Index order: every n × n buffer is row-major by (link, joint): `u[i * n + j]` is U_ij (link
+//! i, joint j), `moves[i * n + j]` whether joint j moves link i.
 //!
 //! The code is generic over the scalar ([`Real`]): `f64` gives numbers, a symbolic type gives
 //! closed-form expressions from the same lines.
@@ -37,7 +65,7 @@ use nalgebra::{DMatrix, DVector, Matrix4, Vector4};
 pub struct LeData<S: Real = f64> {
     n: usize,
     parent: Vec<Option<usize>>,
-    /// `moves[j * n + i]`: joint j is on the path from the base to link i (j = i included).
+    /// `moves[i * n + j]`: joint j is on the path from the base to link i (j = i included).
     moves: Vec<bool>,
     /// Pose of joint frame j in its parent link's frame (q = 0), 4×4.
     placement: Vec<Matrix4<S>>,
@@ -56,6 +84,10 @@ pub struct LeData<S: Real = f64> {
 
     /// ⁰T_i.
     pub t: Vec<Matrix4<S>>,
+    /// ⁰T_{j−1}: the frame in which joint j moves (its joint frame), in the base frame.
+    joint_frame: Vec<Matrix4<S>>,
+    /// The motion of joint j by q_j (a rotation about or translation along its axis), 4×4.
+    motion: Vec<Matrix4<S>>,
     /// Δ_j = ⁰T_{j−1} Q_j (⁰T_{j−1})⁻¹.
     pub delta: Vec<Matrix4<S>>,
     /// U_ij at `u[i * n + j]` (zero where joint j does not move link i).
@@ -169,7 +201,7 @@ impl<S: Real> LeData<S> {
         let mut moves = vec![false; n * n];
         for j in 0..n {
             for i in 0..n {
-                moves[j * n + i] = model.is_ancestor(j, i);
+                moves[i * n + j] = model.is_ancestor(j, i);
             }
         }
         let joints = model.joints();
@@ -222,6 +254,8 @@ impl<S: Real> LeData<S> {
                 .collect(),
             g: Vector4::new(S::from_f64(g[0]), S::from_f64(g[1]), S::from_f64(g[2]), S::zero()),
             t: vec![z4.clone(); n],
+            joint_frame: vec![z4.clone(); n],
+            motion: vec![z4.clone(); n],
             delta: vec![z4.clone(); n],
             u: vec![z4.clone(); n * n],
             uj: vec![z4.clone(); n * n],
@@ -242,7 +276,7 @@ impl<S: Real> LeData<S> {
     /// Does joint j move link i (j on the path from the base to i)?
     #[inline]
     pub fn moves(&self, j: usize, i: usize) -> bool {
-        self.moves[j * self.n + i]
+        self.moves[i * self.n + j]
     }
 
     /// U_ij = ∂⁰T_i/∂q_j (after [`kinematics`]).
@@ -250,21 +284,59 @@ impl<S: Real> LeData<S> {
         &self.u[i * self.n + j]
     }
 
-    /// U_ijk = ∂U_ij/∂q_k = Δ_a Δ_b ⁰T_i, a the one of j, k nearer the base (after [`kinematics`]).
+    /// ʲ⁻¹T_i, for joint j on the path to link i: the pose of link i in joint j's frame, as the
+    /// lecture writes it, the product of the link transforms along the path,
+    /// motion_j(q_j) · A_{k₁} ⋯ A_i with A_k = placement_k · motion_k(q_k) (after [`kinematics`]).
+    fn chain(&self, j: usize, i: usize) -> Matrix4<S> {
+        let mut t = Matrix4::<S>::identity();
+        let mut k = i;
+        while k != j {
+            t = &self.placement[k] * &self.motion[k] * t;
+            k = self.parent[k].expect("chain: joint j must be on the path to link i");
+        }
+        &self.motion[j] * t
+    }
+
+    /// U_ij = ⁰T_{j−1} Q_j ʲ⁻¹T_i, recomputed from the link transforms as the lecture writes it
+    /// (zero when joint j does not move link i). Equal to the stored [`LeData::u_ij`], which is
+    /// computed as Δ_j ⁰T_i (after [`kinematics`]).
+    pub fn u_ij_literal(&self, i: usize, j: usize) -> Matrix4<S> {
+        if !self.moves(j, i) {
+            return Matrix4::zeros();
+        }
+        &self.joint_frame[j] * &self.q_op[j] * self.chain(j, i)
+    }
+
+    /// U_ijk = ∂U_ij/∂q_k, as the lecture writes it: with a the one of j, k nearer the base and
+    /// b the other, U_ijk = ⁰T_{a−1} Q_a ᵃ⁻¹T_{b−1} Q_b ᵇ⁻¹T_i (ᵃ⁻¹T_{a−1} = 1 when j = k), every
+    /// factor a product of link transforms (after [`kinematics`]). Zero unless both j and k move
+    /// link i.
     pub fn u_ijk(&self, i: usize, j: usize, k: usize) -> Matrix4<S> {
         if !(self.moves(j, i) && self.moves(k, i)) {
             return Matrix4::zeros();
         }
         let (a, b) = if self.moves(k, j) { (k, j) } else { (j, k) };
-        &self.delta[a] * &self.delta[b] * &self.t[i]
+        // ᵃ⁻¹T_{b−1}: from joint frame a to joint frame b.
+        let between = if a == b {
+            Matrix4::<S>::identity()
+        } else {
+            let pb = self.parent[b].expect("b has an ancestor a");
+            self.chain(a, pb) * &self.placement[b]
+        };
+        &self.joint_frame[a] * &self.q_op[a] * between * &self.q_op[b] * self.chain(b, i)
     }
 
-    /// h_icd = Σ_j Tr(U_jcd J_j U_jiᵀ), term by term as the lecture writes it (after [`kinematics`]).
+    /// h_icd = Σ_j Tr(U_jcd J_j U_jiᵀ), term by term as the lecture writes it, over the links j
+    /// moved by joints i, c and d, with U_jcd from [`LeData::u_ijk`] and U_ji from
+    /// [`LeData::u_ij_literal`] (after [`kinematics`]). O(n) 4×4 products per link: a reference
+    /// and a display of the lecture's breakdown; [`coriolis_centrifugal_term`] computes
+    /// h_i = Σ_c Σ_d h_icd q̇_c q̇_d without forming the h_icd.
     pub fn h_icd(&self, i: usize, c: usize, d: usize) -> S {
         let mut s = S::zero();
         for j in 0..self.n {
             if self.moves(i, j) && self.moves(c, j) && self.moves(d, j) {
-                s += trace_abt(&self.u_ijk(j, c, d), &self.uj[j * self.n + i]);
+                let ujcd_jj = self.u_ijk(j, c, d) * &self.pseudo_inertia[j];
+                s += trace_abt(&ujcd_jj, &self.u_ij_literal(j, i));
             }
         }
         s
@@ -282,12 +354,14 @@ pub fn kinematics<S: Real>(data: &mut LeData<S>, q: &[S]) {
             None => data.placement[i].clone(),
         };
         data.delta[i] = &joint_frame * &data.q_op[i] * rigid_inverse(&joint_frame);
-        data.t[i] = joint_frame * joint_motion(data.kind[i], &data.axis[i], &q[i]);
+        data.motion[i] = joint_motion(data.kind[i], &data.axis[i], &q[i]);
+        data.t[i] = &joint_frame * &data.motion[i];
+        data.joint_frame[i] = joint_frame;
     }
     for i in 0..n {
         for j in 0..n {
             let k = i * n + j;
-            if data.moves[j * n + i] {
+            if data.moves[k] {
                 data.u[k] = &data.delta[j] * &data.t[i];
                 data.uj[k] = &data.u[k] * &data.pseudo_inertia[i];
             } else {
@@ -305,7 +379,7 @@ pub fn inertia_term<S: Real>(data: &mut LeData<S>) -> &DMatrix<S> {
         for c in 0..=i {
             let mut s = S::zero();
             for j in i.max(c)..n {
-                if data.moves[i * n + j] && data.moves[c * n + j] {
+                if data.moves[j * n + i] && data.moves[j * n + c] {
                     // Tr(U_jc J_j U_jiᵀ) = Tr(U_jc (U_ji J_j)ᵀ), J_j symmetric.
                     s += trace_abt(&data.u[j * n + c], &data.uj[j * n + i]);
                 }
@@ -341,7 +415,7 @@ pub fn coriolis_centrifugal_term<'a, S: Real>(data: &'a mut LeData<S>, qd: &[S])
     for i in 0..n {
         let mut s = S::zero();
         for j in i..n {
-            if data.moves[i * n + j] {
+            if data.moves[j * n + i] {
                 let a_j = &data.b[j] * &data.t[j];
                 s += trace_abt(&a_j, &data.uj[j * n + i]);
             }
@@ -357,7 +431,7 @@ pub fn gravity_term<S: Real>(data: &mut LeData<S>) -> &DVector<S> {
     for i in 0..n {
         let mut s = S::zero();
         for j in i..n {
-            if data.moves[i * n + j] {
+            if data.moves[j * n + i] {
                 let v = &data.u[j * n + i] * &data.rbar[j];
                 s -= data.mass[j].clone() * data.g.dot(&v);
             }
@@ -398,7 +472,7 @@ pub fn kinetic_energy<S: Real>(data: &LeData<S>, qd: &[S]) -> S {
     for i in 0..n {
         let mut tdot = Matrix4::<S>::zeros();
         for a in 0..=i {
-            if data.moves[a * n + i] {
+            if data.moves[i * n + a] {
                 tdot += &data.u[i * n + a] * qd[a].clone();
             }
         }

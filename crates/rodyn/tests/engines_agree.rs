@@ -143,3 +143,52 @@ proptest! {
         }
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    /// The lecture's literal terms (`u_ij_literal`, `u_ijk`, `h_icd`, recomputed from products of
+    /// link transforms) against the engine's reused products: U_ij = Δ_j ⁰T_i, and
+    /// h_i = Σ_cd h_icd q̇_c q̇_d summed by the recursion of `coriolis_centrifugal_term`; U_ijk
+    /// against a central difference of U_ij.
+    #[test]
+    fn literal_h_icd_sums_to_the_fast_h((model, (q, qd, qdd)) in model_and_state()) {
+        let n = model.nv();
+        let mut led = LeData::<f64>::new(&model);
+        le::inverse_dynamics(&mut led, &q, &qd, &qdd);
+        for i in 0..n {
+            for j in 0..n {
+                let (lit, fast) = (led.u_ij_literal(i, j), led.u_ij(i, j).clone());
+                prop_assert!((lit - fast).norm() <= 1e-12 * (1.0 + fast.norm()), "U_{i}{j}");
+            }
+        }
+        for i in 0..n {
+            let mut h = 0.0;
+            for c in 0..n {
+                for d in 0..n {
+                    h += led.h_icd(i, c, d) * qd[c] * qd[d];
+                }
+            }
+            prop_assert!((h - led.h[i]).abs() <= 1e-10 * (1.0 + led.h[i].abs()), "h_{i}: Σ h_icd q̇_c q̇_d = {h}, fast h = {}", led.h[i]);
+        }
+        // U_ijk = ∂U_ij/∂q_k by central differences (step 1e-6: error ~1e-12 · |U'''|).
+        let step = 1e-6;
+        let mut plus = LeData::<f64>::new(&model);
+        let mut minus = LeData::<f64>::new(&model);
+        for k in 0..n {
+            let mut qp = q.clone();
+            let mut qm = q.clone();
+            qp[k] += step;
+            qm[k] -= step;
+            le::kinematics(&mut plus, &qp);
+            le::kinematics(&mut minus, &qm);
+            for i in 0..n {
+                for j in 0..n {
+                    let fd = (plus.u_ij(i, j) - minus.u_ij(i, j)) / (2.0 * step);
+                    let exact = led.u_ijk(i, j, k);
+                    prop_assert!((fd - exact).norm() <= 1e-6 * (1.0 + exact.norm()), "U_{i}{j}{k}");
+                }
+            }
+        }
+    }
+}
