@@ -7,9 +7,12 @@ use std::ops::{AddAssign, Sub};
 /// A symmetric 6×6 inertia [[a, b], [bᵀ, c]] (a, c symmetric), mapping a motion (w, v) to the
 /// force (a w + b v, bᵀ w + c v). The articulated-body inertias of the ABA have this form.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ArticulatedInertia {
+pub(crate) struct ArticulatedInertia {
+    /// Angular-angular block (symmetric).
     pub a: Matrix3<f64>,
+    /// Angular-linear block.
     pub b: Matrix3<f64>,
+    /// Linear-linear block (symmetric).
     pub c: Matrix3<f64>,
 }
 
@@ -20,6 +23,7 @@ impl Default for ArticulatedInertia {
 }
 
 impl ArticulatedInertia {
+    /// The zero inertia.
     #[inline(always)]
     pub fn zero() -> ArticulatedInertia {
         ArticulatedInertia {

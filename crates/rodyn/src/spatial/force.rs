@@ -7,16 +7,20 @@ use std::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
 /// one frame.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Force {
+    /// Moment about the frame origin, N·m.
     pub n: Vector3<f64>,
+    /// Force, N.
     pub f: Vector3<f64>,
 }
 
 impl Force {
+    /// The force with moment `n` (about the frame origin) and force `f`.
     #[inline(always)]
     pub fn new(n: Vector3<f64>, f: Vector3<f64>) -> Force {
         Force { n, f }
     }
 
+    /// The zero force.
     #[inline(always)]
     pub fn zero() -> Force {
         Force::new(Vector3::zeros(), Vector3::zeros())
@@ -25,12 +29,6 @@ impl Force {
     /// A pure force `f` applied at the point `r` (moment r × f about the origin).
     pub fn at_point(f: Vector3<f64>, r: &Vector3<f64>) -> Force {
         Force::new(r.cross(&f), f)
-    }
-
-    /// The power pairing ⟨m, self⟩ = w·n + v·f.
-    #[inline(always)]
-    pub fn dot_motion(&self, m: &super::Motion) -> f64 {
-        m.w.dot(&self.n) + m.v.dot(&self.f)
     }
 
     /// From the six components (nx, ny, nz, fx, fy, fz).

@@ -11,8 +11,11 @@ use std::ops::{Add, AddAssign};
 /// Composite inertias (sums) stay exact in this form, zero masses included (no division).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SpatialInertia {
+    /// Mass m, kg.
     pub mass: f64,
+    /// First moment h = m c about the frame origin, kg·m.
     pub h: Vector3<f64>,
+    /// Rotational inertia about the frame origin, kg·m² (symmetric).
     pub i: Matrix3<f64>,
 }
 
@@ -23,6 +26,7 @@ impl Default for SpatialInertia {
 }
 
 impl SpatialInertia {
+    /// The inertia of nothing (all zero).
     #[inline(always)]
     pub fn zero() -> SpatialInertia {
         SpatialInertia {
@@ -84,7 +88,7 @@ impl SpatialInertia {
         }
     }
 
-    /// The centre of mass (the origin for a massless body).
+    /// The centre of mass c = h / m, m (the origin for a massless body).
     pub fn com(&self) -> Vector3<f64> {
         if self.mass > 0.0 {
             self.h / self.mass
@@ -95,7 +99,7 @@ impl SpatialInertia {
 
     /// The dense 6×6 matrix blocks, as an articulated-body inertia.
     #[inline(always)]
-    pub fn to_articulated(&self) -> ArticulatedInertia {
+    pub(crate) fn to_articulated(&self) -> ArticulatedInertia {
         ArticulatedInertia {
             a: self.i,
             b: self.h.cross_matrix(),

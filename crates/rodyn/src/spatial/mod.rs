@@ -7,8 +7,9 @@
 //!   child frame in its parent), applied with 3×3 operations — never as a dense 6×6 matrix.
 //! * [`SpatialInertia`]: a rigid-body inertia in compact form (mass, first moment m·c, rotational
 //!   inertia about the frame origin).
-//! * [`ArticulatedInertia`]: a symmetric 6×6 inertia in 3×3 blocks (articulated-body inertias of
-//!   the ABA).
+//! * `ArticulatedInertia` (crate-internal): a symmetric 6×6 inertia in 3×3 blocks
+//!   (articulated-body inertias of the ABA), and `CoriolisBlock`, the Coriolis/centrifugal
+//!   operator of the Coriolis matrix.
 //!
 //! Conventions (those of Pinocchio and of Featherstone's spatial_v2): a 6-vector is
 //! (angular; linear); `X = Transform { rot: R, trans: p }` is the pose of frame B in frame A
@@ -20,6 +21,8 @@ mod coriolis_block;
 mod force;
 mod inertia;
 mod motion;
+#[cfg(test)]
+mod tests;
 mod transform;
 
 pub(crate) use articulated::ArticulatedInertia;

@@ -8,16 +8,20 @@ use std::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
 /// body-fixed point that coincides with the frame origin), both in the axes of one frame.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Motion {
+    /// Angular part ω (rad/s for a velocity).
     pub w: Vector3<f64>,
+    /// Linear part (m/s for a velocity): the velocity of the body point at the frame origin.
     pub v: Vector3<f64>,
 }
 
 impl Motion {
+    /// The motion with angular part `w` and linear part `v`.
     #[inline(always)]
     pub fn new(w: Vector3<f64>, v: Vector3<f64>) -> Motion {
         Motion { w, v }
     }
 
+    /// The zero motion (rest).
     #[inline(always)]
     pub fn zero() -> Motion {
         Motion::new(Vector3::zeros(), Vector3::zeros())
@@ -49,7 +53,7 @@ impl Motion {
 
     /// `self × (0, 0, s; 0, 0, 0)`: the cross product with a z-axis revolute motion of rate s.
     #[inline(always)]
-    pub fn cross_rz(&self, s: f64) -> Motion {
+    pub(crate) fn cross_rz(&self, s: f64) -> Motion {
         Motion::new(
             Vector3::new(self.w.y * s, -self.w.x * s, 0.0),
             Vector3::new(self.v.y * s, -self.v.x * s, 0.0),
@@ -58,7 +62,7 @@ impl Motion {
 
     /// `self × (0, 0, 0; 0, 0, s)`: the cross product with a z-axis prismatic motion of rate s.
     #[inline(always)]
-    pub fn cross_pz(&self, s: f64) -> Motion {
+    pub(crate) fn cross_pz(&self, s: f64) -> Motion {
         Motion::new(Vector3::zeros(), Vector3::new(self.w.y * s, -self.w.x * s, 0.0))
     }
 

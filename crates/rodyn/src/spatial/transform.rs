@@ -115,7 +115,7 @@ impl Transform {
 
     /// `self ∘ Rz(angle)` given (cos, sin) of the angle: only the first two columns change.
     #[inline(always)]
-    pub fn then_rot_z(&self, c: f64, s: f64) -> Transform {
+    pub(crate) fn then_rot_z(&self, c: f64, s: f64) -> Transform {
         let r = &self.rot;
         let c0 = r.column(0) * c + r.column(1) * s;
         let c1 = r.column(1) * c - r.column(0) * s;
@@ -124,7 +124,7 @@ impl Transform {
 
     /// `self ∘ Tz(d)`: a translation by d along the local z axis.
     #[inline(always)]
-    pub fn then_trans_z(&self, d: f64) -> Transform {
+    pub(crate) fn then_trans_z(&self, d: f64) -> Transform {
         Transform::new(self.rot, self.trans + self.rot.column(2) * d)
     }
 
