@@ -8,6 +8,12 @@
 //! The joint moves about (revolute) or along (prismatic) the unit vector `axis` of that frame, and
 //! body i's frame is the joint frame after that motion:
 //! ⁰T_i = ⁰T_parent · placement_i · motion_i(q_i). Body i's inertia is expressed in that frame.
+//!
+//! Everything that depends on the robot alone is built here, once: [`Model::new`] also rewrites
+//! the tree in canonical joint frames (every joint about or along its own z axis; see
+//! `model/canonical.rs`), which is what the algorithms of [`crate::algorithms`] run on, so that
+//! a [`Data`](crate::Data) holds per-call buffers only. Each constructed model gets an id that
+//! its `Data` records; clones keep it.
 
 mod canonical;
 
@@ -32,6 +38,7 @@ pub enum JointType {
 }
 
 impl JointType {
+    /// "revolute" or "prismatic".
     pub fn name(self) -> &'static str {
         match self {
             JointType::Revolute => "revolute",
@@ -43,7 +50,9 @@ impl JointType {
 /// A one-degree-of-freedom joint.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Joint {
+    /// The joint's name (unique in a model loaded from a file).
     pub name: String,
+    /// Revolute or prismatic.
     pub kind: JointType,
     /// Unit vector, in the joint frame.
     pub axis: Vector3<f64>,
@@ -267,12 +276,15 @@ impl Model {
     pub fn nv(&self) -> usize {
         self.joints.len()
     }
+    /// The model's name (a URDF `<robot name>`, a DH file's name or the bundled name).
     pub fn name(&self) -> &str {
         &self.name
     }
+    /// The joints, in model order (parents before children); joint i moves body i.
     pub fn joints(&self) -> &[Joint] {
         &self.joints
     }
+    /// The body moved by each joint, in its body frame.
     pub fn bodies(&self) -> &[Inertia] {
         &self.bodies
     }
@@ -280,6 +292,7 @@ impl Model {
     pub fn gravity(&self) -> Vector3<f64> {
         self.gravity
     }
+    /// The parent body of joint `i` (`None`: the base).
     #[inline]
     pub fn parent(&self, i: usize) -> Option<usize> {
         self.joints[i].parent

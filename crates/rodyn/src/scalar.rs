@@ -14,7 +14,9 @@ pub trait Real:
 {
     /// A constant (a model parameter such as a mass or a length).
     fn from_f64(x: f64) -> Self;
+    /// The sine (of a joint angle, rad).
     fn sin(&self) -> Self;
+    /// The cosine (of a joint angle, rad).
     fn cos(&self) -> Self;
 }
 

@@ -3,15 +3,16 @@
 //! i; no fill-in because parents come before children). RBDA §6.5:
 //!
 //! ```text
+//! F = M
 //! for k = n … 1:
 //!     i = λ(k)
 //!     while i ≠ 0:
-//!         a = H_ki / H_kk
-//!         j = i;  while j ≠ 0:  H_ij −= a H_kj;  j = λ(j)
-//!         H_ki = a;  i = λ(i)
+//!         a = F_ki / F_kk
+//!         j = i;  while j ≠ 0:  F_ij −= a F_kj;  j = λ(j)
+//!         F_ki = a;  i = λ(i)
 //! ```
 //!
-//! leaves D on the diagonal of H and L below it. Solving M x = b is then Lᵀ y = b (from the
+//! leaves D on the diagonal of F and L below it (Featherstone writes H for M). Solving M x = b is then Lᵀ y = b (from the
 //! leaves in), z = D⁻¹ y, L x = z (from the base out), each O(Σ depth).
 
 use super::crba::crba;
@@ -20,47 +21,47 @@ use crate::data::Data;
 use crate::model::{CanonicalJoint, Model};
 use nalgebra::{DMatrix, DVector};
 
-/// Overwrites the lower triangle of `h` (a copy of M) with its LTDL factors.
-fn ltdl(joints: &[CanonicalJoint], h: &mut DMatrix<f64>) {
-    let n = h.nrows();
+/// Overwrites the lower triangle of `f` (a copy of M) with its LTDL factors.
+fn ltdl(joints: &[CanonicalJoint], f: &mut DMatrix<f64>) {
+    let n = f.nrows();
     for k in (1..=n).rev() {
-        let hkk = h[(k - 1, k - 1)];
+        let fkk = f[(k - 1, k - 1)];
         let mut i = joints[k].parent;
         while i != 0 {
-            let a = h[(k - 1, i - 1)] / hkk;
+            let a = f[(k - 1, i - 1)] / fkk;
             let mut j = i;
             while j != 0 {
-                h[(i - 1, j - 1)] -= a * h[(k - 1, j - 1)];
+                f[(i - 1, j - 1)] -= a * f[(k - 1, j - 1)];
                 j = joints[j].parent;
             }
-            h[(k - 1, i - 1)] = a;
+            f[(k - 1, i - 1)] = a;
             i = joints[i].parent;
         }
     }
 }
 
-/// Solves M x = b in place (`x` holds b on entry) given the LTDL factors in `h`.
-fn ltdl_solve(joints: &[CanonicalJoint], h: &DMatrix<f64>, x: &mut [f64]) {
-    let n = h.nrows();
+/// Solves M x = b in place (`x` holds b on entry) given the LTDL factors in `f`.
+fn ltdl_solve(joints: &[CanonicalJoint], f: &DMatrix<f64>, x: &mut [f64]) {
+    let n = f.nrows();
     // Lᵀ y = b.
     for i in (1..=n).rev() {
         let xi = x[i - 1];
         let mut j = joints[i].parent;
         while j != 0 {
-            x[j - 1] -= h[(i - 1, j - 1)] * xi;
+            x[j - 1] -= f[(i - 1, j - 1)] * xi;
             j = joints[j].parent;
         }
     }
     // D z = y.
     for i in 0..n {
-        x[i] /= h[(i, i)];
+        x[i] /= f[(i, i)];
     }
     // L x = z.
     for i in 1..=n {
         let mut j = joints[i].parent;
         let mut s = x[i - 1];
         while j != 0 {
-            s -= h[(i - 1, j - 1)] * x[j - 1];
+            s -= f[(i - 1, j - 1)] * x[j - 1];
             j = joints[j].parent;
         }
         x[i - 1] = s;

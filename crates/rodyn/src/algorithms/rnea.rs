@@ -34,7 +34,8 @@ pub fn rnea<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f64], qdd: &
     &data.tau
 }
 
-/// Inverse dynamics with external forces: τ = M q̈ + C q̇ + g − Σ_i J_iᵀ f_ext,i, into `data.tau`.
+/// Inverse dynamics with external forces: τ = M q̈ + C q̇ + g − Σ_i J_iᵀ f_ext,i (J_i: the
+/// body Jacobian of body i), into `data.tau`.
 ///
 /// `fext[i]` (length nv) is the spatial force that the environment applies **on** body i (the
 /// body moved by joint i), expressed in body i's frame: moment about the body-frame origin and
