@@ -1,12 +1,18 @@
 //! # rodyn — robot dynamics
 //!
-//! * [`model`]: the immutable kinematic tree ([`Model`]) of revolute and prismatic joints;
-//!   loaded from DH tables ([`dh`]), URDF files ([`urdf`]) or by name ([`bundled`]).
-//! * [`inertia`]: link mass properties, shapes, the parallel-axis theorem, pseudo-inertia.
+//! Layers, each using only the ones above it:
+//!
+//! * [`spatial`]: 6-D spatial algebra ([`Transform`], [`spatial::Motion`], [`spatial::Force`],
+//!   [`spatial::SpatialInertia`]), in compact 3×3 form.
+//! * [`model`]: the immutable kinematic tree ([`Model`]) of revolute and prismatic joints, with
+//!   [`inertia`] (link mass properties, shapes, the parallel-axis theorem, pseudo-inertia); built
+//!   once per robot, including the canonical joint frames the algorithms run on.
+//! * [`data`]: [`Data`], the reusable per-call buffers of the algorithms for one model.
+//! * [`algorithms`]: Featherstone's O(n) algorithms (RNEA, CRBA, ABA, Coriolis matrix, ...),
+//!   one file each; `jcalc.rs` is the joint calculation they share.
 //! * [`lagrange_euler`]: the Lagrange–Euler formulation in the lecture's notation (U, J, D, h, C),
-//!   generic over the scalar.
-//! * [`algorithms`]: Featherstone's O(n) algorithms (RNEA, CRBA, ABA, ...) on [`spatial`]
-//!   algebra, with the reusable workspace [`Data`].
+//!   generic over the scalar ([`Real`]).
+//! * Loaders: DH tables ([`dh`]), URDF files ([`urdf`]), models by name ([`bundled`]).
 //!
 //! ```
 //! use rodyn::{algorithms as alg, bundled::load_model, lagrange_euler as le, Data};

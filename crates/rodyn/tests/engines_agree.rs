@@ -158,7 +158,7 @@ proptest! {
         le::inverse_dynamics(&mut led, &q, &qd, &qdd);
         for i in 0..n {
             for j in 0..n {
-                let (lit, fast) = (led.u_ij_literal(i, j), led.u_ij(i, j).clone());
+                let (lit, fast) = (led.u_ij_literal(i, j), *led.u_ij(i, j));
                 prop_assert!((lit - fast).norm() <= 1e-12 * (1.0 + fast.norm()), "U_{i}{j}");
             }
         }

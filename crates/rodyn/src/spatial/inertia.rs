@@ -99,7 +99,7 @@ impl SpatialInertia {
 
     /// The dense 6×6 matrix blocks, as an articulated-body inertia.
     #[inline(always)]
-    pub(crate) fn to_articulated(&self) -> ArticulatedInertia {
+    pub(crate) fn to_articulated(self) -> ArticulatedInertia {
         ArticulatedInertia {
             a: self.i,
             b: self.h.cross_matrix(),
