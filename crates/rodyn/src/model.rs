@@ -323,7 +323,8 @@ impl Model {
     pub fn notes(&self) -> &[String] {
         &self.notes
     }
-    /// The same robot under another gravity vector (m/s², base frame).
+    /// The same robot under another gravity vector (m/s², base frame). A [`Data`](crate::Data)
+    /// made for `self` serves the result too.
     pub fn with_gravity(mut self, g: Vector3<f64>) -> Result<Model> {
         if g.iter().any(|v| !v.is_finite()) {
             return Err(Error::invalid(
@@ -426,5 +427,36 @@ mod tests {
         );
         let plain = Model::new("p", joints, vec![Inertia::zero()], Vector3::zeros()).unwrap();
         assert!(plain.warnings().is_empty() && plain.notes().is_empty());
+    }
+
+    /// A tree: 0 on the base, 1 and 2 on 0, 3 on 2.
+    #[test]
+    fn tree_queries_and_forward_kinematics() {
+        let t = Transform::translation(1.0, 0.0, 0.0);
+        let joints = vec![
+            Joint::revolute("a", None, t, Vector3::z()),
+            Joint::revolute("b", Some(0), t, Vector3::z()),
+            Joint::prismatic("c", Some(0), t, Vector3::new(0.0, 2.0, 0.0)),
+            Joint::revolute("d", Some(2), t, Vector3::x()),
+        ];
+        let m = Model::new("tree", joints, vec![Inertia::zero(); 4], Vector3::zeros()).unwrap();
+        assert_eq!(m.children(None), [0]);
+        assert_eq!(m.children(Some(0)), [1, 2]);
+        assert_eq!(m.children(Some(2)), [3]);
+        assert!(m.children(Some(1)).is_empty() && m.children(Some(3)).is_empty());
+        assert_eq!((m.parent(0), m.parent(3)), (None, Some(2)));
+        assert!(m.is_ancestor(0, 3) && m.is_ancestor(2, 3) && m.is_ancestor(3, 3));
+        assert!(!m.is_ancestor(1, 3) && !m.is_ancestor(3, 2));
+        assert_eq!(m.joints()[2].axis, Vector3::y(), "axes are normalised");
+        // Body 3 at q = (π/2, 0, 0.5, 0): rotate by π/2 about z at x = 1, then x + 1, then slide
+        // 0.5 along the (rotated) y axis, then x + 1: (1, 2, 0) + (−0.5, 0, 0).
+        let q = [std::f64::consts::FRAC_PI_2, 0.0, 0.5, 0.0];
+        let poses = m.forward_kinematics(&q);
+        let origin = poses[3].apply(&Vector3::zeros());
+        assert!((origin - Vector3::new(0.5, 2.0, 0.0)).norm() < 1e-12, "{origin}");
+        let slide = m.joints()[2].motion(0.5);
+        assert_eq!(slide.trans, Vector3::new(0.0, 0.5, 0.0));
+        assert!(m.check_vector("q", &q).is_ok());
+        assert!(m.check_vector("q", &q[..3]).is_err() && m.check_vector("q", &[0.0, 0.0, f64::NAN, 0.0]).is_err());
     }
 }

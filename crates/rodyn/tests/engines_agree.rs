@@ -156,8 +156,10 @@ proptest! {
         let n = model.nv();
         let mut led = LeData::<f64>::new(&model);
         le::inverse_dynamics(&mut led, &q, &qd, &qdd);
+        prop_assert_eq!(led.n(), n);
         for i in 0..n {
             for j in 0..n {
+                prop_assert_eq!(led.moves(j, i), model.is_ancestor(j, i));
                 let (lit, fast) = (led.u_ij_literal(i, j), *led.u_ij(i, j));
                 prop_assert!((lit - fast).norm() <= 1e-12 * (1.0 + fast.norm()), "U_{i}{j}");
             }

@@ -39,7 +39,7 @@ pub fn aba<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f64], tau: &[
     data.check_model(model);
     let n = data.nv;
     debug_assert!(q.len() == n && qd.len() == n && tau.len() == n);
-    let joints = &model.tree().joints;
+    let joints = &model.tree().joints[..=n];
     let Data {
         sin,
         cos,
@@ -56,6 +56,16 @@ pub fn aba<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f64], tau: &[
         ..
     } = data;
     sin_cos_all(q, sin, cos);
+    // Slices of the known length n + 1 (slots): lets the compiler drop bounds checks.
+    let (x, v, a, c, ia, pa) = (
+        &mut x[..=n],
+        &mut v[..=n],
+        &mut a[..=n],
+        &mut c[..=n],
+        &mut ia[..=n],
+        &mut pa[..=n],
+    );
+    let (ia_s, d_inv, u_bias) = (&mut ia_s[..=n], &mut d_inv[..=n], &mut u_bias[..=n]);
 
     v[0] = Motion::zero();
     for i in 1..=n {

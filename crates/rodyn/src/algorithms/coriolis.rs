@@ -39,7 +39,7 @@ pub fn coriolis_matrix<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f
     let n = data.nv;
     debug_assert!(q.len() == n && qd.len() == n);
     let tree = model.tree();
-    let joints = &tree.joints;
+    let joints = &tree.joints[..=n];
     let Data {
         sin,
         cos,

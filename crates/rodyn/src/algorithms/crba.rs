@@ -43,7 +43,7 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
     let n = data.nv;
     debug_assert_eq!(q.len(), n);
     let tree = model.tree();
-    let (joints, subtree, subtree_start) = (&tree.joints, &tree.subtree, &tree.subtree_start);
+    let (joints, subtree, subtree_start) = (&tree.joints[..=n], &tree.subtree, &tree.subtree_start[..=n + 1]);
     let Data {
         sin,
         cos,
@@ -55,6 +55,8 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
         ..
     } = data;
     sin_cos_all(q, sin, cos);
+    // Slices of the known length n + 1 (slots): lets the compiler drop bounds checks.
+    let (x, ic, ic_s, m_root) = (&mut x[..=n], &mut ic[..=n], &mut ic_s[..=n], &mut m_root[..=n]);
     // Entries of joints on different branches are zero and written by nobody below.
     for &rc in tree.branch_zeros.iter() {
         m[rc] = 0.0;

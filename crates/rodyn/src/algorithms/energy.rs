@@ -19,7 +19,7 @@ pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]) -> 
     data.check_model(model);
     let n = data.nv;
     debug_assert!(q.len() == n && qd.len() == n);
-    let joints = &model.tree().joints;
+    let joints = &model.tree().joints[..=n];
     let Data { sin, cos, x, v, .. } = data;
     sin_cos_all(q, sin, cos);
     v[0] = Motion::zero();
@@ -44,7 +44,7 @@ pub fn potential_energy(model: &Model, data: &mut Data, q: &[f64]) -> f64 {
     data.check_model(model);
     let n = data.nv;
     debug_assert_eq!(q.len(), n);
-    let joints = &model.tree().joints;
+    let joints = &model.tree().joints[..=n];
     let Data { sin, cos, x, ox, .. } = data;
     sin_cos_all(q, sin, cos);
     let g = model.gravity();

@@ -71,7 +71,8 @@ pub(crate) fn rnea_pass<const VEL: bool, const ACC: bool, const OUT: u8>(
     data.check_model(model);
     let n = data.nv;
     debug_assert_eq!(q.len(), n);
-    let joints = &model.tree().joints;
+    // Slices of the known length n + 1 (slots): lets the compiler drop bounds checks.
+    let joints = &model.tree().joints[..=n];
     let Data {
         sin,
         cos,
@@ -85,6 +86,7 @@ pub(crate) fn rnea_pass<const VEL: bool, const ACC: bool, const OUT: u8>(
         ..
     } = data;
     sin_cos_all(q, sin, cos);
+    let (x, v, a, f) = (&mut x[..=n], &mut v[..=n], &mut a[..=n], &mut f[..=n]);
     let out = match OUT {
         OUT_TAU => tau,
         OUT_G => g,
