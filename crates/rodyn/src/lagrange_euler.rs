@@ -41,10 +41,12 @@
 //! * **K, P**, [`kinetic_energy`], [`potential_energy`]: the lecture's formulas, with
 //!   ⁰Ṫ_i = Σ_a U_ia q̇_a.
 //!
-//! The literal forms are there too, for display and as a check: [`LeData::u_ij_literal`]
-//! (U_ij = ⁰T_{j−1} Q_j ʲ⁻¹T_i from link transforms), [`LeData::u_ijk`] (U_ijk as the product
-//! ⁰T_{a−1} Q_a ᵃ⁻¹T_{b−1} Q_b ᵇ⁻¹T_i) and [`LeData::h_icd`] (h_icd = Σ_j Tr(U_jcd J_j U_jiᵀ)
-//! term by term from those), tested against the fast h_i = Σ_cd h_icd q̇_c q̇_d on random trees.
+//! Both readings of h are there: [`LeData::h_icd`] sums the lecture's h_icd = Σ_j Tr(U_jcd J_j U_jiᵀ)
+//! term by term (from the shared products), and the fully literal forms recompute every factor
+//! from link transforms, for display and as a check: [`LeData::u_ij_literal`]
+//! (U_ij = ⁰T_{j−1} Q_j ʲ⁻¹T_i), [`LeData::u_ijk_literal`] (U_ijk = ⁰T_{a−1} Q_a ᵃ⁻¹T_{b−1} Q_b ᵇ⁻¹T_i)
+//! and [`LeData::h_icd_literal`]. The tests check h_i = Σ_cd h_icd q̇_c q̇_d for both, and the
+//! literal U's against the shared ones and against finite differences, on random trees.
 //!
 //! Index order: every n × n buffer is row-major by (link, joint): `u[i * n + j]` is U_ij (link
 //! i, joint j), `moves[i * n + j]` whether joint j moves link i.
@@ -307,11 +309,22 @@ impl<S: Real> LeData<S> {
         &self.joint_frame[j] * &self.q_op[j] * self.chain(j, i)
     }
 
-    /// U_ijk = ∂U_ij/∂q_k, as the lecture writes it: with a the one of j, k nearer the base and
+    /// U_ijk = ∂U_ij/∂q_k (after [`kinematics`]), from the stored products: Δ_a Δ_b ⁰T_i with a
+    /// the one of j, k nearer the base and b the other. Zero unless both j and k move link i.
+    /// Equal to [`LeData::u_ijk_literal`].
+    pub fn u_ijk(&self, i: usize, j: usize, k: usize) -> Matrix4<S> {
+        if !(self.moves(j, i) && self.moves(k, i)) {
+            return Matrix4::zeros();
+        }
+        let (a, b) = if self.moves(k, j) { (k, j) } else { (j, k) };
+        &self.delta[a] * &self.delta[b] * &self.t[i]
+    }
+
+    /// U_ijk = ∂U_ij/∂q_k as the lecture writes it: with a the one of j, k nearer the base and
     /// b the other, U_ijk = ⁰T_{a−1} Q_a ᵃ⁻¹T_{b−1} Q_b ᵇ⁻¹T_i (ᵃ⁻¹T_{a−1} = 1 when j = k), every
     /// factor a product of link transforms (after [`kinematics`]). Zero unless both j and k move
     /// link i.
-    pub fn u_ijk(&self, i: usize, j: usize, k: usize) -> Matrix4<S> {
+    pub fn u_ijk_literal(&self, i: usize, j: usize, k: usize) -> Matrix4<S> {
         if !(self.moves(j, i) && self.moves(k, i)) {
             return Matrix4::zeros();
         }
@@ -326,16 +339,29 @@ impl<S: Real> LeData<S> {
         &self.joint_frame[a] * &self.q_op[a] * between * &self.q_op[b] * self.chain(b, i)
     }
 
-    /// h_icd = Σ_j Tr(U_jcd J_j U_jiᵀ), term by term as the lecture writes it, over the links j
-    /// moved by joints i, c and d, with U_jcd from [`LeData::u_ijk`] and U_ji from
-    /// [`LeData::u_ij_literal`] (after [`kinematics`]). O(n) 4×4 products per link: a reference
-    /// and a display of the lecture's breakdown; [`coriolis_centrifugal_term`] computes
-    /// h_i = Σ_c Σ_d h_icd q̇_c q̇_d without forming the h_icd.
+    /// h_icd = Σ_j Tr(U_jcd J_j U_jiᵀ), the lecture's sum term by term over the links j moved by
+    /// joints i, c and d, with U_jcd from [`LeData::u_ijk`] and the stored products U_ji J_j
+    /// (after [`kinematics`]). [`coriolis_centrifugal_term`] computes h_i = Σ_c Σ_d h_icd q̇_c q̇_d
+    /// without forming the h_icd; [`LeData::h_icd_literal`] recomputes every factor from link
+    /// transforms.
     pub fn h_icd(&self, i: usize, c: usize, d: usize) -> S {
         let mut s = S::zero();
         for j in 0..self.n {
             if self.moves(i, j) && self.moves(c, j) && self.moves(d, j) {
-                let ujcd_jj = self.u_ijk(j, c, d) * &self.pseudo_inertia[j];
+                s += trace_abt(&self.u_ijk(j, c, d), &self.uj[j * self.n + i]);
+            }
+        }
+        s
+    }
+
+    /// h_icd = Σ_j Tr(U_jcd J_j U_jiᵀ) with every U recomputed as the lecture writes it, from
+    /// products of link transforms ([`LeData::u_ijk_literal`], [`LeData::u_ij_literal`]; after
+    /// [`kinematics`]). O(n · depth) 4×4 products per entry: a reference for [`LeData::h_icd`].
+    pub fn h_icd_literal(&self, i: usize, c: usize, d: usize) -> S {
+        let mut s = S::zero();
+        for j in 0..self.n {
+            if self.moves(i, j) && self.moves(c, j) && self.moves(d, j) {
+                let ujcd_jj = self.u_ijk_literal(j, c, d) * &self.pseudo_inertia[j];
                 s += trace_abt(&ujcd_jj, &self.u_ij_literal(j, i));
             }
         }

@@ -147,10 +147,11 @@ proptest! {
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(64))]
 
-    /// The lecture's literal terms (`u_ij_literal`, `u_ijk`, `h_icd`, recomputed from products of
-    /// link transforms) against the engine's reused products: U_ij = Δ_j ⁰T_i, and
-    /// h_i = Σ_cd h_icd q̇_c q̇_d summed by the recursion of `coriolis_centrifugal_term`; U_ijk
-    /// against a central difference of U_ij.
+    /// The lecture's term-by-term h_icd, from the shared products (`h_icd`) and with every U
+    /// recomputed from products of link transforms (`h_icd_literal`, `u_ijk_literal`,
+    /// `u_ij_literal`), against the engine's h_i, summed by the recursion of
+    /// `coriolis_centrifugal_term`: h_i = Σ_cd h_icd q̇_c q̇_d. The literal U_ij against the stored
+    /// Δ_j ⁰T_i; U_ijk against its literal form and a central difference of U_ij.
     #[test]
     fn literal_h_icd_sums_to_the_fast_h((model, (q, qd, qdd)) in model_and_state()) {
         let n = model.nv();
@@ -165,13 +166,18 @@ proptest! {
             }
         }
         for i in 0..n {
-            let mut h = 0.0;
+            let (mut h, mut h_lit) = (0.0, 0.0);
             for c in 0..n {
                 for d in 0..n {
-                    h += led.h_icd(i, c, d) * qd[c] * qd[d];
+                    let (fast, lit) = (led.h_icd(i, c, d), led.h_icd_literal(i, c, d));
+                    prop_assert!((fast - lit).abs() <= 1e-12 * (1.0 + lit.abs()), "h_{i}{c}{d}: {fast} vs literal {lit}");
+                    h += fast * qd[c] * qd[d];
+                    h_lit += lit * qd[c] * qd[d];
                 }
             }
-            prop_assert!((h - led.h[i]).abs() <= 1e-10 * (1.0 + led.h[i].abs()), "h_{i}: Σ h_icd q̇_c q̇_d = {h}, fast h = {}", led.h[i]);
+            for (what, v) in [("h_icd", h), ("h_icd_literal", h_lit)] {
+                prop_assert!((v - led.h[i]).abs() <= 1e-10 * (1.0 + led.h[i].abs()), "h_{i}: Σ {what} q̇_c q̇_d = {v}, fast h = {}", led.h[i]);
+            }
         }
         // U_ijk = ∂U_ij/∂q_k by central differences (step 1e-6: error ~1e-12 · |U'''|).
         let step = 1e-6;
@@ -187,8 +193,10 @@ proptest! {
             for i in 0..n {
                 for j in 0..n {
                     let fd = (plus.u_ij(i, j) - minus.u_ij(i, j)) / (2.0 * step);
-                    let exact = led.u_ijk(i, j, k);
+                    let exact = led.u_ijk_literal(i, j, k);
                     prop_assert!((fd - exact).norm() <= 1e-6 * (1.0 + exact.norm()), "U_{i}{j}{k}");
+                    let fast = led.u_ijk(i, j, k);
+                    prop_assert!((fast - exact).norm() <= 1e-12 * (1.0 + exact.norm()), "U_{i}{j}{k} shared vs literal");
                 }
             }
         }

@@ -137,15 +137,16 @@ fn check_arm(p: &Arm, toml: &str, rng: &mut StdRng, states: usize) {
                     cf.d[i][c]
                 );
                 for d in 0..2 {
-                    let h = data.h_icd(i, c, d);
-                    assert!(
-                        close(h, cf.h[i][c][d], 1e-12),
-                        "h{}{}{} {h} vs {}",
-                        i + 1,
-                        c + 1,
-                        d + 1,
-                        cf.h[i][c][d]
-                    );
+                    for (how, h) in [("", data.h_icd(i, c, d)), (" (literal)", data.h_icd_literal(i, c, d))] {
+                        assert!(
+                            close(h, cf.h[i][c][d], 1e-12),
+                            "h{}{}{}{how} {h} vs {}",
+                            i + 1,
+                            c + 1,
+                            d + 1,
+                            cf.h[i][c][d]
+                        );
+                    }
                 }
             }
             let hv: f64 = cf.h[i]
