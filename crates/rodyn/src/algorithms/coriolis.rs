@@ -54,6 +54,9 @@ pub fn coriolis_matrix<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f
         ..
     } = data;
     sin_cos_all(q, sin, cos);
+    // Slices of the known length n + 1 (slots): lets the compiler drop bounds checks.
+    let (x, ox, v, ic) = (&mut x[..=n], &mut ox[..=n], &mut v[..=n], &mut ic[..=n]);
+    let (os, ods, ob) = (&mut os[..=n], &mut ods[..=n], &mut ob[..=n]);
     for &rc in tree.branch_zeros.iter() {
         cm[rc] = 0.0;
     }

@@ -22,6 +22,7 @@ pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]) -> 
     let joints = &model.tree().joints[..=n];
     let Data { sin, cos, x, v, .. } = data;
     sin_cos_all(q, sin, cos);
+    let (x, v) = (&mut x[..=n], &mut v[..=n]);
     v[0] = Motion::zero();
     let mut t = 0.0;
     for i in 1..=n {
@@ -47,6 +48,7 @@ pub fn potential_energy(model: &Model, data: &mut Data, q: &[f64]) -> f64 {
     let joints = &model.tree().joints[..=n];
     let Data { sin, cos, x, ox, .. } = data;
     sin_cos_all(q, sin, cos);
+    let (x, ox) = (&mut x[..=n], &mut ox[..=n]);
     let g = model.gravity();
     let mut p = 0.0;
     for i in 1..=n {
