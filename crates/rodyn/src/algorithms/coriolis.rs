@@ -43,7 +43,6 @@ pub fn coriolis_matrix<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f
     let Data {
         sin,
         cos,
-        x,
         ox,
         v,
         ic,
@@ -55,7 +54,7 @@ pub fn coriolis_matrix<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f
     } = data;
     sin_cos_all(q, sin, cos);
     // Slices of the known length n + 1 (slots): lets the compiler drop bounds checks.
-    let (x, ox, v, ic) = (&mut x[..=n], &mut ox[..=n], &mut v[..=n], &mut ic[..=n]);
+    let (ox, v, ic) = (&mut ox[..=n], &mut v[..=n], &mut ic[..=n]);
     let (os, ods, ob) = (&mut os[..=n], &mut ods[..=n], &mut ob[..=n]);
     for &rc in tree.branch_zeros.iter() {
         cm[rc] = 0.0;
@@ -66,8 +65,8 @@ pub fn coriolis_matrix<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f
     for i in 1..=n {
         let j = &joints[i];
         let p = j.parent;
-        x[i] = pose_in_parent(j, q[i - 1], sin[i - 1], cos[i - 1]);
-        let oxi = ox[p].compose(&x[i]);
+        let xi = pose_in_parent(j, q[i - 1], sin[i - 1], cos[i - 1]);
+        let oxi = ox[p].compose(&xi);
         let axis = oxi.rot.column(2).into_owned();
         let si = match j.kind {
             JointType::Revolute => Motion::new(axis, oxi.trans.cross(&axis)),

@@ -20,15 +20,15 @@ pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]) -> 
     let n = data.nv;
     debug_assert!(q.len() == n && qd.len() == n);
     let joints = &model.tree().joints[..=n];
-    let Data { sin, cos, x, v, .. } = data;
+    let Data { sin, cos, v, .. } = data;
     sin_cos_all(q, sin, cos);
-    let (x, v) = (&mut x[..=n], &mut v[..=n]);
+    let v = &mut v[..=n];
     v[0] = Motion::zero();
     let mut t = 0.0;
     for i in 1..=n {
         let j = &joints[i];
-        x[i] = pose_in_parent(j, q[i - 1], sin[i - 1], cos[i - 1]);
-        let mut vi = x[i].act_inv_motion(&v[j.parent]);
+        let xi = pose_in_parent(j, q[i - 1], sin[i - 1], cos[i - 1]);
+        let mut vi = xi.act_inv_motion(&v[j.parent]);
         add_s_times(j.kind, &mut vi, qd[i - 1]);
         t += j.inertia.kinetic_energy(&vi);
         v[i] = vi;
@@ -46,15 +46,15 @@ pub fn potential_energy(model: &Model, data: &mut Data, q: &[f64]) -> f64 {
     let n = data.nv;
     debug_assert_eq!(q.len(), n);
     let joints = &model.tree().joints[..=n];
-    let Data { sin, cos, x, ox, .. } = data;
+    let Data { sin, cos, ox, .. } = data;
     sin_cos_all(q, sin, cos);
-    let (x, ox) = (&mut x[..=n], &mut ox[..=n]);
+    let ox = &mut ox[..=n];
     let g = model.gravity();
     let mut p = 0.0;
     for i in 1..=n {
         let j = &joints[i];
-        x[i] = pose_in_parent(j, q[i - 1], sin[i - 1], cos[i - 1]);
-        ox[i] = ox[j.parent].compose(&x[i]);
+        let xi = pose_in_parent(j, q[i - 1], sin[i - 1], cos[i - 1]);
+        ox[i] = ox[j.parent].compose(&xi);
         // m c in the base frame = R h + m r.
         let y = &j.inertia;
         let mc = ox[i].rot * y.h + ox[i].trans * y.mass;
