@@ -86,10 +86,8 @@ pub struct LeData<S: Real = f64> {
 
     /// ⁰T_i.
     pub t: Vec<Matrix4<S>>,
-    /// ⁰T_{j−1}: the frame in which joint j moves (its joint frame), in the base frame.
-    joint_frame: Vec<Matrix4<S>>,
-    /// The motion of joint j by q_j (a rotation about or translation along its axis), 4×4.
-    motion: Vec<Matrix4<S>>,
+    /// The joint positions of the last [`kinematics`] call (for the literal forms).
+    q: Vec<S>,
     /// Δ_j = ⁰T_{j−1} Q_j (⁰T_{j−1})⁻¹.
     pub delta: Vec<Matrix4<S>>,
     /// U_ij at `u[i * n + j]` (zero where joint j does not move link i).
@@ -256,8 +254,7 @@ impl<S: Real> LeData<S> {
                 .collect(),
             g: Vector4::new(S::from_f64(g[0]), S::from_f64(g[1]), S::from_f64(g[2]), S::zero()),
             t: vec![z4.clone(); n],
-            joint_frame: vec![z4.clone(); n],
-            motion: vec![z4.clone(); n],
+            q: vec![S::zero(); n],
             delta: vec![z4.clone(); n],
             u: vec![z4.clone(); n * n],
             uj: vec![z4.clone(); n * n],
@@ -293,10 +290,23 @@ impl<S: Real> LeData<S> {
         let mut t = Matrix4::<S>::identity();
         let mut k = i;
         while k != j {
-            t = &self.placement[k] * &self.motion[k] * t;
+            t = &self.placement[k] * self.motion(k) * t;
             k = self.parent[k].expect("chain: joint j must be on the path to link i");
         }
-        &self.motion[j] * t
+        self.motion(j) * t
+    }
+
+    /// The motion of joint k by q_k: a rotation about or a translation along its axis.
+    fn motion(&self, k: usize) -> Matrix4<S> {
+        joint_motion(self.kind[k], &self.axis[k], &self.q[k])
+    }
+
+    /// ⁰T_{k−1}: the frame in which joint k moves (its joint frame), in the base frame.
+    fn joint_frame(&self, k: usize) -> Matrix4<S> {
+        match self.parent[k] {
+            Some(p) => &self.t[p] * &self.placement[k],
+            None => self.placement[k].clone(),
+        }
     }
 
     /// U_ij = ⁰T_{j−1} Q_j ʲ⁻¹T_i, recomputed from the link transforms as the lecture writes it
@@ -306,7 +316,7 @@ impl<S: Real> LeData<S> {
         if !self.moves(j, i) {
             return Matrix4::zeros();
         }
-        &self.joint_frame[j] * &self.q_op[j] * self.chain(j, i)
+        self.joint_frame(j) * &self.q_op[j] * self.chain(j, i)
     }
 
     /// U_ijk = ∂U_ij/∂q_k (after [`kinematics`]), from the stored products: Δ_a Δ_b ⁰T_i with a
@@ -336,7 +346,7 @@ impl<S: Real> LeData<S> {
             let pb = self.parent[b].expect("b has an ancestor a");
             self.chain(a, pb) * &self.placement[b]
         };
-        &self.joint_frame[a] * &self.q_op[a] * between * &self.q_op[b] * self.chain(b, i)
+        self.joint_frame(a) * &self.q_op[a] * between * &self.q_op[b] * self.chain(b, i)
     }
 
     /// h_icd = Σ_j Tr(U_jcd J_j U_jiᵀ), the lecture's sum term by term over the links j moved by
@@ -380,9 +390,8 @@ pub fn kinematics<S: Real>(data: &mut LeData<S>, q: &[S]) {
             None => data.placement[i].clone(),
         };
         data.delta[i] = &joint_frame * &data.q_op[i] * rigid_inverse(&joint_frame);
-        data.motion[i] = joint_motion(data.kind[i], &data.axis[i], &q[i]);
-        data.t[i] = &joint_frame * &data.motion[i];
-        data.joint_frame[i] = joint_frame;
+        data.t[i] = joint_frame * joint_motion(data.kind[i], &data.axis[i], &q[i]);
+        data.q[i] = q[i].clone();
     }
     for i in 0..n {
         for j in 0..n {
