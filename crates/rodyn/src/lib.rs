@@ -12,6 +12,7 @@
 //!   one file each; `jcalc.rs` is the joint calculation they share.
 //! * [`lagrange_euler`]: the Lagrange–Euler formulation in the lecture's notation (U, J, D, h, C),
 //!   generic over the scalar ([`Real`]).
+//! * `batch` (feature `parallel`): the algorithms over many states on every core.
 //! * Loaders: DH tables ([`dh`]), URDF files ([`urdf`]), models by name ([`bundled`]).
 //!
 //! ```
@@ -37,6 +38,8 @@
 //! ```
 
 pub mod algorithms;
+#[cfg(feature = "parallel")]
+pub mod batch;
 pub mod bundled;
 pub mod data;
 pub mod dh;
