@@ -8,11 +8,25 @@
 //! The joint moves about (revolute) or along (prismatic) the unit vector `axis` of that frame, and
 //! body i's frame is the joint frame after that motion:
 //! ⁰T_i = ⁰T_parent · placement_i · motion_i(q_i). Body i's inertia is expressed in that frame.
+//!
+//! Everything that depends on the robot alone is built here, once: [`Model::new`] also rewrites
+//! the tree in canonical joint frames (every joint about or along its own z axis; see
+//! `model/canonical.rs`), which is what the algorithms of [`crate::algorithms`] run on, so that
+//! a [`Data`](crate::Data) holds per-call buffers only. Each constructed model gets an id that
+//! its `Data` records; clones keep it.
+
+mod canonical;
+
+pub(crate) use canonical::{CanonicalJoint, CanonicalTree};
 
 use crate::error::{Error, Result};
 use crate::inertia::Inertia;
 use crate::spatial::Transform;
 use nalgebra::Vector3;
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// The source of [`Model`] ids: every constructed model gets the next value.
+static NEXT_MODEL_ID: AtomicU64 = AtomicU64::new(1);
 
 /// What a joint does.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -24,6 +38,7 @@ pub enum JointType {
 }
 
 impl JointType {
+    /// "revolute" or "prismatic".
     pub fn name(self) -> &'static str {
         match self {
             JointType::Revolute => "revolute",
@@ -35,7 +50,9 @@ impl JointType {
 /// A one-degree-of-freedom joint.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Joint {
+    /// The joint's name (unique in a model loaded from a file).
     pub name: String,
+    /// Revolute or prismatic.
     pub kind: JointType,
     /// Unit vector, in the joint frame.
     pub axis: Vector3<f64>,
@@ -136,6 +153,11 @@ pub struct Model {
     children: Vec<Vec<usize>>,
     warnings: Vec<String>,
     notes: Vec<String>,
+    /// Identifies the robot for [`Data`](crate::Data): unique per constructed model, kept by
+    /// clones and by [`Model::with_gravity`] (same tree, same bodies).
+    id: u64,
+    /// The canonical joint frames the algorithms run on.
+    tree: CanonicalTree,
 }
 
 impl Model {
@@ -235,6 +257,7 @@ impl Model {
                 warnings.push(w);
             }
         }
+        let tree = CanonicalTree::new(&joints, &bodies);
         Ok(Model {
             name: model_name,
             joints,
@@ -243,6 +266,8 @@ impl Model {
             children,
             warnings,
             notes,
+            id: NEXT_MODEL_ID.fetch_add(1, Ordering::Relaxed),
+            tree,
         })
     }
 
@@ -251,12 +276,15 @@ impl Model {
     pub fn nv(&self) -> usize {
         self.joints.len()
     }
+    /// The model's name (a URDF `<robot name>`, a DH file's name or the bundled name).
     pub fn name(&self) -> &str {
         &self.name
     }
+    /// The joints, in model order (parents before children); joint i moves body i.
     pub fn joints(&self) -> &[Joint] {
         &self.joints
     }
+    /// The body moved by each joint, in its body frame.
     pub fn bodies(&self) -> &[Inertia] {
         &self.bodies
     }
@@ -264,6 +292,7 @@ impl Model {
     pub fn gravity(&self) -> Vector3<f64> {
         self.gravity
     }
+    /// The parent body of joint `i` (`None`: the base).
     #[inline]
     pub fn parent(&self, i: usize) -> Option<usize> {
         self.joints[i].parent
@@ -294,7 +323,8 @@ impl Model {
     pub fn notes(&self) -> &[String] {
         &self.notes
     }
-    /// The same robot under another gravity vector (m/s², base frame).
+    /// The same robot under another gravity vector (m/s², base frame). A [`Data`](crate::Data)
+    /// made for `self` serves the result too.
     pub fn with_gravity(mut self, g: Vector3<f64>) -> Result<Model> {
         if g.iter().any(|v| !v.is_finite()) {
             return Err(Error::invalid(
@@ -305,6 +335,18 @@ impl Model {
         }
         self.gravity = g;
         Ok(self)
+    }
+
+    /// The id [`Data`](crate::Data) records to recognise its model.
+    #[inline(always)]
+    pub(crate) fn id(&self) -> u64 {
+        self.id
+    }
+
+    /// The canonical joint frames and tree sparsity (see [`canonical`]).
+    #[inline(always)]
+    pub(crate) fn tree(&self) -> &CanonicalTree {
+        &self.tree
     }
 
     /// Checks that a joint-space vector has n finite entries.
@@ -385,5 +427,36 @@ mod tests {
         );
         let plain = Model::new("p", joints, vec![Inertia::zero()], Vector3::zeros()).unwrap();
         assert!(plain.warnings().is_empty() && plain.notes().is_empty());
+    }
+
+    /// A tree: 0 on the base, 1 and 2 on 0, 3 on 2.
+    #[test]
+    fn tree_queries_and_forward_kinematics() {
+        let t = Transform::translation(1.0, 0.0, 0.0);
+        let joints = vec![
+            Joint::revolute("a", None, t, Vector3::z()),
+            Joint::revolute("b", Some(0), t, Vector3::z()),
+            Joint::prismatic("c", Some(0), t, Vector3::new(0.0, 2.0, 0.0)),
+            Joint::revolute("d", Some(2), t, Vector3::x()),
+        ];
+        let m = Model::new("tree", joints, vec![Inertia::zero(); 4], Vector3::zeros()).unwrap();
+        assert_eq!(m.children(None), [0]);
+        assert_eq!(m.children(Some(0)), [1, 2]);
+        assert_eq!(m.children(Some(2)), [3]);
+        assert!(m.children(Some(1)).is_empty() && m.children(Some(3)).is_empty());
+        assert_eq!((m.parent(0), m.parent(3)), (None, Some(2)));
+        assert!(m.is_ancestor(0, 3) && m.is_ancestor(2, 3) && m.is_ancestor(3, 3));
+        assert!(!m.is_ancestor(1, 3) && !m.is_ancestor(3, 2));
+        assert_eq!(m.joints()[2].axis, Vector3::y(), "axes are normalised");
+        // Body 3 at q = (π/2, 0, 0.5, 0): rotate by π/2 about z at x = 1, then x + 1, then slide
+        // 0.5 along the (rotated) y axis, then x + 1: (1, 2, 0) + (−0.5, 0, 0).
+        let q = [std::f64::consts::FRAC_PI_2, 0.0, 0.5, 0.0];
+        let poses = m.forward_kinematics(&q);
+        let origin = poses[3].apply(&Vector3::zeros());
+        assert!((origin - Vector3::new(0.5, 2.0, 0.0)).norm() < 1e-12, "{origin}");
+        let slide = m.joints()[2].motion(0.5);
+        assert_eq!(slide.trans, Vector3::new(0.0, 0.5, 0.0));
+        assert!(m.check_vector("q", &q).is_ok());
+        assert!(m.check_vector("q", &q[..3]).is_err() && m.check_vector("q", &[0.0, 0.0, f64::NAN, 0.0]).is_err());
     }
 }
