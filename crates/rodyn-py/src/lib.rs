@@ -4,7 +4,8 @@
 //! Layout, one file per concern so later issues (kinematics, derivatives, simulation) add a file
 //! and a line in [`_rodyn`]: [`model`] (`rodyn.Model`, `load`), [`dynamics`] (the O(n)
 //! algorithms), [`lagrange`] (the lecture's engine), [`arrays`] (NumPy conversion, checks, the
-//! single/batch dispatch), [`threads`] (the batch thread pool), [`errors`] (exceptions, warnings).
+//! single/batch dispatch), [`threads`] (the batch thread pool), [`errors`] (exceptions, warnings),
+//! [`fastcall`] (vectorcall entry points of rnea, aba and crba on CPython ≥ 3.10).
 
 mod arrays;
 mod dynamics;
