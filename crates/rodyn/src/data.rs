@@ -69,6 +69,12 @@ pub struct Data {
     pub(crate) ldl: DMatrix<f64>,
 }
 
+/// An n × n zero matrix from a zeroed allocation: its pages are mapped on first use, so a
+/// workspace of a long chain costs memory for M, C, M⁻¹ only once an algorithm writes them.
+fn zero_matrix(n: usize) -> DMatrix<f64> {
+    DMatrix::from_vec(n, n, vec![0.0; n * n])
+}
+
 impl Data {
     /// The workspace of `model`: allocates every buffer the algorithms use.
     pub fn new(model: &Model) -> Data {
@@ -77,11 +83,11 @@ impl Data {
         Data {
             tau: DVector::zeros(n),
             qdd: DVector::zeros(n),
-            m: DMatrix::zeros(n, n),
+            m: zero_matrix(n),
             g: DVector::zeros(n),
             nle: DVector::zeros(n),
-            coriolis: DMatrix::zeros(n, n),
-            minv: DMatrix::zeros(n, n),
+            coriolis: zero_matrix(n),
+            minv: zero_matrix(n),
             nv: n,
             model_id: model.id(),
             model_name: model.name().to_string(),
@@ -104,7 +110,7 @@ impl Data {
             os: vec![Motion::zero(); slots],
             ods: vec![Motion::zero(); slots],
             ob: vec![CoriolisBlock::default(); slots],
-            ldl: DMatrix::zeros(n, n),
+            ldl: zero_matrix(n),
         }
     }
 

@@ -56,9 +56,7 @@ pub fn coriolis_matrix<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f
     // Slices of the known length n + 1 (slots): lets the compiler drop bounds checks.
     let (ox, v, ic) = (&mut ox[..=n], &mut v[..=n], &mut ic[..=n]);
     let (os, ods, ob) = (&mut os[..=n], &mut ods[..=n], &mut ob[..=n]);
-    for &rc in tree.branch_zeros.iter() {
-        cm[rc] = 0.0;
-    }
+    tree.clear_branch_zeros(cm);
 
     // Forward: poses, S, velocities, Ṡ, inertias and B blocks, all in the base frame.
     v[0] = Motion::zero();

@@ -43,7 +43,7 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
     let n = data.nv;
     debug_assert_eq!(q.len(), n);
     let tree = model.tree();
-    let (joints, subtree, subtree_start) = (&tree.joints[..=n], &tree.subtree, &tree.subtree_start[..=n + 1]);
+    let joints = &tree.joints[..=n];
     let Data {
         sin,
         cos,
@@ -58,9 +58,7 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
     // Slices of the known length n + 1 (slots): lets the compiler drop bounds checks.
     let (x, ic, ic_s, m_root) = (&mut x[..=n], &mut ic[..=n], &mut ic_s[..=n], &mut m_root[..=n]);
     // Entries of joints on different branches are zero and written by nobody below.
-    for &rc in tree.branch_zeros.iter() {
-        m[rc] = 0.0;
-    }
+    tree.clear_branch_zeros(m);
 
     for i in 1..=n {
         if joints[i].parent != 0 {
@@ -83,7 +81,7 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
         m[(i - 1, i - 1)] = s_tr_mul(ji.kind, &fi);
         let xi = &x[i];
         let kp = joints[p].kind;
-        let sub = &subtree[subtree_start[i]..subtree_start[i + 1]];
+        let sub = tree.subtree(i);
         if joints[p].parent == 0 {
             // p is a root body: its column is not carried further, so with u = ^iX_p S_p (S_p
             // in frame i), M_pk = S_pᵀ ^pX_i* F_k = uᵀ F_k, and of I^c_p only S_pᵀ I^c_p S_p is

@@ -44,14 +44,43 @@ pub(crate) struct CanonicalJoint {
 pub(crate) struct CanonicalTree {
     /// Slot 0 = base (identity, no inertia), slots 1..=nv = joints.
     pub joints: Vec<CanonicalJoint>,
-    /// The subtree of slot i (i included, ascending) is
-    /// `subtree[subtree_start[i]..subtree_start[i + 1]]` (CSR layout).
+    /// Slot indices into which `subtree_range` points: for a depth-first order (every subtree a
+    /// contiguous run of slots, as the URDF and DH loaders produce) simply 0..=nv, so the
+    /// layout takes O(n) memory; otherwise each slot's subtree listed in turn (CSR).
     pub subtree: Vec<usize>,
-    /// Start of each slot's subtree in `subtree`; nv + 2 entries.
-    pub subtree_start: Vec<usize>,
-    /// The entries (r, c) of M and C (0-based joint indices) that are zero for every q: joints
-    /// on different branches (neither is an ancestor of the other). Empty for a serial chain.
-    pub branch_zeros: Vec<(usize, usize)>,
+    /// The subtree of slot i (i included, ascending) is `subtree[subtree_range[i].0..subtree_range[i].1]`.
+    pub subtree_range: Vec<(usize, usize)>,
+    /// The entries of M and C that are zero for every q are those of joints on different branches
+    /// (neither an ancestor of the other). For a depth-first order they are, in row r (0-based
+    /// joint index), the columns `zeros_from[r]..nv` and their transposes (`zeros_from[r] = nv`:
+    /// none; always so for a serial chain). `None` for other orders: the whole matrix is cleared.
+    pub zeros_from: Option<Vec<usize>>,
+}
+
+impl CanonicalTree {
+    /// The slots of the subtree of slot `i` (i included, ascending).
+    #[inline(always)]
+    pub(crate) fn subtree(&self, i: usize) -> &[usize] {
+        let (start, end) = self.subtree_range[i];
+        &self.subtree[start..end]
+    }
+
+    /// Sets to zero the entries of the nv × nv matrix `m` (M or C) of joints on different branches.
+    #[inline]
+    pub(crate) fn clear_branch_zeros(&self, m: &mut nalgebra::DMatrix<f64>) {
+        match &self.zeros_from {
+            Some(from) => {
+                let n = from.len();
+                for (r, &c0) in from.iter().enumerate() {
+                    for c in c0..n {
+                        m[(r, c)] = 0.0;
+                        m[(c, r)] = 0.0;
+                    }
+                }
+            }
+            None => m.fill(0.0),
+        }
+    }
 }
 
 /// A rotation Q with Q e_z = `axis` (unit): exact signed permutations for the coordinate axes.
@@ -113,33 +142,52 @@ impl CanonicalTree {
             });
         }
         let count = n + 1;
-        let mut subtree = Vec::new();
-        let mut subtree_start = vec![0; count + 1];
-        for (i, start) in subtree_start.iter_mut().enumerate().take(count) {
-            *start = subtree.len();
-            for k in i.max(1)..count {
-                // k is in the subtree of i if i is on its path to the base.
-                let mut b = k;
-                while b > i {
-                    b = slots[b].parent;
-                }
-                if b == i {
-                    subtree.push(k);
-                }
-            }
+        // Subtree sizes, children before parents (parents come first in the order).
+        let mut size = vec![1usize; count];
+        for k in (1..count).rev() {
+            size[slots[k].parent] += size[k];
         }
-        subtree_start[count] = subtree.len();
-        // Joint k is an ancestor of joint j (or j itself): slot k + 1 is in the subtree of slot j + 1.
-        let in_subtree = |k: usize, j: usize| subtree[subtree_start[k + 1]..subtree_start[k + 2]].contains(&(j + 1));
-        let branch_zeros = (0..n)
-            .flat_map(|r| (0..n).map(move |c| (r, c)))
-            .filter(|&(r, c)| !in_subtree(r, c) && !in_subtree(c, r))
-            .collect();
+        // Depth-first (pre-order) iff each slot's parent is on the path from the base to the
+        // slot before it: walk that path as a stack.
+        let depth_first = {
+            let mut path = vec![0usize];
+            (1..count).all(|k| {
+                while path.last().is_some_and(|&top| top != slots[k].parent) {
+                    path.pop();
+                }
+                path.push(k);
+                path.len() > 1
+            })
+        };
+        let (subtree, subtree_range, zeros_from) = if depth_first {
+            let ranges = (0..count).map(|i| (i, i + size[i])).collect();
+            // Row r (slot r + 1): the joints after its subtree are on other branches.
+            let zeros_from = (1..count).map(|i| i + size[i] - 1).collect();
+            ((0..count).collect(), ranges, Some(zeros_from))
+        } else {
+            let mut subtree = Vec::new();
+            let mut ranges = Vec::with_capacity(count);
+            for i in 0..count {
+                let start = subtree.len();
+                for k in i..count {
+                    // k is in the subtree of i if i is on its path to the base.
+                    let mut b = k;
+                    while b > i {
+                        b = slots[b].parent;
+                    }
+                    if b == i {
+                        subtree.push(k);
+                    }
+                }
+                ranges.push((start, subtree.len()));
+            }
+            (subtree, ranges, None)
+        };
         CanonicalTree {
             joints: slots,
             subtree,
-            subtree_start,
-            branch_zeros,
+            subtree_range,
+            zeros_from,
         }
     }
 }
@@ -165,6 +213,63 @@ mod tests {
             assert!((q * Vector3::z() - a).norm() < 1e-15, "{a:?}");
             assert!((q.transpose() * q - Matrix3::identity()).norm() < 1e-15, "{a:?}");
             assert!((q.determinant() - 1.0).abs() < 1e-15, "{a:?}");
+        }
+    }
+
+    /// A tree with the given parents (joint indices), unit bodies and z axes.
+    fn tree_of(parents: &[Option<usize>]) -> CanonicalTree {
+        let joints: Vec<Joint> = parents
+            .iter()
+            .enumerate()
+            .map(|(k, &p)| Joint::revolute(format!("j{k}"), p, Transform::identity(), Vector3::z()))
+            .collect();
+        let bodies = vec![Inertia::point(1.0, Vector3::x()); parents.len()];
+        CanonicalTree::new(&joints, &bodies)
+    }
+
+    #[test]
+    fn subtrees_and_branch_zeros_match_the_parent_walk_in_any_order() {
+        // Depth-first (a chain, a branched tree) and not depth-first ([None, None, Some(0)]: the
+        // subtree of joint 0 is {0, 2}, not a contiguous run).
+        let cases: [(&[Option<usize>], bool); 5] = [
+            (&[None, Some(0), Some(1), Some(2)], true),
+            (&[None, Some(0), Some(1), Some(0), Some(3), None], true),
+            (&[None, None, Some(0)], false),
+            (&[None, Some(0), Some(0), Some(1), Some(2), Some(1)], false), // subtree of 1: {1, 3, 5}
+            (&[], true),
+        ];
+        for (parents, depth_first) in cases {
+            let n = parents.len();
+            let tree = tree_of(parents);
+            // Is joint k on the path from the base to joint j (k = j included)?
+            let ancestor = |k: usize, j: usize| {
+                let mut b = Some(j);
+                while let Some(i) = b {
+                    if i == k {
+                        return true;
+                    }
+                    b = parents[i];
+                }
+                false
+            };
+            for i in 0..n {
+                let expected: Vec<usize> = (0..n).filter(|&j| ancestor(i, j)).map(|j| j + 1).collect();
+                assert_eq!(tree.subtree(i + 1), &expected[..], "{parents:?}: subtree of joint {i}");
+            }
+            let mut m = nalgebra::DMatrix::from_element(n, n, 1.0);
+            tree.clear_branch_zeros(&mut m);
+            for r in 0..n {
+                for c in 0..n {
+                    let related = ancestor(r, c) || ancestor(c, r);
+                    // The whole matrix is cleared when the order is not depth-first.
+                    assert_eq!(
+                        m[(r, c)] == 1.0,
+                        related && depth_first,
+                        "{parents:?}: entry ({r}, {c})"
+                    );
+                }
+            }
+            assert_eq!(tree.zeros_from.is_some(), depth_first, "{parents:?}");
         }
     }
 }
