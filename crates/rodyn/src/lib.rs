@@ -39,6 +39,7 @@ pub mod inertia;
 pub mod lagrange_euler;
 pub mod model;
 pub mod scalar;
+pub mod simulation;
 pub mod spatial;
 pub mod urdf;
 

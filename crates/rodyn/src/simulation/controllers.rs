@@ -1,0 +1,142 @@
+//! Joint-torque controllers τ = f(t, q, q̇) for [`simulate`](super::simulate).
+
+use super::trajectory::Reference;
+use crate::algorithms::{gravity, rnea};
+use crate::data::Data;
+use crate::error::{Error, Result};
+use crate::model::Model;
+
+/// A controller: the actuator torques τ (N·m revolute, N prismatic) at time t (s) and state
+/// (q, q̇). It must be a function of its arguments: the integrators call it at their stage
+/// points, and the adaptive one also for steps it rejects.
+pub trait Controller {
+    /// Writes τ(t, q, q̇) into `tau` (length n).
+    fn torque(&mut self, t: f64, q: &[f64], qd: &[f64], tau: &mut [f64]);
+}
+
+/// No actuation: τ = 0.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Passive;
+
+impl Controller for Passive {
+    fn torque(&mut self, _t: f64, _q: &[f64], _qd: &[f64], tau: &mut [f64]) {
+        tau.fill(0.0);
+    }
+}
+
+/// Constant torques τ.
+#[derive(Clone, Debug)]
+pub struct ConstantTorque {
+    tau: Vec<f64>,
+}
+
+impl ConstantTorque {
+    /// τ (one value per joint, finite).
+    pub fn new(model: &Model, tau: Vec<f64>) -> Result<ConstantTorque> {
+        model.check_vector("constant torque", &tau)?;
+        Ok(ConstantTorque { tau })
+    }
+}
+
+impl Controller for ConstantTorque {
+    fn torque(&mut self, _t: f64, _q: &[f64], _qd: &[f64], tau: &mut [f64]) {
+        tau.copy_from_slice(&self.tau);
+    }
+}
+
+fn check_gains(model: &Model, what: &str, v: &[f64]) -> Result<()> {
+    model.check_vector(what, v)?;
+    if let Some((i, x)) = v.iter().enumerate().find(|(_, x)| **x < 0.0) {
+        return Err(Error::input(what, format!("value {} must be ≥ 0, got {x}", i + 1)));
+    }
+    Ok(())
+}
+
+/// PD control to a set point with gravity compensation: τ = K_p (q* − q) − K_d q̇ + g(q).
+/// Gains per joint (N·m/rad and N·m·s/rad, or N/m and N·s/m).
+pub struct PdGravity<'m> {
+    model: &'m Model,
+    data: Data,
+    kp: Vec<f64>,
+    kd: Vec<f64>,
+    target: Vec<f64>,
+}
+
+impl<'m> PdGravity<'m> {
+    /// Gains (≥ 0) and the set point q*, one value per joint each.
+    pub fn new(model: &'m Model, kp: Vec<f64>, kd: Vec<f64>, target: Vec<f64>) -> Result<PdGravity<'m>> {
+        check_gains(model, "pd: kp", &kp)?;
+        check_gains(model, "pd: kd", &kd)?;
+        model.check_vector("pd: set point", &target)?;
+        Ok(PdGravity {
+            model,
+            data: Data::new(model),
+            kp,
+            kd,
+            target,
+        })
+    }
+}
+
+impl Controller for PdGravity<'_> {
+    fn torque(&mut self, _t: f64, q: &[f64], qd: &[f64], tau: &mut [f64]) {
+        let g = gravity(self.model, &mut self.data, q);
+        for i in 0..tau.len() {
+            tau[i] = self.kp[i] * (self.target[i] - q[i]) - self.kd[i] * qd[i] + g[i];
+        }
+    }
+}
+
+/// Computed-torque tracking of a reference (q_r, q̇_r, q̈_r)(t) with the model:
+/// τ = M(q) (q̈_r + K_d (q̇_r − q̇) + K_p (q_r − q)) + C(q, q̇) q̇ + g(q), by one RNEA.
+/// With the exact model the error e = q_r − q obeys ë + K_d ė + K_p e = 0.
+pub struct ComputedTorque<'m, R: Reference> {
+    model: &'m Model,
+    data: Data,
+    reference: R,
+    kp: Vec<f64>,
+    kd: Vec<f64>,
+    qr: Vec<f64>,
+    qdr: Vec<f64>,
+    qddr: Vec<f64>,
+}
+
+impl<'m, R: Reference> ComputedTorque<'m, R> {
+    /// Gains (≥ 0, one per joint; 1/s² and 1/s) and a reference with the model's joint count.
+    pub fn new(model: &'m Model, reference: R, kp: Vec<f64>, kd: Vec<f64>) -> Result<ComputedTorque<'m, R>> {
+        check_gains(model, "computed torque: kp", &kp)?;
+        check_gains(model, "computed torque: kd", &kd)?;
+        let n = model.nv();
+        if reference.nv() != n {
+            return Err(Error::input(
+                "computed torque: reference",
+                format!("has {} joints, the model {n}", reference.nv()),
+            ));
+        }
+        Ok(ComputedTorque {
+            model,
+            data: Data::new(model),
+            reference,
+            kp,
+            kd,
+            qr: vec![0.0; n],
+            qdr: vec![0.0; n],
+            qddr: vec![0.0; n],
+        })
+    }
+
+    /// The reference tracked.
+    pub fn reference(&self) -> &R {
+        &self.reference
+    }
+}
+
+impl<R: Reference> Controller for ComputedTorque<'_, R> {
+    fn torque(&mut self, t: f64, q: &[f64], qd: &[f64], tau: &mut [f64]) {
+        self.reference.eval(t, &mut self.qr, &mut self.qdr, &mut self.qddr);
+        for i in 0..q.len() {
+            self.qddr[i] += self.kd[i] * (self.qdr[i] - qd[i]) + self.kp[i] * (self.qr[i] - q[i]);
+        }
+        tau.copy_from_slice(rnea(self.model, &mut self.data, q, qd, &self.qddr).as_slice());
+    }
+}

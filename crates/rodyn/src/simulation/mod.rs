@@ -1,0 +1,555 @@
+//! Time simulation of the forward dynamics: [`simulate`] integrates
+//! M(q) q̈ + C(q, q̇) q̇ + g(q) = τ − b ∘ q̇ − c ∘ sign(q̇) (q̈ by the ABA) from an initial state,
+//! with τ from a [`Controller`], and streams every sample (t, q, q̇, q̈, τ, K, P) to an observer.
+//!
+//! * Integrators ([`Integrator`]): semi-implicit (symplectic) Euler and classic RK4 with the
+//!   fixed step h; Dormand–Prince 5(4) with error control (rtol, atol), free steps, and its
+//!   dense output at the sample times k·h.
+//! * Controllers ([`controllers`]): [`Passive`], [`ConstantTorque`], [`PdGravity`] (PD with
+//!   gravity compensation to a set point), [`ComputedTorque`] tracking a [`Reference`]
+//!   ([`Trajectory`] through way points, [`Sampled`] interpolated samples), or your own.
+//! * [`Options`]: joint viscous damping b and Coulomb friction c (per joint), effort-limit
+//!   saturation of τ, and keeping one sample in K.
+//!
+//! One [`Data`] serves the whole run: nothing is allocated per step (the observer aside).
+//! A run whose state, q̈, τ or energies stop being finite ends with
+//! [`SimulationError::Diverged`] naming the time and the joint; no non-finite sample is emitted.
+//!
+//! (The adaptive integrator is rodyn's own: the Rust ODE crates looked at — `ode_solvers`,
+//! `russell_ode`, `diffsol` — either store the whole solution, take the right-hand side by
+//! `&self` (no mutable workspace), or need BLAS/LAPACK system libraries.)
+
+pub mod controllers;
+mod integrators;
+pub mod trajectory;
+
+pub use controllers::{ComputedTorque, ConstantTorque, Controller, Passive, PdGravity};
+pub use trajectory::{Profile, Reference, Sampled, Trajectory};
+
+use crate::algorithms::{aba, kinetic_energy, potential_energy};
+use crate::data::Data;
+use crate::model::Model;
+use integrators::{combine, DpWork};
+
+/// The time-stepping scheme.
+#[derive(Copy, Clone, Debug, PartialEq)]
+pub enum Integrator {
+    /// Semi-implicit (symplectic) Euler: q̇ₖ₊₁ = q̇ₖ + h q̈ₖ, qₖ₊₁ = qₖ + h q̇ₖ₊₁. One ABA per step.
+    SemiImplicitEuler,
+    /// Classic 4th-order Runge–Kutta. Four ABAs per step.
+    Rk4,
+    /// Adaptive Dormand–Prince 5(4) with local error ≤ atol + rtol |x| per component (RMS norm),
+    /// samples by its dense output. Six ABAs per accepted step, one more per sample.
+    Rk45 {
+        /// Relative tolerance (> 0).
+        rtol: f64,
+        /// Absolute tolerance (> 0; rad, m, rad/s, m/s alike).
+        atol: f64,
+    },
+}
+
+impl Integrator {
+    /// The CLI name: `semi-implicit-euler`, `rk4`, `rk45`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Integrator::SemiImplicitEuler => "semi-implicit-euler",
+            Integrator::Rk4 => "rk4",
+            Integrator::Rk45 { .. } => "rk45",
+        }
+    }
+}
+
+/// Simulation options. The default: no friction, no saturation, every sample.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Options {
+    /// Viscous damping b per joint (N·m·s/rad or N·s/m, ≥ 0); empty for none.
+    pub damping: Vec<f64>,
+    /// Coulomb friction c per joint (N·m or N, ≥ 0), τ_f = −c sign(q̇) (0 at q̇ = 0; no stiction
+    /// model, so a joint at rest chatters within one step's h c / m; the jump makes the adaptive
+    /// integrator's steps tiny: prefer a fixed step with it); empty for none.
+    pub coulomb: Vec<f64>,
+    /// Effort limits e per joint (N·m or N, ≥ 0, may be +∞): τ is clamped to [−e, e]; `None`
+    /// for no saturation.
+    pub effort_limits: Option<Vec<f64>>,
+    /// Keep one sample in `every` (≥ 1): samples k = 0, K, 2K, ...
+    pub every: usize,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            damping: Vec::new(),
+            coulomb: Vec::new(),
+            effort_limits: None,
+            every: 1,
+        }
+    }
+}
+
+/// One sample of a run. Units: s, rad or m (per s, per s²), N·m or N, J.
+#[derive(Clone, Copy, Debug)]
+pub struct Sample<'a> {
+    /// Sample index k (t = k h).
+    pub index: u64,
+    /// Time t (s).
+    pub t: f64,
+    /// Joint positions q.
+    pub q: &'a [f64],
+    /// Joint velocities q̇.
+    pub qd: &'a [f64],
+    /// Joint accelerations q̈ (forward dynamics at this state).
+    pub qdd: &'a [f64],
+    /// Actuator torques τ from the controller, after saturation (friction not included).
+    pub tau: &'a [f64],
+    /// Kinetic energy K = ½ q̇ᵀ M q̇ (J).
+    pub kinetic: f64,
+    /// Potential energy of gravity P (J), see [`potential_energy`].
+    pub potential: f64,
+}
+
+/// An error an observer returns to stop the run.
+pub type ObserverError = Box<dyn std::error::Error + Send + Sync>;
+
+/// Why a simulation stopped.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum SimulationError {
+    /// Bad input (lengths, non-finite values, step ≤ 0, ...).
+    #[error(transparent)]
+    Input(#[from] crate::Error),
+    /// The run blew up: a quantity of a joint stopped being finite.
+    #[error("the simulation diverged at t = {time} s: {quantity} of joint {joint} (`{name}`) is {value}")]
+    Diverged {
+        /// Time (s) of the first non-finite value.
+        time: f64,
+        /// Joint number, 1-based.
+        joint: usize,
+        /// Joint name.
+        name: String,
+        /// What is not finite: `q`, `qd`, `qdd`, `tau`, or an energy.
+        quantity: &'static str,
+        /// The value.
+        value: f64,
+    },
+    /// The adaptive integrator needed a step too small to represent.
+    #[error("rk45: the step size fell to {step} s at t = {time} s (stiff or singular dynamics; loosen rtol/atol or use a fixed-step integrator)")]
+    StepSizeUnderflow {
+        /// Time (s).
+        time: f64,
+        /// The step (s).
+        step: f64,
+    },
+    /// The observer stopped the run.
+    #[error("{0}")]
+    Observer(ObserverError),
+}
+
+/// Counts of a finished run.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Summary {
+    /// Samples given to the observer.
+    pub samples: u64,
+    /// Integration steps taken (accepted).
+    pub steps: u64,
+    /// Steps the adaptive integrator rejected.
+    pub rejected: u64,
+    /// Forward-dynamics (ABA) evaluations.
+    pub evaluations: u64,
+}
+
+/// The number of sample intervals N of a run: the samples are at t = k h, k = 0..=N, N h ≤ T
+/// (T/h rounded down, a relative 1e-9 short of an integer counting as that integer).
+pub fn sample_count(duration: f64, step: f64) -> u64 {
+    (duration / step * (1.0 + 1e-9)).floor() as u64
+}
+
+fn input(what: &str, message: String) -> SimulationError {
+    SimulationError::Input(crate::Error::input(what, message))
+}
+
+fn check_nonneg(model: &Model, what: &str, v: &[f64], allow_inf: bool) -> Result<(), SimulationError> {
+    if v.len() != model.nv() {
+        return Err(input(
+            what,
+            format!("expected {} values (one per joint), got {}", model.nv(), v.len()),
+        ));
+    }
+    if let Some((i, x)) = v
+        .iter()
+        .enumerate()
+        .find(|(_, x)| x.is_nan() || **x < 0.0 || (!allow_inf && x.is_infinite()))
+    {
+        let finite = if allow_inf { "" } else { " and finite" };
+        return Err(input(what, format!("value {} must be ≥ 0{finite}, got {x}", i + 1)));
+    }
+    Ok(())
+}
+
+/// The right-hand side: controller, saturation, friction, ABA.
+struct System<'a, C: Controller + ?Sized> {
+    model: &'a Model,
+    data: Data,
+    controller: &'a mut C,
+    options: &'a Options,
+    /// Actuator τ of the last evaluation.
+    tau: Vec<f64>,
+    /// τ − friction of the last evaluation.
+    total: Vec<f64>,
+    evaluations: u64,
+}
+
+impl<C: Controller + ?Sized> System<'_, C> {
+    /// ẋ = (q̇, q̈) at (t, x); τ of the evaluation in `self.tau`. A non-finite τ or q̈ is
+    /// [`SimulationError::Diverged`] at t.
+    fn deriv(&mut self, t: f64, x: &[f64], dx: &mut [f64]) -> Result<(), SimulationError> {
+        let n = self.tau.len();
+        let (q, qd) = x.split_at(n);
+        self.controller.torque(t, q, qd, &mut self.tau);
+        if let Some(e) = &self.options.effort_limits {
+            for (ti, ei) in self.tau.iter_mut().zip(e) {
+                *ti = ti.clamp(-ei, *ei);
+            }
+        }
+        self.total.copy_from_slice(&self.tau);
+        for (i, b) in self.options.damping.iter().enumerate() {
+            self.total[i] -= b * qd[i];
+        }
+        for (i, c) in self.options.coulomb.iter().enumerate() {
+            if qd[i] != 0.0 {
+                self.total[i] -= c * qd[i].signum();
+            }
+        }
+        self.evaluations += 1;
+        if let Some(i) = self.tau.iter().position(|v| !v.is_finite()) {
+            return Err(self.diverged(t, i, "tau", self.tau[i]));
+        }
+        let qdd = aba(self.model, &mut self.data, q, qd, &self.total);
+        dx[..n].copy_from_slice(qd);
+        dx[n..].copy_from_slice(qdd.as_slice());
+        match dx[n..].iter().position(|v| !v.is_finite()) {
+            Some(i) => Err(self.diverged(t, i, "qdd", dx[n + i])),
+            None => Ok(()),
+        }
+    }
+
+    fn diverged(&self, time: f64, joint: usize, quantity: &'static str, value: f64) -> SimulationError {
+        SimulationError::Diverged {
+            time,
+            joint: joint + 1,
+            name: self.model.joints()[joint].name.clone(),
+            quantity,
+            value,
+        }
+    }
+
+    /// The first non-finite entry of x = (q, q̇).
+    fn check_state(&self, time: f64, x: &[f64]) -> Result<(), SimulationError> {
+        let n = self.tau.len();
+        match x.iter().position(|v| !v.is_finite()) {
+            None => Ok(()),
+            Some(i) if i < n => Err(self.diverged(time, i, "q", x[i])),
+            Some(i) => Err(self.diverged(time, i - n, "qd", x[i])),
+        }
+    }
+
+    /// Checks the state, its q̈ and τ, computes the energies and emits the sample.
+    fn emit<O>(&mut self, index: u64, t: f64, x: &[f64], dx: &[f64], observer: &mut O) -> Result<(), SimulationError>
+    where
+        O: FnMut(&Sample<'_>) -> Result<(), ObserverError>,
+    {
+        let n = self.tau.len();
+        self.check_state(t, x)?;
+        if let Some(i) = self.tau.iter().position(|v| !v.is_finite()) {
+            return Err(self.diverged(t, i, "tau", self.tau[i]));
+        }
+        if let Some(i) = dx[n..].iter().position(|v| !v.is_finite()) {
+            return Err(self.diverged(t, i, "qdd", dx[n + i]));
+        }
+        let (q, qd) = x.split_at(n);
+        let kinetic = kinetic_energy(self.model, &mut self.data, q, qd);
+        let potential = potential_energy(self.model, &mut self.data, q);
+        let fastest = || (0..n).max_by(|&a, &b| qd[a].abs().total_cmp(&qd[b].abs())).unwrap_or(0);
+        if !kinetic.is_finite() {
+            return Err(self.diverged(t, fastest(), "kinetic energy (its fastest joint)", kinetic));
+        }
+        if !potential.is_finite() {
+            let far = (0..n).max_by(|&a, &b| q[a].abs().total_cmp(&q[b].abs())).unwrap_or(0);
+            return Err(self.diverged(t, far, "potential energy (its largest |q|)", potential));
+        }
+        let sample = Sample {
+            index,
+            t,
+            q,
+            qd,
+            qdd: &dx[n..],
+            tau: &self.tau,
+            kinetic,
+            potential,
+        };
+        observer(&sample).map_err(SimulationError::Observer)
+    }
+}
+
+/// Simulates `model` from (q0, q̇0) at t = 0 for `duration` (s) with τ from `controller`.
+///
+/// `step` (s) is the integration step of the fixed-step integrators and the sample interval of
+/// all: samples at t = k·step, k = 0..=N ([`sample_count`]), of which the observer gets every
+/// `options.every`-th, in order. The observer may stop the run by returning an error.
+///
+/// Errors: bad input ([`SimulationError::Input`]: lengths, non-finite or negative values,
+/// step ≤ 0, duration < 0, tolerances ≤ 0), divergence, step underflow, the observer's error.
+#[allow(clippy::too_many_arguments)]
+pub fn simulate<C, O>(
+    model: &Model,
+    q0: &[f64],
+    qd0: &[f64],
+    controller: &mut C,
+    integrator: Integrator,
+    duration: f64,
+    step: f64,
+    options: &Options,
+    mut observer: O,
+) -> Result<Summary, SimulationError>
+where
+    C: Controller + ?Sized,
+    O: FnMut(&Sample<'_>) -> Result<(), ObserverError>,
+{
+    let n = model.nv();
+    model.check_vector("q0", q0)?;
+    model.check_vector("qd0", qd0)?;
+    if !(step.is_finite() && step > 0.0) {
+        return Err(input("step", format!("must be finite and > 0 s, got {step}")));
+    }
+    if !(duration.is_finite() && duration >= 0.0) {
+        return Err(input("duration", format!("must be finite and ≥ 0 s, got {duration}")));
+    }
+    let steps = duration / step;
+    if steps > 1e12 {
+        return Err(input(
+            "duration",
+            format!("{duration} s at a step of {step} s is {steps:e} samples (at most 1e12)"),
+        ));
+    }
+    if !options.damping.is_empty() {
+        check_nonneg(model, "damping", &options.damping, false)?;
+    }
+    if !options.coulomb.is_empty() {
+        check_nonneg(model, "coulomb", &options.coulomb, false)?;
+    }
+    if let Some(e) = &options.effort_limits {
+        check_nonneg(model, "effort limits", e, true)?;
+    }
+    if options.every == 0 {
+        return Err(input("every", "must be ≥ 1, got 0".into()));
+    }
+    if let Integrator::Rk45 { rtol, atol } = integrator {
+        for (what, v) in [("rtol", rtol), ("atol", atol)] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(input(what, format!("must be finite and > 0, got {v}")));
+            }
+        }
+    }
+    let count = sample_count(duration, step);
+    let every = options.every as u64;
+    let mut sys = System {
+        model,
+        data: Data::new(model),
+        controller,
+        options,
+        tau: vec![0.0; n],
+        total: vec![0.0; n],
+        evaluations: 0,
+    };
+    let mut x: Vec<f64> = q0.iter().chain(qd0).copied().collect();
+    let mut summary = Summary::default();
+    match integrator {
+        Integrator::SemiImplicitEuler | Integrator::Rk4 => {
+            let len = 2 * n;
+            let mut k: [Vec<f64>; 4] = std::array::from_fn(|_| vec![0.0; len]);
+            let mut tmp = vec![0.0; len];
+            let h = step;
+            for s in 0..=count {
+                let t = s as f64 * h;
+                let [k1, k2, k3, k4] = &mut k;
+                sys.deriv(t, &x, k1)?;
+                if s % every == 0 {
+                    sys.emit(s, t, &x, k1, &mut observer)?;
+                    summary.samples += 1;
+                }
+                if s == count {
+                    break;
+                }
+                if integrator == Integrator::SemiImplicitEuler {
+                    let (q, qd) = x.split_at_mut(n);
+                    for i in 0..n {
+                        qd[i] += h * k1[n + i];
+                        q[i] += h * qd[i];
+                    }
+                } else {
+                    combine(&mut tmp, &x, 0.5 * h, &[(1.0, k1)]);
+                    sys.deriv(t + 0.5 * h, &tmp, k2)?;
+                    combine(&mut tmp, &x, 0.5 * h, &[(1.0, k2)]);
+                    sys.deriv(t + 0.5 * h, &tmp, k3)?;
+                    combine(&mut tmp, &x, h, &[(1.0, k3)]);
+                    sys.deriv(t + h, &tmp, k4)?;
+                    for i in 0..len {
+                        x[i] += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
+                    }
+                }
+                summary.steps += 1;
+                sys.check_state((s + 1) as f64 * h, &x)?;
+            }
+        }
+        Integrator::Rk45 { rtol, atol } => {
+            rk45(
+                &mut sys,
+                &mut x,
+                rtol,
+                atol,
+                step,
+                count,
+                every,
+                &mut observer,
+                &mut summary,
+            )?;
+        }
+    }
+    summary.evaluations = sys.evaluations;
+    Ok(summary)
+}
+
+/// Dormand–Prince 5(4): adaptive steps (Hairer's step-size control and initial step), FSAL,
+/// samples at k·step by the dense output.
+#[allow(clippy::too_many_arguments)]
+fn rk45<C, O>(
+    sys: &mut System<'_, C>,
+    x: &mut [f64],
+    rtol: f64,
+    atol: f64,
+    step: f64,
+    count: u64,
+    every: u64,
+    observer: &mut O,
+    summary: &mut Summary,
+) -> Result<(), SimulationError>
+where
+    C: Controller + ?Sized,
+    O: FnMut(&Sample<'_>) -> Result<(), ObserverError>,
+{
+    use integrators::dp::*;
+    let len = x.len();
+    let mut w = DpWork::new(len);
+    let mut xs = vec![0.0; len];
+    let mut dxs = vec![0.0; len];
+    let t_end = count as f64 * step;
+    let mut t = 0.0;
+    sys.deriv(0.0, x, &mut w.k[0])?;
+    sys.emit(0, 0.0, x, &w.k[0], observer)?;
+    summary.samples += 1;
+    if count == 0 {
+        return Ok(());
+    }
+    // Initial step (Hairer, Nørsett & Wanner, II.4).
+    let norm = |v: &[f64], x: &[f64]| -> f64 {
+        let s: f64 = v
+            .iter()
+            .zip(x)
+            .map(|(vi, xi)| {
+                let r = vi / (atol + rtol * xi.abs());
+                r * r
+            })
+            .sum();
+        (s / len as f64).sqrt()
+    };
+    let mut h = {
+        let d0 = norm(x, x);
+        let d1 = norm(&w.k[0], x);
+        let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
+        let h0 = h0.min(t_end);
+        combine(&mut w.tmp, x, h0, &[(1.0, &w.k[0])]);
+        let (k0, rest) = w.k.split_at_mut(1);
+        sys.deriv(h0, &w.tmp, &mut rest[0])?;
+        let diff: Vec<f64> = rest[0].iter().zip(&k0[0]).map(|(a, b)| a - b).collect();
+        let d2 = norm(&diff, x) / h0;
+        let m = d1.max(d2);
+        let h1 = if m <= 1e-15 {
+            (h0 * 1e-3).max(1e-6)
+        } else {
+            (0.01 / m).powf(0.2)
+        };
+        (100.0 * h0).min(h1).min(t_end)
+    };
+    let mut next = every; // next sample index to emit
+    let mut last_rejected = false;
+    while t < t_end {
+        let hmin = 1e-13 * t.abs().max(step);
+        if h < hmin {
+            return Err(SimulationError::StepSizeUnderflow { time: t, step: h });
+        }
+        if t + h > t_end || t_end - (t + h) < 1e-12 * t_end {
+            h = t_end - t;
+        }
+        {
+            let [k1, k2, k3, k4, k5, k6, k7] = &mut w.k;
+            combine(&mut w.tmp, x, h, &[(A21, k1)]);
+            sys.deriv(t + C2 * h, &w.tmp, k2)?;
+            combine(&mut w.tmp, x, h, &[(A31, k1), (A32, k2)]);
+            sys.deriv(t + C3 * h, &w.tmp, k3)?;
+            combine(&mut w.tmp, x, h, &[(A41, k1), (A42, k2), (A43, k3)]);
+            sys.deriv(t + C4 * h, &w.tmp, k4)?;
+            combine(&mut w.tmp, x, h, &[(A51, k1), (A52, k2), (A53, k3), (A54, k4)]);
+            sys.deriv(t + C5 * h, &w.tmp, k5)?;
+            combine(
+                &mut w.tmp,
+                x,
+                h,
+                &[(A61, k1), (A62, k2), (A63, k3), (A64, k4), (A65, k5)],
+            );
+            sys.deriv(t + h, &w.tmp, k6)?;
+            combine(
+                &mut w.y1,
+                x,
+                h,
+                &[(A71, k1), (A73, k3), (A74, k4), (A75, k5), (A76, k6)],
+            );
+            sys.deriv(t + h, &w.y1, k7)?;
+        }
+        let err = w.error_norm(x, h, rtol, atol);
+        if !err.is_finite() || err > 1.0 {
+            // Reject: shrink (by at most 10, at least 5 when not finite).
+            let fac = if err.is_finite() {
+                (0.9 * err.powf(-0.2)).max(0.1)
+            } else {
+                0.2
+            };
+            h *= fac;
+            last_rejected = true;
+            summary.rejected += 1;
+            continue;
+        }
+        // Accept.
+        w.prepare_dense(x, h);
+        let t_new = if h == t_end - t { t_end } else { t + h };
+        while next <= count {
+            let ts = next as f64 * step;
+            if ts > t_new {
+                break;
+            }
+            w.dense(((ts - t) / h).clamp(0.0, 1.0), &mut xs);
+            sys.check_state(ts, &xs)?;
+            sys.deriv(ts, &xs, &mut dxs)?;
+            sys.emit(next, ts, &xs, &dxs, observer)?;
+            summary.samples += 1;
+            next += every;
+        }
+        x.copy_from_slice(&w.y1);
+        sys.check_state(t_new, x)?;
+        w.k.swap(0, 6); // FSAL
+        t = t_new;
+        summary.steps += 1;
+        let fac = (0.9 * err.max(1e-10).powf(-0.2)).clamp(0.2, if last_rejected { 1.0 } else { 10.0 });
+        h *= fac;
+        last_rejected = false;
+    }
+    Ok(())
+}

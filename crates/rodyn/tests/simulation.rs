@@ -1,0 +1,563 @@
+//! The simulation (issue 9): energy conservation per integrator, integrators against each
+//! other, dissipation, computed-torque tracking, friction/saturation against a direct ABA,
+//! divergence handling, bad input, and no allocation per step (counting allocator).
+
+use rodyn::algorithms::{aba, gravity};
+use rodyn::bundled::load_model;
+use rodyn::simulation::{
+    simulate, ComputedTorque, ConstantTorque, Controller, Integrator, Options, Passive, PdGravity, Profile, Reference,
+    Sampled, SimulationError, Summary, Trajectory,
+};
+use rodyn::{Data, Model};
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+struct Counting;
+
+thread_local! {
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn bump() {
+    let _ = ALLOCATIONS.try_with(|c| c.set(c.get() + 1));
+}
+
+// SAFETY: every call is forwarded to the system allocator unchanged.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        bump();
+        unsafe { System.alloc(layout) }
+    }
+    unsafe fn alloc_zeroed(&self, layout: Layout) -> *mut u8 {
+        bump();
+        unsafe { System.alloc_zeroed(layout) }
+    }
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        bump();
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        unsafe { System.dealloc(ptr, layout) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+fn allocations() -> usize {
+    ALLOCATIONS.with(|c| c.get())
+}
+
+/// A recorded run: t, q, q̇, q̈, τ per sample, and E = K + P.
+#[derive(Default)]
+struct Run {
+    t: Vec<f64>,
+    q: Vec<Vec<f64>>,
+    qd: Vec<Vec<f64>>,
+    qdd: Vec<Vec<f64>>,
+    tau: Vec<Vec<f64>>,
+    kinetic: Vec<f64>,
+    energy: Vec<f64>,
+    summary: Summary,
+}
+
+#[allow(clippy::too_many_arguments)]
+fn run<C: Controller + ?Sized>(
+    model: &Model,
+    q0: &[f64],
+    qd0: &[f64],
+    c: &mut C,
+    integrator: Integrator,
+    duration: f64,
+    step: f64,
+    options: &Options,
+) -> Result<Run, SimulationError> {
+    let mut r = Run::default();
+    r.summary = simulate(model, q0, qd0, c, integrator, duration, step, options, |s| {
+        let all = s.q.iter().chain(s.qd).chain(s.qdd).chain(s.tau);
+        assert!(all.copied().chain([s.t, s.kinetic, s.potential]).all(f64::is_finite));
+        r.t.push(s.t);
+        r.q.push(s.q.to_vec());
+        r.qd.push(s.qd.to_vec());
+        r.qdd.push(s.qdd.to_vec());
+        r.tau.push(s.tau.to_vec());
+        r.kinetic.push(s.kinetic);
+        r.energy.push(s.kinetic + s.potential);
+        Ok(())
+    })?;
+    Ok(r)
+}
+
+const RK45_10: Integrator = Integrator::Rk45 {
+    rtol: 1e-10,
+    atol: 1e-10,
+};
+const RK45_12: Integrator = Integrator::Rk45 {
+    rtol: 1e-12,
+    atol: 1e-12,
+};
+
+/// (model, non-equilibrium start pose) of the two proof robots.
+fn robots() -> Vec<(Model, Vec<f64>)> {
+    vec![
+        (load_model("two-link").unwrap(), vec![0.3, -0.5]),
+        (load_model("ur5").unwrap(), vec![0.2, -1.0, 1.2, -0.4, 0.8, 0.3]),
+    ]
+}
+
+/// max |E − E0| over a range of samples, relative to max(|E0|, max K) of the whole run.
+fn drift(r: &Run, range: std::ops::Range<usize>) -> f64 {
+    let e0 = r.energy[0];
+    let scale = r.kinetic.iter().fold(e0.abs(), |a, &k| a.max(k));
+    r.energy[range].iter().map(|e| (e - e0).abs()).fold(0.0, f64::max) / scale
+}
+
+#[test]
+fn passive_energy_drift_per_integrator() {
+    for (model, q0) in robots() {
+        let qd0 = vec![0.0; model.nv()];
+        let o = Options::default();
+        for integrator in [Integrator::SemiImplicitEuler, Integrator::Rk4, RK45_10] {
+            let r = run(&model, &q0, &qd0, &mut Passive, integrator, 10.0, 1e-3, &o).unwrap();
+            assert_eq!(r.t.len(), 10_001);
+            assert_eq!(r.t[0], 0.0);
+            assert!((r.t[10_000] - 10.0).abs() < 1e-12);
+            let kmax = r.kinetic.iter().fold(0.0, |a: f64, &b| a.max(b));
+            assert!(kmax > 1.0, "{}: the arm must move (K max {kmax} J)", model.name());
+            let total = drift(&r, 0..r.t.len());
+            let (first, last) = (drift(&r, 0..1001), drift(&r, 9000..10_001));
+            let per_second: Vec<String> = (0..10)
+                .map(|s| format!("{:.1e}", drift(&r, 1000 * s..1000 * s + 1001)))
+                .collect();
+            println!("  per second: {}", per_second.join(" "));
+            println!(
+                "{} {}: relative energy drift over 10 s {total:.3e} (first second {first:.3e}, last second {last:.3e}); \
+                 K max {kmax:.3} J; {} steps, {} rejected, {} ABA calls",
+                model.name(),
+                integrator.name(),
+                r.summary.steps,
+                r.summary.rejected,
+                r.summary.evaluations
+            );
+            match integrator {
+                Integrator::Rk4 => assert!(total < 1e-6, "{total}"),
+                Integrator::Rk45 { .. } => assert!(total < 1e-8, "{total}"),
+                Integrator::SemiImplicitEuler => {
+                    assert!(total < 0.15, "{total}");
+                }
+            }
+        }
+    }
+}
+
+/// Semi-implicit Euler in the velocity form is symplectic only for a constant mass matrix: on
+/// the arms its energy error is first order in h (halving h halves it) and stays bounded.
+#[test]
+fn semi_implicit_euler_energy_error_is_first_order() {
+    for (model, q0) in robots() {
+        let qd0 = vec![0.0; model.nv()];
+        let o = Options::default();
+        let euler = Integrator::SemiImplicitEuler;
+        let a = run(&model, &q0, &qd0, &mut Passive, euler, 2.0, 1e-3, &o).unwrap();
+        let b = run(&model, &q0, &qd0, &mut Passive, euler, 2.0, 5e-4, &o).unwrap();
+        let (da, db) = (drift(&a, 0..a.t.len()), drift(&b, 0..b.t.len()));
+        println!(
+            "{} semi-implicit Euler, 2 s: drift {da:.3e} at 1 ms, {db:.3e} at 0.5 ms (ratio {:.2})",
+            model.name(),
+            da / db
+        );
+        assert!((1.6..2.5).contains(&(da / db)), "{da} {db}");
+    }
+}
+
+#[test]
+fn rk4_agrees_with_tight_rk45_over_one_second() {
+    for (model, q0) in robots() {
+        let qd0: Vec<f64> = (0..model.nv()).map(|i| 0.3 - 0.1 * i as f64).collect();
+        let o = Options::default();
+        let a = run(&model, &q0, &qd0, &mut Passive, Integrator::Rk4, 1.0, 1e-3, &o).unwrap();
+        let b = run(&model, &q0, &qd0, &mut Passive, RK45_12, 1.0, 1e-3, &o).unwrap();
+        assert_eq!(a.t, b.t);
+        let mut worst = (0.0f64, 0.0f64);
+        for k in 0..a.t.len() {
+            for i in 0..model.nv() {
+                worst.0 = worst.0.max((a.q[k][i] - b.q[k][i]).abs());
+                worst.1 = worst.1.max((a.qd[k][i] - b.qd[k][i]).abs());
+            }
+        }
+        println!(
+            "{}: RK4 (1 ms) vs RK45 (rtol 1e-12), 1 s: max |Δq| {:.3e} rad, max |Δq̇| {:.3e} rad/s ({} RK45 steps)",
+            model.name(),
+            worst.0,
+            worst.1,
+            b.summary.steps
+        );
+        assert!(worst.0 < 1e-6 && worst.1 < 1e-6, "{worst:?}");
+        // The dense output is not the step: RK45 takes fewer steps than samples here.
+        assert!(b.summary.steps < 1000, "{}", b.summary.steps);
+    }
+}
+
+#[test]
+fn damping_dissipates_energy_monotonically() {
+    for (model, q0) in robots() {
+        let n = model.nv();
+        let o = Options {
+            damping: vec![0.5; n],
+            ..Options::default()
+        };
+        for integrator in [Integrator::Rk4, RK45_10] {
+            let r = run(&model, &q0, &vec![0.0; n], &mut Passive, integrator, 5.0, 1e-3, &o).unwrap();
+            let scale = r.kinetic.iter().fold(r.energy[0].abs(), |a, &k| a.max(k));
+            let rises = r.energy.windows(2).filter(|w| w[1] > w[0] + 1e-12 * scale).count();
+            let lost = r.energy[0] - r.energy.last().unwrap();
+            println!(
+                "{} {} damped 0.5: energy lost in 5 s {lost:.4} J, rises {rises}",
+                model.name(),
+                integrator.name()
+            );
+            assert_eq!(rises, 0);
+            assert!(lost > 1e-3 * scale, "{lost}");
+        }
+    }
+}
+
+fn ur5_trajectory(profile: Profile) -> (Model, Trajectory) {
+    let model = load_model("ur5").unwrap();
+    let via = vec![
+        vec![0.0, -1.2, 1.0, 0.0, 0.5, 0.0],
+        vec![0.8, -0.6, 1.6, -0.7, 1.0, 0.4],
+        vec![-0.3, -1.0, 0.7, 0.4, 0.2, -0.5],
+    ];
+    let traj = Trajectory::new(6, profile, via, vec![0.0, 1.0, 2.2]).unwrap();
+    (model, traj)
+}
+
+fn tracking_error<R: Reference>(model: &Model, reference: R, integrator: Integrator) -> f64 {
+    let mut q0 = vec![0.0; 6];
+    let (mut qd0, mut qdd0) = (vec![0.0; 6], vec![0.0; 6]);
+    reference.eval(0.0, &mut q0, &mut qd0, &mut qdd0);
+    let mut ct = ComputedTorque::new(model, reference, vec![100.0; 6], vec![20.0; 6]).unwrap();
+    let r = run(model, &q0, &qd0, &mut ct, integrator, 2.5, 1e-3, &Options::default()).unwrap();
+    let (mut qr, mut qdr, mut qddr) = (vec![0.0; 6], vec![0.0; 6], vec![0.0; 6]);
+    let mut worst = 0.0f64;
+    for (k, t) in r.t.iter().enumerate() {
+        ct.reference().eval(*t, &mut qr, &mut qdr, &mut qddr);
+        for i in 0..6 {
+            worst = worst.max((qr[i] - r.q[k][i]).abs());
+        }
+    }
+    // The robot does move: the torques are not those of holding still.
+    let span = r.q.iter().map(|q| (q[0] - r.q[0][0]).abs()).fold(0.0, f64::max);
+    assert!(span > 0.5, "{span}");
+    worst
+}
+
+#[test]
+fn computed_torque_tracks_a_quintic_exactly() {
+    let (model, traj) = ur5_trajectory(Profile::Quintic);
+    let e = tracking_error(&model, traj.clone(), Integrator::Rk4);
+    let e45 = tracking_error(&model, traj.clone(), RK45_10);
+    // The same trajectory sampled at 50 Hz, interpolated by quintic Hermite: exact for a quintic.
+    let rate = 50.0;
+    let times: Vec<f64> = (0..=110).map(|k| k as f64 / rate).collect();
+    let mut rows = Vec::new();
+    let (mut q, mut qd, mut qdd) = (vec![0.0; 6], vec![0.0; 6], vec![0.0; 6]);
+    for &t in &times {
+        traj.eval(t, &mut q, &mut qd, &mut qdd);
+        rows.extend(q.iter().chain(&qd).chain(&qdd));
+    }
+    let sampled = Sampled::new(6, times, rows).unwrap();
+    let es = tracking_error(&model, sampled, Integrator::Rk4);
+    println!(
+        "UR5 computed-torque tracking of a quintic (Kp 100, Kd 20, 2.5 s): max |e| RK4 {e:.3e} rad, \
+         RK45 {e45:.3e} rad, RK4 on the 50 Hz sampled reference {es:.3e} rad"
+    );
+    assert!(e < 1e-6 && e45 < 1e-6 && es < 1e-6, "{e} {e45} {es}");
+}
+
+#[test]
+fn profiles_are_consistent_and_reach_the_via_points() {
+    for profile in [Profile::Cubic, Profile::Quintic, Profile::Trapezoidal] {
+        let (_, traj) = ur5_trajectory(profile);
+        let (mut q, mut qd, mut qdd) = (vec![0.0; 6], vec![0.0; 6], vec![0.0; 6]);
+        let mut at = |t: f64| {
+            traj.eval(t, &mut q, &mut qd, &mut qdd);
+            (q.clone(), qd.clone(), qdd.clone())
+        };
+        let (q1, qd1, _) = at(1.0);
+        assert_eq!(q1, vec![0.8, -0.6, 1.6, -0.7, 1.0, 0.4]);
+        assert!(qd1.iter().all(|v| v.abs() < 1e-12));
+        let (q2, _, _) = at(2.2);
+        assert!((q2[5] + 0.5).abs() < 1e-15);
+        // Central differences: q̇ = dq/dt, q̈ = dq̇/dt away from the blend switches.
+        let eps = 1e-6;
+        for t in [0.13, 0.5, 0.77, 1.41, 1.9] {
+            let ((qm, qdm, _), (qp, qdp, _), (_, qd0, qdd0)) = (at(t - eps), at(t + eps), at(t));
+            for i in 0..6 {
+                assert!(
+                    ((qp[i] - qm[i]) / (2.0 * eps) - qd0[i]).abs() < 1e-6,
+                    "{profile:?} t {t}"
+                );
+                assert!(
+                    ((qdp[i] - qdm[i]) / (2.0 * eps) - qdd0[i]).abs() < 1e-5,
+                    "{profile:?} t {t}"
+                );
+            }
+        }
+    }
+    let via = vec![vec![0.0], vec![1.0], vec![2.0]];
+    let e = Trajectory::new(1, Profile::Cubic, via.clone(), vec![0.0, 1.0, 1.0]).unwrap_err();
+    assert!(e.to_string().contains("strictly increasing"), "{e}");
+    let e = Trajectory::new(1, Profile::Cubic, via, vec![0.0, 1.0]).unwrap_err();
+    assert!(e.to_string().contains("expected 3 times"), "{e}");
+    let e = Sampled::new(1, vec![0.0, 0.0], vec![0.0; 6]).unwrap_err();
+    assert!(e.to_string().contains("strictly increasing"), "{e}");
+}
+
+#[test]
+fn friction_and_saturation_enter_as_the_aba_says() {
+    let model = load_model("ur5").unwrap();
+    let (q0, qd0) = ([0.2, -1.0, 1.2, -0.4, 0.8, 0.3], [0.5, -0.4, 0.0, 0.3, -0.2, 1.0]);
+    let (b, c) = ([0.1, 0.2, 0.3, 0.4, 0.5, 0.6], [1.0, 2.0, 3.0, 0.5, 0.25, 0.125]);
+    let cmd = vec![50.0, -50.0, 5.0, -5.0, 0.5, 0.0];
+    let limits = vec![10.0, 20.0, f64::INFINITY, 1.0, 0.0, 3.0];
+    let o = Options {
+        damping: b.to_vec(),
+        coulomb: c.to_vec(),
+        effort_limits: Some(limits),
+        every: 1,
+    };
+    let mut ctl = ConstantTorque::new(&model, cmd).unwrap();
+    let r = run(&model, &q0, &qd0, &mut ctl, Integrator::Rk4, 0.0, 1e-3, &o).unwrap();
+    assert_eq!(r.t, vec![0.0]);
+    let tau_sat = [10.0, -20.0, 5.0, -1.0, 0.0, 0.0];
+    assert_eq!(r.tau[0], tau_sat);
+    let total: Vec<f64> = (0..6)
+        .map(|i| tau_sat[i] - b[i] * qd0[i] - c[i] * qd0[i].signum() * (qd0[i] != 0.0) as u8 as f64)
+        .collect();
+    let mut data = Data::new(&model);
+    let expect = aba(&model, &mut data, &q0, &qd0, &total).clone();
+    for i in 0..6 {
+        assert!((r.qdd[0][i] - expect[i]).abs() < 1e-12 * (1.0 + expect[i].abs()), "{i}");
+    }
+}
+
+#[test]
+fn pd_with_gravity_compensation_reaches_the_set_point() {
+    let model = load_model("ur5").unwrap();
+    let target = vec![0.5, -0.8, 1.0, 0.2, -0.3, 0.6];
+    let mut pd = PdGravity::new(&model, vec![200.0; 6], vec![30.0; 6], target.clone()).unwrap();
+    let r = run(
+        &model,
+        &[0.0; 6],
+        &[0.0; 6],
+        &mut pd,
+        Integrator::Rk4,
+        4.0,
+        1e-3,
+        &Options::default(),
+    )
+    .unwrap();
+    let last = r.q.last().unwrap();
+    let err = (0..6).map(|i| (last[i] - target[i]).abs()).fold(0.0, f64::max);
+    println!("UR5 PD + gravity compensation: |q − q*| after 4 s {err:.3e} rad");
+    assert!(err < 1e-3, "{err}");
+    // At the set point, at rest, τ = g(q*) exactly.
+    let mut pd = PdGravity::new(&model, vec![200.0; 6], vec![30.0; 6], target.clone()).unwrap();
+    let mut tau = vec![0.0; 6];
+    pd.torque(0.0, &target, &[0.0; 6], &mut tau);
+    let g = gravity(&model, &mut Data::new(&model), &target).clone();
+    assert!((0..6).all(|i| (tau[i] - g[i]).abs() < 1e-12));
+}
+
+/// τ = NaN from t = 0.25 s on, on joint 3.
+struct Breaks;
+impl Controller for Breaks {
+    fn torque(&mut self, t: f64, _q: &[f64], _qd: &[f64], tau: &mut [f64]) {
+        tau.fill(0.0);
+        if t >= 0.25 {
+            tau[2] = f64::NAN;
+        }
+    }
+}
+
+#[test]
+fn a_run_that_blows_up_stops_naming_time_and_joint() {
+    let model = load_model("ur5").unwrap();
+    let (q0, qd0) = ([0.2, -1.0, 1.2, -0.4, 0.8, 0.3], [0.0; 6]);
+    for integrator in [Integrator::SemiImplicitEuler, Integrator::Rk4, RK45_10] {
+        let mut seen = 0;
+        let e = simulate(
+            &model,
+            &q0,
+            &qd0,
+            &mut Breaks,
+            integrator,
+            1.0,
+            1e-3,
+            &Options::default(),
+            |s| {
+                assert!(s.t < 0.25 + 1e-9);
+                assert!(s.q.iter().chain(s.qd).chain(s.qdd).chain(s.tau).all(|x| x.is_finite()));
+                seen += 1;
+                Ok(())
+            },
+        )
+        .unwrap_err();
+        let msg = e.to_string();
+        println!("{}: {msg}", integrator.name());
+        match e {
+            SimulationError::Diverged { time, joint, .. } => {
+                assert!((0.249..=0.26).contains(&time), "{time}");
+                assert_eq!(joint, 3);
+                assert!(msg.contains("elbow_joint"), "{msg}");
+            }
+            SimulationError::StepSizeUnderflow { time, .. } => {
+                assert!(matches!(integrator, Integrator::Rk45 { .. }));
+                assert!((0.24..=0.2500001).contains(&time), "{time}");
+            }
+            other => panic!("{other}"),
+        }
+        assert!(seen >= 240, "{seen}");
+    }
+    // An overflow of a finite but absurd torque: stopped at once, nothing emitted.
+    let mut huge = ConstantTorque::new(&model, vec![1e308; 6]).unwrap();
+    let mut seen = 0;
+    let e = simulate(
+        &model,
+        &q0,
+        &qd0,
+        &mut huge,
+        Integrator::Rk4,
+        1.0,
+        1e-3,
+        &Options::default(),
+        |_| {
+            seen += 1;
+            Ok(())
+        },
+    )
+    .unwrap_err();
+    assert!(matches!(e, SimulationError::Diverged { .. }), "{e}");
+    assert_eq!(seen, 0, "{e}");
+}
+
+#[test]
+fn bad_input_is_an_error() {
+    let model = load_model("two-link").unwrap();
+    let o = Options::default();
+    let sim = |q0: &[f64], step: f64, duration: f64, integ: Integrator, o: &Options| {
+        simulate(&model, q0, &[0.0, 0.0], &mut Passive, integ, duration, step, o, |_| {
+            Ok(())
+        })
+        .unwrap_err()
+        .to_string()
+    };
+    let rk4 = Integrator::Rk4;
+    assert!(sim(&[0.0], 1e-3, 1.0, rk4, &o).contains("q0: expected 2 values"));
+    assert!(sim(&[f64::NAN, 0.0], 1e-3, 1.0, rk4, &o).contains("not finite"));
+    assert!(sim(&[0.0, 0.0], 0.0, 1.0, rk4, &o).contains("step"));
+    assert!(sim(&[0.0, 0.0], -1e-3, 1.0, rk4, &o).contains("step"));
+    assert!(sim(&[0.0, 0.0], f64::NAN, 1.0, rk4, &o).contains("step"));
+    assert!(sim(&[0.0, 0.0], 1e-3, -1.0, rk4, &o).contains("duration"));
+    assert!(sim(&[0.0, 0.0], 1e-3, 1.0, Integrator::Rk45 { rtol: 0.0, atol: 1e-6 }, &o).contains("rtol"));
+    let neg = Options {
+        damping: vec![0.1, -0.1],
+        ..Options::default()
+    };
+    assert!(sim(&[0.0, 0.0], 1e-3, 1.0, rk4, &neg).contains("damping: value 2 must be ≥ 0"));
+    let short = Options {
+        coulomb: vec![0.1],
+        ..Options::default()
+    };
+    assert!(sim(&[0.0, 0.0], 1e-3, 1.0, rk4, &short).contains("coulomb: expected 2 values"));
+    let zero = Options {
+        every: 0,
+        ..Options::default()
+    };
+    assert!(sim(&[0.0, 0.0], 1e-3, 1.0, rk4, &zero).contains("every"));
+    // The observer's error stops the run.
+    let e = simulate(&model, &[0.3, 0.1], &[0.0; 2], &mut Passive, rk4, 1.0, 1e-3, &o, |s| {
+        if s.index == 5 {
+            Err("full disk".into())
+        } else {
+            Ok(())
+        }
+    })
+    .unwrap_err();
+    assert_eq!(e.to_string(), "full disk");
+}
+
+#[test]
+fn every_keeps_one_sample_in_k_for_all_integrators() {
+    let model = load_model("two-link").unwrap();
+    let o = Options {
+        every: 7,
+        ..Options::default()
+    };
+    let all = run(
+        &model,
+        &[0.3, -0.5],
+        &[0.0; 2],
+        &mut Passive,
+        RK45_10,
+        1.0,
+        1e-3,
+        &Options::default(),
+    )
+    .unwrap();
+    for integrator in [Integrator::SemiImplicitEuler, Integrator::Rk4, RK45_10] {
+        let r = run(&model, &[0.3, -0.5], &[0.0; 2], &mut Passive, integrator, 1.0, 1e-3, &o).unwrap();
+        let t: Vec<f64> = (0..=142).map(|k| (7 * k) as f64 * 1e-3).collect();
+        assert_eq!(r.t, t, "{}", integrator.name());
+        if integrator == RK45_10 {
+            // Dense output at the kept sample times equals that of the full run.
+            for (k, q) in r.q.iter().enumerate() {
+                assert!((q[0] - all.q[7 * k][0]).abs() < 1e-8);
+            }
+        }
+    }
+}
+
+#[test]
+fn no_allocation_per_step() {
+    let model = load_model("ur5").unwrap();
+    let q0 = [0.2, -1.0, 1.2, -0.4, 0.8, 0.3];
+    let o = Options {
+        damping: vec![0.1; 6],
+        coulomb: vec![0.1; 6],
+        effort_limits: Some(vec![100.0; 6]),
+        every: 1,
+    };
+    let (_, traj) = ur5_trajectory(Profile::Quintic);
+    for integrator in [Integrator::SemiImplicitEuler, Integrator::Rk4, RK45_10] {
+        // Coulomb friction's jump at q̇ = 0 makes the adaptive steps tiny: not with RK45.
+        let o = Options {
+            coulomb: if integrator == RK45_10 {
+                Vec::new()
+            } else {
+                o.coulomb.clone()
+            },
+            ..o.clone()
+        };
+        let count = |duration: f64| {
+            let mut ct = ComputedTorque::new(&model, traj.clone(), vec![100.0; 6], vec![20.0; 6]).unwrap();
+            let mut sum = 0.0;
+            let before = allocations();
+            simulate(&model, &q0, &[0.0; 6], &mut ct, integrator, duration, 1e-3, &o, |s| {
+                sum += s.kinetic;
+                Ok(())
+            })
+            .unwrap();
+            assert!(sum.is_finite());
+            allocations() - before
+        };
+        let (short, long) = (count(0.01), count(0.5));
+        println!(
+            "{}: {short} allocations for 10 samples, {long} for 500",
+            integrator.name()
+        );
+        assert_eq!(short, long, "{}", integrator.name());
+    }
+}
