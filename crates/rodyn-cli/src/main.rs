@@ -11,7 +11,9 @@ mod clock;
 mod compute;
 mod outfile;
 mod output;
+mod simulate;
 mod text;
+mod trajectory;
 
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand, ValueEnum};
@@ -270,6 +272,10 @@ enum Command {
               value_parser = clap::value_parser!(u64).range(0..=1_000_000_000_000))]
         throughput: u64,
     },
+    /// Simulate the forward dynamics over time (passive or controlled) and write the run as CSV
+    Simulate(simulate::SimulateArgs),
+    /// A joint-space trajectory through way points, sampled as CSV (t, q, qd, qdd columns)
+    Trajectory(trajectory::TrajectoryArgs),
 }
 
 /// A comma-separated list of joint values.
@@ -457,6 +463,8 @@ fn run(cli: Cli, w: &mut dyn Write) -> Result<()> {
             };
             bench::run(w, &model, states.as_deref(), &opts).with_context(|| format!("bench {}", m.model))?;
         }
+        Command::Simulate(a) => simulate::run(a)?,
+        Command::Trajectory(a) => trajectory::run(a)?,
     }
     Ok(())
 }

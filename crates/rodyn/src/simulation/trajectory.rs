@@ -143,7 +143,7 @@ impl Reference for Trajectory {
         let (a, b) = (&self.via[k], &self.via[k + 1]);
         for i in 0..self.n {
             let d = b[i] - a[i];
-            q[i] = a[i] + d * s;
+            q[i] = a[i] * (1.0 - s) + b[i] * s; // exact at both ends
             qd[i] = d * sd / dt;
             qdd[i] = d * sdd / (dt * dt);
         }

@@ -1,0 +1,331 @@
+//! `rodyn simulate`: a forward-dynamics run written as CSV
+//! `t,q1..qn,qd1..qdn,qdd1..qddn,tau1..taun,kinetic,potential` (one row per kept sample).
+
+use crate::outfile::Sink;
+use anyhow::{bail, Context, Result};
+use clap::{Args, ValueEnum};
+use indicatif::{ProgressBar, ProgressStyle};
+use rodyn::simulation::{
+    sample_count, simulate, ComputedTorque, ConstantTorque, Controller, Integrator, Options, Passive, PdGravity,
+    Sampled,
+};
+use rodyn::Model;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+
+/// Gains of `--control computed-torque:…` (1/s², 1/s: critically damped, 2 rad/s … 10 rad/s).
+const CT_KP: f64 = 100.0;
+const CT_KD: f64 = 20.0;
+
+#[derive(Copy, Clone, ValueEnum, PartialEq, Eq, Debug)]
+pub enum IntegratorName {
+    /// Semi-implicit (symplectic) Euler, fixed step --dt
+    SemiImplicitEuler,
+    /// Classic 4th-order Runge–Kutta, fixed step --dt
+    Rk4,
+    /// Adaptive Dormand–Prince 5(4) (--rtol, --atol), samples every --dt by dense output
+    Rk45,
+}
+
+#[derive(Args)]
+pub struct SimulateArgs {
+    #[arg(help = crate::MODEL_HELP)]
+    model: String,
+    /// Gravity in the base frame, m/s² (default: the model's)
+    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true, value_parser = crate::parse_gravity)]
+    gravity: Option<[f64; 3]>,
+    /// Duration, s (≥ 0)
+    #[arg(long, value_name = "T", allow_hyphen_values = true)]
+    duration: f64,
+    /// Step (fixed-step integrators) and sample interval, s (> 0)
+    #[arg(long, value_name = "H", allow_hyphen_values = true)]
+    dt: f64,
+    /// Initial joint positions, rad or m (default: zeros)
+    #[arg(long, value_name = "Q1,..,QN", allow_hyphen_values = true, value_parser = crate::parse_vector)]
+    q0: Option<crate::Values>,
+    /// Initial joint velocities, rad/s or m/s (default: zeros)
+    #[arg(long, value_name = "QD1,..,QDN", allow_hyphen_values = true, value_parser = crate::parse_vector)]
+    qd0: Option<crate::Values>,
+    #[arg(long, value_enum, default_value = "rk4")]
+    integrator: IntegratorName,
+    /// Relative tolerance of rk45
+    #[arg(long, default_value_t = 1e-8, allow_hyphen_values = true)]
+    rtol: f64,
+    /// Absolute tolerance of rk45 (rad, m, rad/s, m/s)
+    #[arg(long, default_value_t = 1e-8, allow_hyphen_values = true)]
+    atol: f64,
+    /// Controller: `none` (passive), `constant:TAU1,..,TAUN`, `pd:KP,KD,Q1*,..,QN*` (PD with
+    /// gravity compensation to the set point q*; the same gains on every joint), or
+    /// `computed-torque:TRAJ.csv` (tracks a CSV with t, q1.., qd1.., qdd1.. columns, as
+    /// `rodyn trajectory` writes; Kp = 100 1/s², Kd = 20 1/s)
+    #[arg(long, default_value = "none", allow_hyphen_values = true)]
+    control: String,
+    /// Viscous joint damping per joint, N·m·s/rad or N·s/m (≥ 0)
+    #[arg(long, value_name = "B1,..,BN", allow_hyphen_values = true, value_parser = crate::parse_vector)]
+    damping: Option<crate::Values>,
+    /// Coulomb joint friction per joint, N·m or N (≥ 0)
+    #[arg(long, value_name = "C1,..,CN", allow_hyphen_values = true, value_parser = crate::parse_vector)]
+    coulomb: Option<crate::Values>,
+    /// Saturate the controller's torques at these effort limits per joint, N·m or N (≥ 0)
+    #[arg(long, value_name = "E1,..,EN", allow_hyphen_values = true, value_parser = crate::parse_vector)]
+    saturate: Option<crate::Values>,
+    /// Output CSV (default: stdout); a regular file is written whole or not at all
+    #[arg(long, short, value_name = "RUN.csv")]
+    output: Option<PathBuf>,
+    /// Keep one sample in K (≥ 1)
+    #[arg(long, value_name = "K", default_value_t = 1)]
+    every: u64,
+}
+
+/// The CSV header of a run of n joints.
+pub fn header(n: usize) -> String {
+    let mut cols = vec!["t".to_string()];
+    for p in ["q", "qd", "qdd", "tau"] {
+        cols.extend((1..=n).map(|i| format!("{p}{i}")));
+    }
+    cols.push("kinetic".into());
+    cols.push("potential".into());
+    cols.join(",") + "\n"
+}
+
+/// Reads a trajectory CSV: the columns t, q1..qn, qd1..qdn, qdd1..qddn found by name (others
+/// ignored; a duplicate or a joint the model lacks is an error).
+pub fn read_trajectory(path: &Path, n: usize) -> Result<Sampled> {
+    let shown = path.display();
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_path(path)
+        .with_context(|| format!("{shown}: cannot read the trajectory file"))?;
+    let headers = reader
+        .headers()
+        .with_context(|| format!("{shown}: cannot read the header line"))?
+        .clone();
+    // Column of t and of each q_i, qd_i, qdd_i (3n).
+    let mut t_col = None;
+    let mut cols: Vec<Option<usize>> = vec![None; 3 * n];
+    for (c, name) in headers.iter().enumerate() {
+        let slot = if name == "t" {
+            &mut t_col
+        } else {
+            let (block, rest) = if let Some(r) = name.strip_prefix("qdd") {
+                (2, r)
+            } else if let Some(r) = name.strip_prefix("qd") {
+                (1, r)
+            } else if let Some(r) = name.strip_prefix('q') {
+                (0, r)
+            } else {
+                continue;
+            };
+            let Ok(i) = rest.parse::<usize>() else { continue };
+            if i == 0 || i > n {
+                bail!(
+                    "{shown}: column `{name}` names joint {i}, but the model has {n} joints ({}1..{}{n})",
+                    ["q", "qd", "qdd"][block],
+                    ["q", "qd", "qdd"][block]
+                );
+            }
+            &mut cols[block * n + i - 1]
+        };
+        if slot.is_some() {
+            bail!("{shown}: column `{}` appears twice", crate::text::clean(name));
+        }
+        *slot = Some(c);
+    }
+    let t_col = t_col.with_context(|| format!("{shown}: no `t` column (time, s)"))?;
+    let missing: Vec<String> = (0..3 * n)
+        .filter(|&k| cols[k].is_none())
+        .map(|k| format!("{}{}", ["q", "qd", "qdd"][k / n], k % n + 1))
+        .collect();
+    if !missing.is_empty() {
+        bail!("{shown}: missing column(s) {}", missing.join(", "));
+    }
+    let cols: Vec<usize> = cols.into_iter().flatten().collect();
+    let (mut times, mut rows) = (Vec::new(), Vec::new());
+    for (k, rec) in reader.records().enumerate() {
+        let line = k + 2;
+        let rec = rec.with_context(|| format!("{shown}: line {line}"))?;
+        let field = |c: usize| -> Result<f64> {
+            let s = rec.get(c).unwrap_or("");
+            let x: f64 = s.parse().map_err(|_| {
+                anyhow::anyhow!(
+                    "{shown}: line {line}, column `{}`: `{}` is not a number",
+                    &headers[c],
+                    crate::text::clean(s)
+                )
+            })?;
+            if !x.is_finite() {
+                bail!("{shown}: line {line}, column `{}`: {x} is not finite", &headers[c]);
+            }
+            Ok(x)
+        };
+        let t = field(t_col)?;
+        if let Some(&prev) = times.last() {
+            if t <= prev {
+                bail!(
+                    "{shown}: line {line}: t = {t} s is not after the previous line's {prev} s (times must increase)"
+                );
+            }
+        }
+        times.push(t);
+        for &c in &cols {
+            rows.push(field(c)?);
+        }
+    }
+    Sampled::new(n, times, rows).with_context(|| format!("{shown}"))
+}
+
+fn vector(model: &Model, what: &str, v: Option<Vec<f64>>) -> Result<Vec<f64>> {
+    let v = v.unwrap_or_else(|| vec![0.0; model.nv()]);
+    model.check_vector(what, &v)?;
+    Ok(v)
+}
+
+/// Runs `rodyn simulate`.
+pub fn run(a: SimulateArgs) -> Result<()> {
+    let model = crate::load(&crate::ModelArgs {
+        model: a.model.clone(),
+        gravity: a.gravity,
+        json: false,
+    })?;
+    let n = model.nv();
+    let q0 = vector(&model, "--q0", a.q0.map(|v| v.0))?;
+    let qd0 = vector(&model, "--qd0", a.qd0.map(|v| v.0))?;
+    if !(a.dt.is_finite() && a.dt > 0.0) {
+        bail!("--dt: must be a finite step > 0 s, got {}", a.dt);
+    }
+    if !(a.duration.is_finite() && a.duration >= 0.0) {
+        bail!("--duration: must be finite and ≥ 0 s, got {}", a.duration);
+    }
+    if a.every == 0 {
+        bail!("--every: must be ≥ 1, got 0");
+    }
+    let integrator = match a.integrator {
+        IntegratorName::SemiImplicitEuler => Integrator::SemiImplicitEuler,
+        IntegratorName::Rk4 => Integrator::Rk4,
+        IntegratorName::Rk45 => {
+            for (flag, v) in [("--rtol", a.rtol), ("--atol", a.atol)] {
+                if !(v.is_finite() && v > 0.0) {
+                    bail!("{flag}: must be finite and > 0, got {v}");
+                }
+            }
+            Integrator::Rk45 {
+                rtol: a.rtol,
+                atol: a.atol,
+            }
+        }
+    };
+    let options = Options {
+        damping: a.damping.map(|v| v.0).unwrap_or_default(),
+        coulomb: a.coulomb.map(|v| v.0).unwrap_or_default(),
+        effort_limits: a.saturate.map(|v| v.0),
+        every: usize::try_from(a.every).context("--every: too large")?,
+    };
+    for (flag, v) in [("--damping", &options.damping), ("--coulomb", &options.coulomb)] {
+        if !v.is_empty() {
+            model.check_vector(flag, v)?;
+        }
+    }
+    if let Some(e) = &options.effort_limits {
+        model.check_vector("--saturate", e)?;
+    }
+    let (kind, spec) = a.control.split_once(':').unwrap_or((a.control.as_str(), ""));
+    let mut traj_path = None;
+    let mut controller: Box<dyn Controller + '_> = match kind {
+        "none" if spec.is_empty() => Box::new(Passive),
+        "constant" => {
+            let tau = crate::parse_numbers(spec).map_err(|e| anyhow::anyhow!("--control constant: {e}"))?;
+            Box::new(ConstantTorque::new(&model, tau)?)
+        }
+        "pd" => {
+            let v = crate::parse_numbers(spec).map_err(|e| anyhow::anyhow!("--control pd: {e}"))?;
+            if v.len() != n + 2 {
+                bail!(
+                    "--control pd:KP,KD,Q1*,..,QN*: expected {} values (2 gains and {n} set-point values), got {}",
+                    n + 2,
+                    v.len()
+                );
+            }
+            Box::new(PdGravity::new(&model, vec![v[0]; n], vec![v[1]; n], v[2..].to_vec())?)
+        }
+        "computed-torque" if !spec.is_empty() => {
+            let path = PathBuf::from(spec);
+            let reference = read_trajectory(&path, n)?;
+            traj_path = Some(path);
+            Box::new(ComputedTorque::new(&model, reference, vec![CT_KP; n], vec![CT_KD; n])?)
+        }
+        _ => bail!(
+            "--control `{}`: expected none, constant:TAU1,..,TAUN, pd:KP,KD,Q1*,..,QN* or computed-torque:TRAJ.csv",
+            crate::text::clean(&a.control)
+        ),
+    };
+    // Refuse to overwrite the trajectory file (or a model file) with the run.
+    let input = traj_path.unwrap_or_else(|| PathBuf::from(&a.model));
+    let mut sink = Sink::new(a.output.as_deref(), &input)?;
+    let total = sample_count(a.duration, a.dt);
+    let bar = if std::io::stderr().is_terminal() && a.output.is_some() && total >= 10_000 {
+        let bar = ProgressBar::new(total);
+        bar.set_style(
+            ProgressStyle::with_template("{spinner} simulated {pos}/{len} samples [{bar:40}] eta {eta}")
+                .unwrap_or_else(|_| ProgressStyle::default_bar())
+                .progress_chars("=> "),
+        );
+        bar
+    } else {
+        ProgressBar::hidden()
+    };
+    let result = (|| -> Result<()> {
+        sink.write_all(header(n).as_bytes())?;
+        let mut line = String::with_capacity(64 * (4 * n + 3));
+        let mut buf = ryu::Buffer::new();
+        let mut write_err: Option<anyhow::Error> = None;
+        let r = simulate(
+            &model,
+            &q0,
+            &qd0,
+            controller.as_mut(),
+            integrator,
+            a.duration,
+            a.dt,
+            &options,
+            |s| {
+                line.clear();
+                let values = std::iter::once(s.t)
+                    .chain(s.q.iter().copied())
+                    .chain(s.qd.iter().copied())
+                    .chain(s.qdd.iter().copied())
+                    .chain(s.tau.iter().copied())
+                    .chain([s.kinetic, s.potential]);
+                for (k, x) in values.enumerate() {
+                    if k > 0 {
+                        line.push(',');
+                    }
+                    line.push_str(buf.format(x));
+                }
+                line.push('\n');
+                if s.index % 1024 == 0 {
+                    bar.set_position(s.index);
+                }
+                sink.write_all(line.as_bytes()).map_err(|e| {
+                    let msg = format!("{e:#}");
+                    write_err = Some(e);
+                    msg.into()
+                })
+            },
+        );
+        match r {
+            Ok(_) => Ok(()),
+            Err(rodyn::simulation::SimulationError::Observer(_)) if write_err.is_some() => {
+                Err(write_err.take().expect("checked"))
+            }
+            Err(e) => Err(e.into()),
+        }
+    })();
+    bar.finish_and_clear();
+    match result {
+        Ok(()) => sink.finish(),
+        Err(e) => {
+            sink.abandon();
+            Err(e)
+        }
+    }
+}
