@@ -2,6 +2,8 @@
 //! other, dissipation, computed-torque tracking, friction/saturation against a direct ABA,
 //! divergence handling, bad input, and no allocation per step (counting allocator).
 
+#![allow(clippy::needless_range_loop)]
+
 use rodyn::algorithms::{aba, gravity};
 use rodyn::bundled::load_model;
 use rodyn::simulation::{
