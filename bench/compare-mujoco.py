@@ -24,7 +24,8 @@ def load_mujoco(urdf: str) -> mujoco.MjModel:
     m = mujoco.MjModel.from_xml_string(ET.tostring(robot, encoding="unicode"))
     assert m.nq == 6 and m.nv == 6, (m.nq, m.nv)
     m.opt.timestep = DT
-    m.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT
+    # No contacts, and no joint-limit constraints (rodyn's passive run does not enforce limits).
+    m.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT | mujoco.mjtDisableBit.mjDSBL_LIMIT
     m.opt.enableflags |= mujoco.mjtEnableBit.mjENBL_ENERGY
     m.dof_damping[:] = 0.0
     m.dof_armature[:] = 0.0
@@ -73,15 +74,18 @@ def main() -> None:
             base, _ = rodyn_run(a.rodyn, name, 0.0, NSTEP)
             best[name][0] = min(best[name][0], tm)
             best[name][1] = min(best[name][1], full - base)
-            last = [float(x) for x in out.strip().splitlines()[-1].split(",")]
-            final[name] = (np.array(last[1:7]), state[-1][1:7])
+            # Agreement after 1 s (the passive arm is chaotic: later, rounding differences grow).
+            _, out1 = rodyn_run(a.rodyn, name, 1.0, 1000)
+            last = [float(x) for x in out1.strip().splitlines()[-1].split(",")]
+            assert abs(state[999][0] - 1.0) < 1e-9 and last[0] == 1.0, (state[999][0], last[0])
+            final[name] = (np.array(last[1:7]), state[999][1:7])
     print(f"MuJoCo {mujoco.__version__}; UR5 passive, {DURATION} s at {1 / DT:.0f} Hz ({NSTEP} steps), "
           f"best of {a.rounds} interleaved rounds")
-    print(f"{'integrator':<22}{'rodyn ms':>10}{'MuJoCo ms':>11}{'ratio':>8}{'max |q_rodyn - q_mujoco| at 10 s':>36}")
+    print(f"{'integrator':<22}{'rodyn ms':>10}{'MuJoCo ms':>11}{'ratio':>8}{'max |q_rodyn - q_mujoco| at 1 s':>35}")
     for name, _ in cases:
         r, mj = best[name][1] * 1e3, best[name][0] * 1e3
         dq = np.max(np.abs(final[name][0] - final[name][1]))
-        print(f"{name:<22}{r:>10.2f}{mj:>11.2f}{r / mj:>8.2f}{dq:>36.3e}")
+        print(f"{name:<22}{r:>10.2f}{mj:>11.2f}{r / mj:>8.2f}{dq:>35.3e}")
 
 
 if __name__ == "__main__":

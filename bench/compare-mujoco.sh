@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Speed of a passive UR5 simulation, 10 s at 1 kHz, RK4 and semi-implicit Euler: rodyn (release
 # CLI) against MuJoCo (PyPI `mujoco`, timed in `mujoco.rollout.rollout`, no Python loop), the UR5
-# URDF with its <visual>/<collision> elements stripped and contacts disabled. Interleaved rounds,
+# URDF with its <visual>/<collision> elements stripped, contacts and joint limits disabled. Interleaved rounds,
 # best of each. Makes its own venv (default ~/.cache/rodyn-mujoco-venv; RODYN_MUJOCO_VENV to move it).
 #
 #   bench/compare-mujoco.sh [--rounds N]
