@@ -31,7 +31,7 @@ use std::hint::black_box;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-/// URDF stems of `models/urdf/`, or bundled model names (the DH `two-link`).
+/// URDF stems of `crates/rodyn/models/urdf/`, or bundled model names (the DH `two-link`).
 const ROBOTS: [&str; 4] = ["two-link", "ur5_robot", "panda", "kinova"];
 
 struct States {
@@ -43,7 +43,7 @@ struct States {
 
 fn urdf_path(robot: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../models/urdf")
+        .join("models/urdf")
         .join(format!("{robot}.urdf"))
 }
 

@@ -19,7 +19,7 @@ enum Source {
 
 macro_rules! model_file {
     ($path:literal) => {
-        include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/", $path))
+        include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/models/", $path))
     };
 }
 

@@ -12,8 +12,8 @@
 //!
 //! "⁰T_{j−1}" is the frame in which joint j moves (its joint frame) and Q_j its constant
 //! derivative operator (rotary about the unit axis a: [â 0; 0 0], â the cross-product matrix;
-//! linear along a: [0 a; 0 0]); for the lecture's DH joints a = z, so Q_j has Q[0][1] = −1,
-//! Q[1][0] = 1 (rotary) or Q[2][3] = 1 (linear). The sums over j run over the links that joint
+//! linear along a: [0 a; 0 0]); for the lecture's DH joints a = z, so Q_j has `Q[0][1] = −1`,
+//! `Q[1][0] = 1` (rotary) or `Q[2][3] = 1` (linear). The sums over j run over the links that joint
 //! i (and c, d) move: for a chain j ≥ max(i, c, d); for a tree, the links downstream of all of
 //! them. A term whose joint does not move the link is zero and is skipped.
 //!

@@ -9,8 +9,10 @@
 //!   algebra, with the reusable workspace [`Data`].
 //!
 //! ```
-//! use rodyn::{algorithms as alg, bundled::load_model, lagrange_euler as le, Data};
+//! # #[cfg(feature = "bundled")]
 //! # fn main() -> rodyn::Result<()> {
+//! use rodyn::{algorithms as alg, bundled::load_model, lagrange_euler as le, Data};
+//!
 //! let model = load_model("ur5")?; // or rodyn::urdf::load_urdf_file, rodyn::dh::load_dh_file
 //! let (q, qd, qdd) = ([0.1; 6], [0.2; 6], [0.3; 6]);
 //!
@@ -28,11 +30,30 @@
 //! # let _ = (d, h, c);
 //! # Ok(())
 //! # }
+//! # #[cfg(not(feature = "bundled"))]
+//! # fn main() {}
 //! ```
+//!
+//! ## Features
+//!
+//! All on by default; `default-features = false` leaves the algorithms and the Lagrange–Euler
+//! engine alone, with models built by [`Model::new`].
+//!
+//! * `urdf`: the URDF loader ([`urdf`], with `urdf-rs`);
+//! * `dh`: DH tables in TOML ([`dh`], with `toml` and `serde`);
+//! * `bundled`: the models shipped in the crate, by name ([`bundled`]; needs `urdf` and `dh`);
+//! * `parallel`: batches of states on every core (rayon).
+
+#![forbid(unsafe_code)]
+#![cfg_attr(docsrs, feature(doc_cfg))]
 
 pub mod algorithms;
+#[cfg(feature = "bundled")]
+#[cfg_attr(docsrs, doc(cfg(feature = "bundled")))]
 pub mod bundled;
 pub mod data;
+#[cfg(feature = "dh")]
+#[cfg_attr(docsrs, doc(cfg(feature = "dh")))]
 pub mod dh;
 pub mod error;
 pub mod inertia;
@@ -41,6 +62,8 @@ pub mod model;
 pub mod pose;
 pub mod scalar;
 pub mod spatial;
+#[cfg(feature = "urdf")]
+#[cfg_attr(docsrs, doc(cfg(feature = "urdf")))]
 pub mod urdf;
 
 pub use data::Data;

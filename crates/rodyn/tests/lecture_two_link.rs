@@ -235,7 +235,7 @@ fn explicit_com_and_inertia_match_the_shape() {
 
 #[test]
 fn the_bundled_file_is_the_lecture_arm() {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/two-link.toml");
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/models/two-link.toml");
     let model = rodyn::dh::load_dh_file(std::path::Path::new(path)).unwrap();
     assert_eq!(model.nv(), 2);
     let arm = Arm {

@@ -8,7 +8,7 @@
 use rodyn::Model;
 use std::path::{Path, PathBuf};
 
-/// The five bundled robots of the fixtures (file stems of `models/urdf/*.urdf`).
+/// The five bundled robots of the fixtures (file stems of `crates/rodyn/models/urdf/*.urdf`).
 pub const ROBOTS: [&str; 5] = [
     "ur5_robot",
     "panda",
@@ -26,9 +26,9 @@ pub fn all_robots() -> Vec<&'static str> {
     ROBOTS.iter().chain(SYNTHETIC.iter()).copied().collect()
 }
 
-/// The workspace root (where `models/` is).
-pub fn workspace_root() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
+/// The crate's bundled models (`crates/rodyn/models/`; `models/` at the workspace root links there).
+pub fn models_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("models")
 }
 
 /// `crates/rodyn/tests/fixtures/pinocchio/<robot>`.
@@ -38,14 +38,14 @@ pub fn fixture_dir(robot: &str) -> PathBuf {
         .join(robot)
 }
 
-/// `models/urdf/<robot>.urdf`, or `tests/fixtures/pinocchio/urdf/<robot>.urdf` for a synthetic robot.
+/// `crates/rodyn/models/urdf/<robot>.urdf`, or `tests/fixtures/pinocchio/urdf/<robot>.urdf` for a synthetic robot.
 pub fn urdf_path(robot: &str) -> PathBuf {
     if SYNTHETIC.contains(&robot) {
         Path::new(env!("CARGO_MANIFEST_DIR"))
             .join("tests/fixtures/pinocchio/urdf")
             .join(format!("{robot}.urdf"))
     } else {
-        workspace_root().join("models/urdf").join(format!("{robot}.urdf"))
+        models_dir().join("urdf").join(format!("{robot}.urdf"))
     }
 }
 
