@@ -59,7 +59,6 @@ pub mod error;
 pub mod inertia;
 pub mod lagrange_euler;
 pub mod model;
-pub mod pose;
 pub mod scalar;
 pub mod spatial;
 #[cfg(feature = "urdf")]
@@ -70,5 +69,5 @@ pub use data::Data;
 pub use error::{Error, Result};
 pub use inertia::{Axis, Inertia, Shape};
 pub use model::{Joint, JointType, Model};
-pub use pose::Pose;
 pub use scalar::Real;
+pub use spatial::Transform;
