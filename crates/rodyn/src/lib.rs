@@ -6,7 +6,8 @@
 //! * [`lagrange_euler`]: the Lagrange–Euler formulation in the lecture's notation (U, J, D, h, C),
 //!   generic over the scalar.
 //! * [`algorithms`]: Featherstone's O(n) algorithms (RNEA, CRBA, ABA, ...) on [`spatial`]
-//!   algebra, with the reusable workspace [`Data`].
+//!   algebra, with the reusable workspace [`Data`]; [`batch`] (feature `parallel`) runs them over
+//!   many states on every core.
 //!
 //! ```
 //! # #[cfg(feature = "bundled")]
@@ -42,12 +43,15 @@
 //! * `urdf`: the URDF loader ([`urdf`], with `urdf-rs`);
 //! * `dh`: DH tables in TOML ([`dh`], with `toml` and `serde`);
 //! * `bundled`: the models shipped in the crate, by name ([`bundled`]; needs `urdf` and `dh`);
-//! * `parallel`: batches of states on every core (rayon).
+//! * `parallel`: [`batch`], batches of states on every core (rayon).
 
 #![forbid(unsafe_code)]
 #![cfg_attr(docsrs, feature(doc_cfg))]
 
 pub mod algorithms;
+#[cfg(feature = "parallel")]
+#[cfg_attr(docsrs, doc(cfg(feature = "parallel")))]
+pub mod batch;
 #[cfg(feature = "bundled")]
 #[cfg_attr(docsrs, doc(cfg(feature = "bundled")))]
 pub mod bundled;
