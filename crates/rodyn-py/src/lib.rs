@@ -2,9 +2,9 @@
 //! it with aliases and type stubs).
 //!
 //! Layout, one file per concern so later issues (kinematics, derivatives, simulation) add a file
-//! and a line in [`_rodyn`]: [`model`] (`rodyn.Model`, `load`), [`dynamics`] (the O(n)
-//! algorithms), [`lagrange`] (the lecture's engine), [`arrays`] (NumPy conversion, checks, the
-//! single/batch dispatch), [`threads`] (the batch thread pool), [`errors`] (exceptions, warnings).
+//! and a line in `_rodyn`: `model` (`rodyn.Model`, `load`), `dynamics` (the O(n)
+//! algorithms), `lagrange` (the lecture's engine), `arrays` (NumPy conversion, checks, the
+//! single/batch dispatch), `threads` (the batch thread pool), `errors` (exceptions, warnings).
 
 mod arrays;
 mod dynamics;

@@ -7,7 +7,9 @@ use std::path::Path;
 
 /// A model bundled with rodyn.
 pub struct Bundled {
+    /// The name to load it by (`two-link`, `ur5`, ...).
     pub name: &'static str,
+    /// One line: what robot it is and where the file comes from.
     pub description: &'static str,
     source: Source,
 }

@@ -62,21 +62,30 @@ struct DhLink {
 /// Which DH convention a table is written in.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Convention {
+    /// Denavit–Hartenberg: A_i = Rz(θ) Tz(d) Tx(a) Rx(α); joint i moves about/along z_{i−1}.
     Standard,
+    /// Craig's modified DH: A_i = Rx(α) Tx(a) Rz(θ) Tz(d); joint i moves about/along z_i.
     Modified,
 }
 
 /// One row of a DH table, with its body.
 #[derive(Clone, Debug)]
 pub struct DhRow {
+    /// The joint's name.
     pub name: String,
+    /// Revolute (the variable adds to θ) or prismatic (it adds to d).
     pub kind: JointType,
+    /// Link length a, m.
     pub a: f64,
+    /// Link twist α, rad.
     pub alpha: f64,
+    /// Link offset d, m (at q = 0 for a prismatic joint).
     pub d: f64,
+    /// Joint angle θ, rad (at q = 0 for a revolute joint).
     pub theta: f64,
     /// The link's mass properties in DH frame i.
     pub inertia: Inertia,
+    /// Position limits (lower, upper), rad or m, when the table gives them.
     pub limits: Option<(f64, f64)>,
 }
 

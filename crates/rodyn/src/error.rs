@@ -9,33 +9,52 @@ pub enum Error {
     /// A file could not be read.
     #[error("{}: cannot read the file", path.display())]
     Io {
+        /// The file.
         path: PathBuf,
+        /// Why it could not be read.
         #[source]
         source: std::io::Error,
     },
     /// A file is not well-formed (TOML / XML syntax, wrong types).
     #[error("{location}: {message}")]
-    Parse { location: String, message: String },
+    Parse {
+        /// The file or text, and where in it.
+        location: String,
+        /// What is wrong.
+        message: String,
+    },
     /// A value is well-formed but not acceptable (negative mass, non-physical inertia, ...).
     #[error("{location}: field `{field}`: {message}")]
     Invalid {
+        /// The file and entry (link, joint) the value belongs to.
         location: String,
+        /// The field holding the value.
         field: String,
+        /// What is wrong with the value, naming it.
         message: String,
     },
     /// A joint kind rodyn does not model (floating, planar, spherical, ...).
     #[error("{location}: unsupported joint type `{kind}` for joint `{joint}` (rodyn supports revolute, continuous, prismatic and fixed joints)")]
     UnsupportedJoint {
+        /// The file or text.
         location: String,
+        /// The joint's name.
         joint: String,
+        /// Its type as written.
         kind: String,
     },
     /// A vector or matrix of the wrong size, or a non-finite input value.
     #[error("{what}: {message}")]
-    Input { what: String, message: String },
+    Input {
+        /// The input: argument, vector, model.
+        what: String,
+        /// What is wrong with it.
+        message: String,
+    },
 }
 
 impl Error {
+    /// An [`Error::Invalid`]: `field` of `location` has an unacceptable value.
     pub fn invalid(location: impl Into<String>, field: impl Into<String>, message: impl Into<String>) -> Self {
         Error::Invalid {
             location: location.into(),
@@ -43,6 +62,7 @@ impl Error {
             message: message.into(),
         }
     }
+    /// An [`Error::Input`]: `what` is not acceptable.
     pub fn input(what: impl Into<String>, message: impl Into<String>) -> Self {
         Error::Input {
             what: what.into(),
@@ -51,4 +71,5 @@ impl Error {
     }
 }
 
+/// `Result` with rodyn's [`Error`].
 pub type Result<T, E = Error> = std::result::Result<T, E>;

@@ -24,15 +24,22 @@ pub struct Inertia {
 /// Along which axis of the link frame a shape extends from the frame origin.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Axis {
+    /// +x (`"x"` or `"+x"`).
     PosX,
+    /// −x (`"-x"`).
     NegX,
+    /// +y (`"y"` or `"+y"`).
     PosY,
+    /// −y (`"-y"`).
     NegY,
+    /// +z (`"z"` or `"+z"`).
     PosZ,
+    /// −z (`"-z"`).
     NegZ,
 }
 
 impl Axis {
+    /// The axis written as `"x"`, `"+x"`, `"-x"`, ... (`None` for anything else).
     pub fn parse(s: &str) -> Option<Axis> {
         Some(match s {
             "x" | "+x" => Axis::PosX,
@@ -61,17 +68,33 @@ impl Axis {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Shape {
     /// Circular cross-section of `radius` (the lecture's Case 2).
-    Cylinder { radius: f64, length: f64, axis: Axis },
+    Cylinder {
+        /// m.
+        radius: f64,
+        /// m.
+        length: f64,
+        /// The direction it extends in.
+        axis: Axis,
+    },
     /// Rectangular cross-section `width` × `height` (the lecture's Case 1): `width` and `height`
     /// lie along the two other axes in x, y, z order.
     Box {
+        /// m, along the first of the two other axes.
         width: f64,
+        /// m, along the second of the two other axes.
         height: f64,
+        /// m, along `axis`.
         length: f64,
+        /// The direction it extends in.
         axis: Axis,
     },
     /// Slender link: the limit of either shape as its cross-section goes to zero.
-    Rod { length: f64, axis: Axis },
+    Rod {
+        /// m.
+        length: f64,
+        /// The direction it extends in.
+        axis: Axis,
+    },
 }
 
 impl Shape {
@@ -135,6 +158,7 @@ impl Shape {
 }
 
 impl Inertia {
+    /// No mass: a massless body.
     pub fn zero() -> Self {
         Inertia {
             mass: 0.0,
@@ -143,6 +167,8 @@ impl Inertia {
         }
     }
 
+    /// `mass` (kg) at `com` (m, body frame) with the `inertia` tensor about the centre of mass
+    /// (kg·m², body-frame axes). Not checked here: [`Model::new`](crate::Model::new) validates it.
     pub fn new(mass: f64, com: Vector3<f64>, inertia: Matrix3<f64>) -> Self {
         Inertia { mass, com, inertia }
     }

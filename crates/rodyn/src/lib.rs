@@ -46,6 +46,7 @@
 //! * `parallel`: [`batch`], batches of states on every core (rayon).
 
 #![forbid(unsafe_code)]
+#![warn(missing_docs)]
 #![cfg_attr(docsrs, feature(doc_cfg))]
 
 pub mod algorithms;

@@ -24,6 +24,7 @@ pub enum JointType {
 }
 
 impl JointType {
+    /// `"revolute"` or `"prismatic"`.
     pub fn name(self) -> &'static str {
         match self {
             JointType::Revolute => "revolute",
@@ -35,7 +36,9 @@ impl JointType {
 /// A one-degree-of-freedom joint.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Joint {
+    /// The joint's name (unique in a model).
     pub name: String,
+    /// Revolute or prismatic.
     pub kind: JointType,
     /// Unit vector, in the joint frame.
     pub axis: Vector3<f64>,
@@ -251,12 +254,15 @@ impl Model {
     pub fn nv(&self) -> usize {
         self.joints.len()
     }
+    /// The model's name (the URDF robot name, the DH table's `name`, or the bundled name).
     pub fn name(&self) -> &str {
         &self.name
     }
+    /// The joints, parents before children; joint i moves body i and is q_{i+1} of the state.
     pub fn joints(&self) -> &[Joint] {
         &self.joints
     }
+    /// The mass properties of the bodies, body i in its own frame.
     pub fn bodies(&self) -> &[Inertia] {
         &self.bodies
     }
@@ -264,6 +270,7 @@ impl Model {
     pub fn gravity(&self) -> Vector3<f64> {
         self.gravity
     }
+    /// The body that joint `i` is mounted on (`None`: the fixed base).
     #[inline]
     pub fn parent(&self, i: usize) -> Option<usize> {
         self.joints[i].parent

@@ -14,7 +14,9 @@ pub trait Real:
 {
     /// A constant (a model parameter such as a mass or a length).
     fn from_f64(x: f64) -> Self;
+    /// sin of an angle in rad.
     fn sin(&self) -> Self;
+    /// cos of an angle in rad.
     fn cos(&self) -> Self;
 }
 

@@ -8,8 +8,11 @@ use std::ops::{AddAssign, Sub};
 /// force (a w + b v, bᵀ w + c v). The articulated-body inertias of the ABA have this form.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ArticulatedInertia {
+    /// Angular–angular block (symmetric), kg·m².
     pub a: Matrix3<f64>,
+    /// Angular–linear block, kg·m.
     pub b: Matrix3<f64>,
+    /// Linear–linear block (symmetric), kg.
     pub c: Matrix3<f64>,
 }
 
@@ -20,6 +23,7 @@ impl Default for ArticulatedInertia {
 }
 
 impl ArticulatedInertia {
+    /// The zero inertia.
     #[inline(always)]
     pub fn zero() -> ArticulatedInertia {
         ArticulatedInertia {

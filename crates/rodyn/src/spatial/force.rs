@@ -7,16 +7,20 @@ use std::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
 /// one frame.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Force {
+    /// Moment about the frame origin, N·m.
     pub n: Vector3<f64>,
+    /// Force, N.
     pub f: Vector3<f64>,
 }
 
 impl Force {
+    /// The force with moment `n` (N·m) and force `f` (N).
     #[inline(always)]
     pub fn new(n: Vector3<f64>, f: Vector3<f64>) -> Force {
         Force { n, f }
     }
 
+    /// The zero force.
     #[inline(always)]
     pub fn zero() -> Force {
         Force::new(Vector3::zeros(), Vector3::zeros())

@@ -12,8 +12,11 @@ use std::ops::{Add, AddAssign};
 /// Composite inertias (sums) stay exact in this form, zero masses included (no division).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SpatialInertia {
+    /// Mass m, kg.
     pub mass: f64,
+    /// First moment h = m·c, kg·m.
     pub h: Vector3<f64>,
+    /// Rotational inertia about the frame origin, kg·m².
     pub i: Matrix3<f64>,
 }
 
@@ -24,6 +27,7 @@ impl Default for SpatialInertia {
 }
 
 impl SpatialInertia {
+    /// No mass.
     #[inline(always)]
     pub fn zero() -> SpatialInertia {
         SpatialInertia {

@@ -8,16 +8,20 @@ use std::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
 /// body-fixed point that coincides with the frame origin), both in the axes of one frame.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Motion {
+    /// Angular part (rad/s for a velocity, rad/s² for an acceleration).
     pub w: Vector3<f64>,
+    /// Linear part (m/s for a velocity, m/s² for an acceleration).
     pub v: Vector3<f64>,
 }
 
 impl Motion {
+    /// The motion with angular part `w` and linear part `v`.
     #[inline(always)]
     pub fn new(w: Vector3<f64>, v: Vector3<f64>) -> Motion {
         Motion { w, v }
     }
 
+    /// The zero motion.
     #[inline(always)]
     pub fn zero() -> Motion {
         Motion::new(Vector3::zeros(), Vector3::zeros())
