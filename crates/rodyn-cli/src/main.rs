@@ -9,6 +9,7 @@ mod batch;
 mod bench;
 mod clock;
 mod compute;
+mod equations;
 mod outfile;
 mod output;
 mod text;
@@ -247,6 +248,8 @@ enum Command {
         #[command(flatten)]
         b: BatchArgs,
     },
+    /// Closed-form equations of motion: D, h, C (gravity) and τ as expressions, simplified
+    Equations(equations::EquationsArgs),
     /// Time every algorithm on the given (or 1000 random) states: median ns per call
     Bench {
         #[command(flatten)]
@@ -439,6 +442,7 @@ fn run(cli: Cli, w: &mut dyn Write) -> Result<()> {
             let terms = Terms::compute(&model, &input).map_err(anyhow::Error::msg)?;
             stdout_result(output::print_terms(w, &model, &input, &terms, m.json))?;
         }
+        Command::Equations(a) => equations::run(w, &a)?,
         Command::Bench {
             m,
             states,

@@ -18,7 +18,7 @@ pub enum Error {
     /// A file is not well-formed (TOML / XML syntax, wrong types).
     #[error("{location}: {message}")]
     Parse {
-        /// The file or text, and where in it.
+        /// The file (or bundled model) and, when known, the place in it.
         location: String,
         /// What is wrong.
         message: String,
@@ -26,35 +26,35 @@ pub enum Error {
     /// A value is well-formed but not acceptable (negative mass, non-physical inertia, ...).
     #[error("{location}: field `{field}`: {message}")]
     Invalid {
-        /// The file and entry (link, joint) the value belongs to.
+        /// The file (or model) and the entry (link, joint, body).
         location: String,
         /// The field holding the value.
         field: String,
-        /// What is wrong with the value, naming it.
+        /// What is wrong, with the value.
         message: String,
     },
     /// A joint kind rodyn does not model (floating, planar, spherical, ...).
     #[error("{location}: unsupported joint type `{kind}` for joint `{joint}` (rodyn supports revolute, continuous, prismatic and fixed joints)")]
     UnsupportedJoint {
-        /// The file or text.
+        /// The file (or bundled model).
         location: String,
         /// The joint's name.
         joint: String,
-        /// Its type as written.
+        /// Its type as written in the file.
         kind: String,
     },
     /// A vector or matrix of the wrong size, or a non-finite input value.
     #[error("{what}: {message}")]
     Input {
-        /// The input: argument, vector, model.
+        /// Which input (e.g. `--q`, a CSV column, a model name).
         what: String,
-        /// What is wrong with it.
+        /// What is wrong, with the value.
         message: String,
     },
 }
 
 impl Error {
-    /// An [`Error::Invalid`]: `field` of `location` has an unacceptable value.
+    /// An [`Error::Invalid`].
     pub fn invalid(location: impl Into<String>, field: impl Into<String>, message: impl Into<String>) -> Self {
         Error::Invalid {
             location: location.into(),
@@ -62,7 +62,7 @@ impl Error {
             message: message.into(),
         }
     }
-    /// An [`Error::Input`]: `what` is not acceptable.
+    /// An [`Error::Input`].
     pub fn input(what: impl Into<String>, message: impl Into<String>) -> Self {
         Error::Input {
             what: what.into(),

@@ -1,13 +1,21 @@
 //! # rodyn — robot dynamics
 //!
-//! * [`model`]: the immutable kinematic tree ([`Model`]) of revolute and prismatic joints;
-//!   loaded from DH tables ([`dh`]), URDF files ([`urdf`]) or by name ([`bundled`]).
-//! * [`inertia`]: link mass properties, shapes, the parallel-axis theorem, pseudo-inertia.
+//! Layers, each using only the ones above it:
+//!
+//! * [`spatial`]: 6-D spatial algebra ([`Transform`], [`spatial::Motion`], [`spatial::Force`],
+//!   [`spatial::SpatialInertia`]), in compact 3×3 form.
+//! * [`model`]: the immutable kinematic tree ([`Model`]) of revolute and prismatic joints, with
+//!   [`inertia`] (link mass properties, shapes, the parallel-axis theorem, pseudo-inertia); built
+//!   once per robot, including the canonical joint frames the algorithms run on.
+//! * [`data`]: [`Data`], the reusable per-call buffers of the algorithms for one model.
+//! * [`algorithms`]: Featherstone's O(n) algorithms (RNEA, CRBA, ABA, Coriolis matrix, ...),
+//!   one file each; `jcalc.rs` is the joint calculation they share.
 //! * [`lagrange_euler`]: the Lagrange–Euler formulation in the lecture's notation (U, J, D, h, C),
-//!   generic over the scalar.
-//! * [`algorithms`]: Featherstone's O(n) algorithms (RNEA, CRBA, ABA, ...) on [`spatial`]
-//!   algebra, with the reusable workspace [`Data`]; [`batch`] (feature `parallel`) runs them over
-//!   many states on every core.
+//!   generic over the scalar ([`Real`]).
+//! * [`symbolic`]: closed-form equations of motion — the Lagrange–Euler engine run on exact
+//!   symbolic expressions ([`symbolic::Expr`]), printed as text/LaTeX/SymPy or generated as Rust/C.
+//! * [`batch`] (feature `parallel`): the algorithms over many states on every core.
+//! * Loaders: DH tables ([`dh`]), URDF files ([`urdf`]), models by name ([`bundled`]).
 //!
 //! ```
 //! # #[cfg(feature = "bundled")]
@@ -66,6 +74,7 @@ pub mod lagrange_euler;
 pub mod model;
 pub mod scalar;
 pub mod spatial;
+pub mod symbolic;
 #[cfg(feature = "urdf")]
 #[cfg_attr(docsrs, doc(cfg(feature = "urdf")))]
 pub mod urdf;
@@ -73,6 +82,6 @@ pub mod urdf;
 pub use data::Data;
 pub use error::{Error, Result};
 pub use inertia::{Axis, Inertia, Shape};
-pub use model::{Joint, JointType, Model};
+pub use model::{Findings, Joint, JointType, Model};
 pub use scalar::Real;
 pub use spatial::Transform;

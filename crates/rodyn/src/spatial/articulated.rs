@@ -7,12 +7,12 @@ use std::ops::{AddAssign, Sub};
 /// A symmetric 6×6 inertia [[a, b], [bᵀ, c]] (a, c symmetric), mapping a motion (w, v) to the
 /// force (a w + b v, bᵀ w + c v). The articulated-body inertias of the ABA have this form.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct ArticulatedInertia {
-    /// Angular–angular block (symmetric), kg·m².
+pub(crate) struct ArticulatedInertia {
+    /// Angular-angular block (symmetric).
     pub a: Matrix3<f64>,
-    /// Angular–linear block, kg·m.
+    /// Angular-linear block.
     pub b: Matrix3<f64>,
-    /// Linear–linear block (symmetric), kg.
+    /// Linear-linear block (symmetric).
     pub c: Matrix3<f64>,
 }
 
