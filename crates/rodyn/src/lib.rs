@@ -49,7 +49,8 @@
 //! engine alone, with models built by [`Model::new`].
 //!
 //! * `urdf`: the URDF loader ([`urdf`], with `urdf-rs`);
-//! * `dh`: DH tables in TOML ([`dh`], with `toml` and `serde`);
+//! * `dh`: DH tables in TOML ([`dh`]) and the symbolic engine ([`symbolic`], which reads them), with
+//!   `toml` and `serde`;
 //! * `bundled`: the models shipped in the crate, by name ([`bundled`]; needs `urdf` and `dh`);
 //! * `parallel`: [`batch`], batches of states on every core (rayon).
 
@@ -74,6 +75,8 @@ pub mod lagrange_euler;
 pub mod model;
 pub mod scalar;
 pub mod spatial;
+#[cfg(feature = "dh")]
+#[cfg_attr(docsrs, doc(cfg(feature = "dh")))]
 pub mod symbolic;
 #[cfg(feature = "urdf")]
 #[cfg_attr(docsrs, doc(cfg(feature = "urdf")))]
