@@ -100,7 +100,7 @@ pub fn derive(model: &Model, mode: ParamMode, dh_toml: Option<&str>, wanted: Wan
     derive_with(model, mode, dh_toml, wanted, HMethod::Christoffel)
 }
 
-/// [`derive`] with the choice of how h_icd is formed.
+/// [`derive`](fn@derive) with the choice of how h_icd is formed.
 pub fn derive_with(
     model: &Model,
     mode: ParamMode,

@@ -603,7 +603,7 @@ impl crate::scalar::Real for Expr {
     fn sin(&self) -> Self {
         sin_cos(self).0
     }
-    /// cos, as [`Expr::sin`].
+    /// cos, as `sin` above.
     fn cos(&self) -> Self {
         sin_cos(self).1
     }

@@ -5,10 +5,10 @@
 //!   implements [`crate::Real`], so the generic Lagrange–Euler engine runs on it unchanged.
 //! * [`params`]: the symbols, and the model's constants as expressions (the model's numbers as
 //!   exact rationals, or named DH parameters).
-//! * [`derive`]: D_ic, h_icd, C_i and τ_i of a model.
+//! * [`derive`](mod@derive): D_ic, h_icd, C_i and τ_i of a model.
 //! * [`codegen`]: self-contained Rust or C functions for τ, M, h, g (Horner schemes, common
 //!   subexpressions computed once, sin/cos once), with their operation counts.
-//! * [`print`]: readable output (text, LaTeX, Python/SymPy) with the simplifications a reader
+//! * [`print`](mod@print): readable output (text, LaTeX, Python/SymPy) with the simplifications a reader
 //!   expects: collected coefficients, common factors pulled out, angle sums (c1 c2 − s1 s2 = c12).
 
 pub mod codegen;

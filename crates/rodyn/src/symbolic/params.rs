@@ -289,7 +289,7 @@ pub fn setup(model: &Model, mode: ParamMode, dh_toml: Option<&str>) -> Result<Se
     }
 }
 
-/// Rotation entries this close to 0 or ±1 are taken as exactly that (see [`numeric_params`]).
+/// Rotation entries this close to 0 or ±1 are taken as exactly that (see `numeric_params`).
 pub const SNAP: f64 = 1e-9;
 
 /// The model's numbers as exact rationals, and a note if rotations were snapped.
