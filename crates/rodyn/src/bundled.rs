@@ -7,7 +7,9 @@ use std::path::Path;
 
 /// A model bundled with rodyn.
 pub struct Bundled {
+    /// The name to load it by (`two-link`, `ur5`, ...).
     pub name: &'static str,
+    /// One line: what robot it is and where the file comes from.
     pub description: &'static str,
     source: Source,
 }
@@ -19,7 +21,7 @@ enum Source {
 
 macro_rules! model_file {
     ($path:literal) => {
-        include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/../../models/", $path))
+        include_str!(concat!(env!("CARGO_MANIFEST_DIR"), "/models/", $path))
     };
 }
 

@@ -14,12 +14,14 @@
 //!   generic over the scalar ([`Real`]).
 //! * [`symbolic`]: closed-form equations of motion — the Lagrange–Euler engine run on exact
 //!   symbolic expressions ([`symbolic::Expr`]), printed as text/LaTeX/SymPy or generated as Rust/C.
-//! * `batch` (feature `parallel`): the algorithms over many states on every core.
+//! * [`batch`] (feature `parallel`): the algorithms over many states on every core.
 //! * Loaders: DH tables ([`dh`]), URDF files ([`urdf`]), models by name ([`bundled`]).
 //!
 //! ```
-//! use rodyn::{algorithms as alg, bundled::load_model, lagrange_euler as le, Data};
+//! # #[cfg(feature = "bundled")]
 //! # fn main() -> rodyn::Result<()> {
+//! use rodyn::{algorithms as alg, bundled::load_model, lagrange_euler as le, Data};
+//!
 //! let model = load_model("ur5")?; // or rodyn::urdf::load_urdf_file, rodyn::dh::load_dh_file
 //! let (q, qd, qdd) = ([0.1; 6], [0.2; 6], [0.3; 6]);
 //!
@@ -37,13 +39,35 @@
 //! # let _ = (d, h, c);
 //! # Ok(())
 //! # }
+//! # #[cfg(not(feature = "bundled"))]
+//! # fn main() {}
 //! ```
+//!
+//! ## Features
+//!
+//! All on by default; `default-features = false` leaves the algorithms and the Lagrange–Euler
+//! engine alone, with models built by [`Model::new`].
+//!
+//! * `urdf`: the URDF loader ([`urdf`], with `urdf-rs`);
+//! * `dh`: DH tables in TOML ([`dh`]) and the symbolic engine ([`symbolic`], which reads them), with
+//!   `toml` and `serde`;
+//! * `bundled`: the models shipped in the crate, by name ([`bundled`]; needs `urdf` and `dh`);
+//! * `parallel`: [`batch`], batches of states on every core (rayon).
+
+#![forbid(unsafe_code)]
+#![warn(missing_docs)]
+#![cfg_attr(docsrs, feature(doc_cfg))]
 
 pub mod algorithms;
 #[cfg(feature = "parallel")]
+#[cfg_attr(docsrs, doc(cfg(feature = "parallel")))]
 pub mod batch;
+#[cfg(feature = "bundled")]
+#[cfg_attr(docsrs, doc(cfg(feature = "bundled")))]
 pub mod bundled;
 pub mod data;
+#[cfg(feature = "dh")]
+#[cfg_attr(docsrs, doc(cfg(feature = "dh")))]
 pub mod dh;
 pub mod error;
 pub mod inertia;
@@ -52,7 +76,11 @@ pub mod model;
 pub mod scalar;
 pub mod simulation;
 pub mod spatial;
+#[cfg(feature = "dh")]
+#[cfg_attr(docsrs, doc(cfg(feature = "dh")))]
 pub mod symbolic;
+#[cfg(feature = "urdf")]
+#[cfg_attr(docsrs, doc(cfg(feature = "urdf")))]
 pub mod urdf;
 
 pub use data::Data;
