@@ -174,12 +174,15 @@ impl Inertia {
 
     /// Two bodies welded together (both in the same frame): masses add, the COM is the
     /// mass-weighted mean, and each tensor moves to the new COM by the parallel-axis theorem.
+    /// A massless part still adds its rotational inertia (its parallel-axis term vanishes); when
+    /// both parts are massless the COM is `self.com` (any point would do).
     pub fn combined(&self, other: &Inertia) -> Inertia {
         let mass = self.mass + other.mass;
-        if mass == 0.0 {
-            return Inertia::zero();
-        }
-        let com = (self.com * self.mass + other.com * other.mass) / mass;
+        let com = if mass > 0.0 {
+            (self.com * self.mass + other.com * other.mass) / mass
+        } else {
+            self.com
+        };
         let inertia = self.inertia
             + parallel_axis(self.mass, &(self.com - com))
             + other.inertia
@@ -391,6 +394,42 @@ mod tests {
         // Off-diagonal of J is +∫xy dm while the tensor has −∫xy dm.
         let io = body.inertia_about_origin();
         assert!((io[(0, 1)] + want[(0, 1)]).abs() < 1e-14);
+    }
+
+    /// ∫ r rᵀ dm adds over the parts of a body, so J(a ∪ b) = J(a) + J(b): an independent
+    /// reference for `combined`, massless parts with rotational inertia included.
+    #[test]
+    fn combined_adds_pseudo_inertias_massless_parts_included() {
+        let spinning_massless = Inertia::new(
+            0.0,
+            Vector3::new(0.4, -0.1, 0.2),
+            Inertia::tensor(0.3, 0.2, 0.4, 0.01, -0.02, 0.03),
+        );
+        let massive = Inertia::new(
+            2.0,
+            Vector3::new(-0.2, 0.5, 0.1),
+            Inertia::tensor(0.05, 0.06, 0.07, 0.0, 0.001, -0.002),
+        );
+        let massless_too = Inertia::new(0.0, Vector3::zeros(), Inertia::tensor(0.1, 0.1, 0.1, 0.0, 0.0, 0.0));
+        for (a, b) in [
+            (spinning_massless, massive),
+            (massive, spinning_massless),
+            (spinning_massless, massless_too),
+            (massive, massive),
+        ] {
+            let c = a.combined(&b);
+            close4(&c.pseudo_inertia(), &(a.pseudo_inertia() + b.pseudo_inertia()));
+            assert_eq!(c.mass, a.mass + b.mass);
+        }
+        // Both massless: the tensors simply add (the old code returned zero here).
+        let c = spinning_massless.combined(&massless_too);
+        assert!(
+            (c.inertia - (spinning_massless.inertia + massless_too.inertia))
+                .abs()
+                .max()
+                < 1e-15
+        );
+        assert!(c.inertia.abs().max() > 0.1);
     }
 
     #[test]

@@ -186,13 +186,7 @@ impl Model {
                 format!("{} joints but {} bodies", joints.len(), bodies.len()),
             ));
         }
-        if gravity.iter().any(|g| !g.is_finite()) {
-            return Err(Error::invalid(
-                &name,
-                "gravity",
-                format!("must be finite, got {:?}", gravity.as_slice()),
-            ));
-        }
+        check_gravity(&name, &gravity)?;
         let n = joints.len();
         let mut children = vec![Vec::new(); n + 1];
         for (i, j) in joints.iter_mut().enumerate() {
@@ -206,27 +200,13 @@ impl Model {
                     ));
                 }
             }
-            let norm = j.axis.norm();
-            if !(norm.is_finite() && norm > 1e-12) {
-                return Err(Error::invalid(
-                    loc,
-                    "axis",
-                    format!("must be a non-zero finite vector, got {:?}", j.axis.as_slice()),
-                ));
-            }
-            j.axis /= norm;
+            j.axis = unit_axis(&loc, "axis", &j.axis)?;
             let p = &j.placement;
             if p.rot.iter().chain(p.trans.iter()).any(|v| !v.is_finite()) {
                 return Err(Error::invalid(loc, "origin", "must be finite"));
             }
             if let Some((lo, hi)) = j.limits {
-                if lo.is_nan() || hi.is_nan() || lo > hi {
-                    return Err(Error::invalid(
-                        loc,
-                        "limits",
-                        format!("lower {lo} must not exceed upper {hi}"),
-                    ));
-                }
+                checked_limits(&loc, "limits", lo, hi)?;
             }
             children[j.parent.unwrap_or(n)].push(i);
         }
@@ -296,13 +276,7 @@ impl Model {
     }
     /// The same robot under another gravity vector (m/s², base frame).
     pub fn with_gravity(mut self, g: Vector3<f64>) -> Result<Model> {
-        if g.iter().any(|v| !v.is_finite()) {
-            return Err(Error::invalid(
-                &self.name,
-                "gravity",
-                format!("must be finite, got {:?}", g.as_slice()),
-            ));
-        }
+        check_gravity(&self.name, &g)?;
         self.gravity = g;
         Ok(self)
     }
@@ -334,6 +308,53 @@ impl Model {
         }
         out
     }
+}
+
+// The checks of a model's numbers, one function each; `Model::new` and every loader call them
+// (the loaders first, with the file, entry and field in `location`).
+
+/// Checks a gravity vector (m/s², base frame): every component finite.
+pub(crate) fn check_gravity(location: &str, g: &Vector3<f64>) -> Result<()> {
+    if g.iter().any(|v| !v.is_finite()) {
+        return Err(Error::invalid(
+            location,
+            "gravity",
+            format!("must be finite, got {:?}", g.as_slice()),
+        ));
+    }
+    Ok(())
+}
+
+/// The unit vector along a joint axis, which must be finite and non-zero. Vectors whose norm
+/// would overflow or underflow (`1e200 1e200 0`) are scaled by their largest component first.
+pub(crate) fn unit_axis(location: &str, field: &str, axis: &Vector3<f64>) -> Result<Vector3<f64>> {
+    let largest = axis.amax();
+    if axis.iter().any(|v| !v.is_finite()) || largest == 0.0 {
+        return Err(Error::invalid(
+            location,
+            field,
+            format!("must be a non-zero finite vector, got {:?}", axis.as_slice()),
+        ));
+    }
+    // The direct quotient in the ordinary range keeps existing models bit for bit.
+    if (1e-100..=1e100).contains(&largest) {
+        return Ok(axis / axis.norm());
+    }
+    let scaled = axis / largest;
+    Ok(scaled / scaled.norm())
+}
+
+/// Checks position limits (rad or m): neither bound NaN, `lower ≤ upper` (a bound may be
+/// infinite: unbounded on that side). Both bounds infinite means no limits: `None`.
+pub(crate) fn checked_limits(location: &str, field: &str, lower: f64, upper: f64) -> Result<Option<(f64, f64)>> {
+    if lower.is_nan() || upper.is_nan() || lower > upper {
+        return Err(Error::invalid(
+            location,
+            field,
+            format!("lower {lower} must not exceed upper {upper}"),
+        ));
+    }
+    Ok((lower.is_finite() || upper.is_finite()).then_some((lower, upper)))
 }
 
 #[cfg(test)]

@@ -1,4 +1,4 @@
-//! Loading a [`Model`] from a URDF robot description (parsed with the `urdf-rs` crate).
+//! Loading a [`Model`] from a URDF robot description.
 //!
 //! What is read, and how (the same conventions as Pinocchio's `buildModelFromUrdf` with a fixed
 //! base, so that the models agree number for number with the Pinocchio fixtures):
@@ -15,25 +15,36 @@
 //!   mounted on it gets its placement composed through the fixed joints. Links welded to the root
 //!   link (the root included) belong to the fixed base and carry no dynamics: they are dropped.
 //! * **Axes** are taken as written (normalised); the URDF default axis is (1, 0, 0).
-//! * **Limits**: `<limit lower upper>` of revolute and prismatic joints; continuous joints have
-//!   none (a `<limit>` on them is ignored).
+//! * **Origins**: `xyz` (m) and `rpy` (rad), or `quat_xyzw` (URDF 1.1 and later; normalised).
+//! * **Limits**: `<limit lower upper>` of revolute and prismatic joints (a missing bound is 0, or
+//!   unbounded from URDF 1.2 on; `lower = upper` is a locked range); continuous joints have
+//!   none (a `<limit>` on them is ignored). A revolute or prismatic joint without `<limit>`
+//!   loads without limits, with a warning.
 //! * **`<mimic>`** is ignored, as Pinocchio does by default: the joint is an independent degree
 //!   of freedom; [`Joint::mimic`] records the mimicked joint and the model gets a note.
-//! * **Inertia**: `<inertial>` with its `<origin xyz rpy>` (the tensor is about the centre of mass,
+//! * **Inertia**: `<inertial>` with its `<origin>` (the tensor is about the centre of mass,
 //!   in the inertial frame; it is rotated into the link frame). A link without `<inertial>` is
-//!   massless. Meshes and every other element (visual, collision, transmission, gazebo, ...)
-//!   are ignored.
+//!   massless. Meshes and every other element (visual, collision, material, transmission,
+//!   gazebo, ...) are skipped unread, at the cost of scanning their bytes.
 //! * **Gravity** (0, 0, −9.81) m/s² in the base frame.
 //!
-//! Every error names the file (or the bundled name given as `location`) and the link or joint.
+//! The document is read in one streaming pass (see `xml.rs`): the nesting depth is capped, every
+//! number of a vector attribute must parse and the count must be right, and nothing may follow
+//! `</robot>`. Every error names the file (or the bundled name given as `location`), the line
+//! or the link or joint, and the attribute.
+
+mod xml;
 
 use crate::error::{Error, Result};
 use crate::inertia::Inertia;
-use crate::model::{Findings, Joint, JointType, Model};
+use crate::model::{Findings, Joint, Model};
 use crate::spatial::Transform;
-use nalgebra::Vector3;
-use std::collections::{BTreeMap, HashMap};
+use nalgebra::{Quaternion, UnitQuaternion, Vector3};
+use std::collections::HashMap;
 use std::path::Path;
+use xml::{Kind, Origin, Robot};
+
+pub use xml::MAX_DEPTH;
 
 /// Loads a URDF file. The model is named after the `<robot name>`; errors name the file.
 pub fn load_urdf_file(path: &Path) -> Result<Model> {
@@ -52,143 +63,176 @@ pub fn load_urdf_file(path: &Path) -> Result<Model> {
 /// Loads a URDF document from a string. `location` (a file path or a bundled model's name)
 /// prefixes every error message.
 pub fn load_urdf_str(xml: &str, location: &str) -> Result<Model> {
-    let robot = parse(xml, location)?;
+    let robot = xml::read(xml, location)?;
     build(&robot, location)
 }
 
 /// Gravity of every URDF model, m/s², base frame.
 const GRAVITY: [f64; 3] = [0.0, 0.0, -9.81];
 
-fn parse(xml: &str, location: &str) -> Result<urdf_rs::Robot> {
-    // urdf-rs is not known to panic, but this loader promises not to panic on any input.
-    let parsed = std::panic::catch_unwind(|| urdf_rs::read_from_string(xml));
-    match parsed {
-        Ok(Ok(robot)) => Ok(robot),
-        Ok(Err(e)) => {
-            // urdf-rs rejects unknown joint types with a serde message that names no joint:
-            // find the joint ourselves to give the documented error.
-            if let Some((joint, kind)) = find_unknown_joint_type(xml) {
-                return Err(Error::UnsupportedJoint {
-                    location: location.to_string(),
-                    joint,
-                    kind,
-                });
-            }
-            Err(Error::Parse {
-                location: location.to_string(),
-                message: format!("not a valid URDF document: {e}"),
-            })
-        }
-        Err(_) => Err(Error::Parse {
-            location: location.to_string(),
-            message: "not a valid URDF document (the URDF parser failed)".to_string(),
-        }),
-    }
-}
-
-/// Joint types urdf-rs knows.
-const KNOWN_JOINT_TYPES: [&str; 7] = [
-    "revolute",
-    "continuous",
-    "prismatic",
-    "fixed",
-    "floating",
-    "planar",
-    "spherical",
-];
-
-/// A `<joint name=.. type=..>` tag whose type urdf-rs does not know (comments skipped).
-/// Only used to explain a parse failure, so a rough scan is enough.
-fn find_unknown_joint_type(xml: &str) -> Option<(String, String)> {
-    let mut rest = xml;
-    loop {
-        let tag = rest.find('<')?;
-        rest = &rest[tag..];
-        if let Some(after) = rest.strip_prefix("<!--") {
-            rest = &after[after.find("-->")? + 3..];
-            continue;
-        }
-        let end = rest.find('>')?;
-        let body = &rest[1..end];
-        rest = &rest[end..];
-        let Some(attrs) = body.strip_prefix("joint") else {
-            continue;
-        };
-        if !attrs.starts_with(|c: char| c.is_whitespace()) {
-            continue;
-        }
-        if let Some(kind) = attribute(attrs, "type") {
-            if !KNOWN_JOINT_TYPES.contains(&kind) {
-                let name = attribute(attrs, "name").unwrap_or("?");
-                return Some((name.to_string(), kind.to_string()));
-            }
-        }
-    }
-}
-
-/// The value of `name="..."` (or `'...'`) in a tag's attribute text.
-fn attribute<'a>(attrs: &'a str, name: &str) -> Option<&'a str> {
-    let mut rest = attrs;
-    while let Some(i) = rest.find(name) {
-        let before_ok = i == 0 || rest[..i].ends_with(|c: char| c.is_whitespace());
-        let after = rest[i + name.len()..].trim_start();
-        rest = &rest[i + name.len()..];
-        if !before_ok {
-            continue;
-        }
-        let Some(value) = after.strip_prefix('=') else {
-            continue;
-        };
-        let value = value.trim_start();
-        let quote = value.chars().next()?;
-        if quote != '"' && quote != '\'' {
-            continue;
-        }
-        let value = &value[1..];
-        return value.find(quote).map(|e| &value[..e]);
-    }
-    None
-}
-
-fn finite3(v: &[f64; 3]) -> bool {
-    v.iter().all(|x| x.is_finite())
-}
-
-/// The pose of a URDF `<origin>`, checked to be finite.
-fn origin_pose(o: &urdf_rs::Pose, location: &str, field: &str) -> Result<Transform> {
-    if !finite3(&o.xyz) || !finite3(&o.rpy) {
+/// The model of a URDF robot: index the links and joints, choose the root and Pinocchio's joint
+/// order, then build the joints and bodies, merging links across fixed joints.
+fn build(robot: &Robot, location: &str) -> Result<Model> {
+    let tree = Tree::index(robot, location)?;
+    let root = tree.root(robot, location)?;
+    let (order, reached) = tree.depth_first(root);
+    // Links the traversal did not reach hang in a loop of joints away from the root.
+    if let Some(l) = reached.iter().position(|r| !r) {
         return Err(Error::invalid(
-            location,
-            field,
-            format!("xyz and rpy must be finite, got xyz {:?} rpy {:?}", o.xyz.0, o.rpy.0),
+            format!("{location}: link `{}`", robot.links[l].name),
+            "parent",
+            format!(
+                "not connected to the root link `{}` (its joints form a loop)",
+                robot.links[root].name
+            ),
         ));
     }
-    Ok(Transform::from_xyz_rpy(o.xyz.0, o.rpy.0))
+    let (joints, bodies, mut findings) = merge(robot, &tree, root, &order, location)?;
+    findings.warnings.splice(0..0, robot.warnings.iter().cloned());
+    let name = if robot.name.is_empty() { location } else { &robot.name };
+    Model::with_findings_at(
+        name.to_string(),
+        location,
+        joints,
+        bodies,
+        Vector3::from(GRAVITY),
+        findings,
+    )
 }
 
-/// The link's mass properties in the link frame (checked).
-fn link_inertia(link: &urdf_rs::Link, location: &str) -> Result<Inertia> {
-    let loc = format!("{location}: link `{}`", link.name);
-    let inertial = &link.inertial;
-    let origin = origin_pose(&inertial.origin, &loc, "inertial.origin")?;
-    let t = &inertial.inertia;
-    let local = Inertia::new(
-        inertial.mass.value,
-        Vector3::zeros(),
-        Inertia::tensor(t.ixx, t.iyy, t.izz, t.ixy, t.iyz, t.ixz),
-    );
-    // Errors only: the warnings (triangle inequality) are reported once per body by Model::new.
-    local.validate(&loc)?;
-    Ok(local.transformed(&origin))
+/// The links and joints of a robot as a tree, by index.
+struct Tree {
+    /// Mass properties of every link in its own frame (checked).
+    link_inertia: Vec<Inertia>,
+    /// The joint whose child each link is (`None`: a root).
+    parent_joint: Vec<Option<usize>>,
+    /// The joints below each link, in byte-wise order of their names.
+    child_joints: Vec<Vec<usize>>,
+    /// Parent and child link of every joint.
+    ends: Vec<(usize, usize)>,
 }
 
-/// Two bodies welded together; unlike [`Inertia::combined`], keeps the rotational inertia of
-/// massless parts (their parallel-axis terms vanish).
-fn weld(a: &Inertia, b: &Inertia) -> Inertia {
-    if a.mass + b.mass == 0.0 {
-        Inertia::new(0.0, a.com, a.inertia + b.inertia)
-    } else {
-        a.combined(b)
+impl Tree {
+    /// Names unique, links exist, one parent joint per link, link inertias valid.
+    fn index(robot: &Robot, location: &str) -> Result<Tree> {
+        if robot.links.is_empty() {
+            return Err(Error::invalid(location, "link", "the robot has no <link>"));
+        }
+        let mut link_index: HashMap<&str, usize> = HashMap::with_capacity(robot.links.len());
+        for (i, l) in robot.links.iter().enumerate() {
+            if let Some(first) = link_index.insert(l.name.as_str(), i) {
+                return Err(Error::invalid(
+                    format!("{location}: link `{}`", l.name),
+                    "name",
+                    format!(
+                        "two links have this name (links {} and {} of the file)",
+                        first + 1,
+                        i + 1
+                    ),
+                ));
+            }
+        }
+        let link_inertia = robot
+            .links
+            .iter()
+            .map(|l| link_inertia(l, location))
+            .collect::<Result<Vec<_>>>()?;
+        let mut joint_names: HashMap<&str, usize> = HashMap::with_capacity(robot.joints.len());
+        let mut parent_joint: Vec<Option<usize>> = vec![None; robot.links.len()];
+        let mut child_joints: Vec<Vec<usize>> = vec![Vec::new(); robot.links.len()];
+        let mut ends = Vec::with_capacity(robot.joints.len());
+        for (ji, j) in robot.joints.iter().enumerate() {
+            let loc = format!("{location}: joint `{}`", j.name);
+            if let Some(first) = joint_names.insert(j.name.as_str(), ji) {
+                return Err(Error::invalid(
+                    loc,
+                    "name",
+                    format!(
+                        "two joints have this name (joints {} and {} of the file)",
+                        first + 1,
+                        ji + 1
+                    ),
+                ));
+            }
+            let find = |field: &str, link: &str| {
+                link_index
+                    .get(link)
+                    .copied()
+                    .ok_or_else(|| Error::invalid(&loc, field, format!("link `{link}` does not exist")))
+            };
+            let parent = find("parent", &j.parent)?;
+            let child = find("child", &j.child)?;
+            if let Some(other) = parent_joint[child] {
+                return Err(Error::invalid(
+                    loc,
+                    "child",
+                    format!(
+                        "link `{}` is already the child of joint `{}` (a link has at most one parent joint)",
+                        j.child, robot.joints[other].name
+                    ),
+                ));
+            }
+            parent_joint[child] = Some(ji);
+            child_joints[parent].push(ji);
+            ends.push((parent, child));
+        }
+        for c in &mut child_joints {
+            c.sort_unstable_by(|&a, &b| robot.joints[a].name.cmp(&robot.joints[b].name));
+        }
+        Ok(Tree {
+            link_inertia,
+            parent_joint,
+            child_joints,
+            ends,
+        })
+    }
+
+    /// The one link that is the child of no joint.
+    fn root(&self, robot: &Robot, location: &str) -> Result<usize> {
+        let roots: Vec<usize> = (0..robot.links.len())
+            .filter(|&l| self.parent_joint[l].is_none())
+            .collect();
+        match roots.as_slice() {
+            [r] => Ok(*r),
+            [] => Err(Error::invalid(
+                location,
+                "link",
+                "no root link: every link is the child of a joint (the joints form a loop)",
+            )),
+            many => {
+                let names: Vec<String> = many
+                    .iter()
+                    .take(5)
+                    .map(|&l| format!("`{}`", robot.links[l].name))
+                    .collect();
+                let more = if many.len() > 5 { ", ..." } else { "" };
+                Err(Error::invalid(
+                    location,
+                    "link",
+                    format!(
+                        "{} root links (links that are the child of no joint): {}{more}; exactly one is needed",
+                        many.len(),
+                        names.join(", ")
+                    ),
+                ))
+            }
+        }
+    }
+
+    /// Pinocchio's order: the joints depth-first from `root`, children by name (an explicit
+    /// stack: no recursion limit on long chains). Also which links were reached.
+    fn depth_first(&self, root: usize) -> (Vec<usize>, Vec<bool>) {
+        let mut order = Vec::with_capacity(self.ends.len());
+        let mut reached = vec![false; self.parent_joint.len()];
+        reached[root] = true;
+        let mut stack: Vec<usize> = self.child_joints[root].iter().rev().copied().collect();
+        while let Some(j) = stack.pop() {
+            let child = self.ends[j].1;
+            order.push(j);
+            reached[child] = true;
+            stack.extend(self.child_joints[child].iter().rev().copied());
+        }
+        (order, reached)
     }
 }
 
@@ -200,104 +244,15 @@ struct Attachment {
     pose: Transform,
 }
 
-fn build(robot: &urdf_rs::Robot, location: &str) -> Result<Model> {
-    if robot.links.is_empty() {
-        return Err(Error::invalid(location, "link", "the robot has no <link>"));
-    }
-
-    // Links by name, each checked once.
-    let mut link_index: HashMap<&str, usize> = HashMap::with_capacity(robot.links.len());
-    for (i, l) in robot.links.iter().enumerate() {
-        if link_index.insert(l.name.as_str(), i).is_some() {
-            return Err(Error::invalid(
-                format!("{location}: link `{}`", l.name),
-                "name",
-                "two links have this name",
-            ));
-        }
-    }
-    let link_inertias = robot
-        .links
-        .iter()
-        .map(|l| link_inertia(l, location))
-        .collect::<Result<Vec<_>>>()?;
-
-    // Joints: names unique, links exist, one parent joint per link; child joints per link in
-    // name order.
-    let mut joint_names: HashMap<&str, usize> = HashMap::with_capacity(robot.joints.len());
-    let mut parent_joint: Vec<Option<usize>> = vec![None; robot.links.len()];
-    let mut child_joints: Vec<BTreeMap<&str, usize>> = vec![BTreeMap::new(); robot.links.len()];
-    let mut joint_child = Vec::with_capacity(robot.joints.len());
-    for (ji, j) in robot.joints.iter().enumerate() {
-        let loc = format!("{location}: joint `{}`", j.name);
-        if joint_names.insert(j.name.as_str(), ji).is_some() {
-            return Err(Error::invalid(loc, "name", "two joints have this name"));
-        }
-        match j.joint_type {
-            urdf_rs::JointType::Revolute
-            | urdf_rs::JointType::Continuous
-            | urdf_rs::JointType::Prismatic
-            | urdf_rs::JointType::Fixed => {}
-            urdf_rs::JointType::Floating | urdf_rs::JointType::Planar | urdf_rs::JointType::Spherical => {
-                return Err(Error::UnsupportedJoint {
-                    location: location.to_string(),
-                    joint: j.name.clone(),
-                    kind: urdf_type_name(&j.joint_type).to_string(),
-                });
-            }
-        }
-        let parent = *link_index
-            .get(j.parent.link.as_str())
-            .ok_or_else(|| Error::invalid(&loc, "parent", format!("link `{}` does not exist", j.parent.link)))?;
-        let child = *link_index
-            .get(j.child.link.as_str())
-            .ok_or_else(|| Error::invalid(&loc, "child", format!("link `{}` does not exist", j.child.link)))?;
-        if let Some(other) = parent_joint[child] {
-            return Err(Error::invalid(
-                loc,
-                "child",
-                format!(
-                    "link `{}` is already the child of joint `{}` (a link has at most one parent joint)",
-                    j.child.link, robot.joints[other].name
-                ),
-            ));
-        }
-        parent_joint[child] = Some(ji);
-        child_joints[parent].insert(j.name.as_str(), ji);
-        joint_child.push(child);
-    }
-
-    // Exactly one root link.
-    let roots: Vec<usize> = (0..robot.links.len()).filter(|&l| parent_joint[l].is_none()).collect();
-    let root = match roots.as_slice() {
-        [r] => *r,
-        [] => {
-            return Err(Error::invalid(
-                location,
-                "link",
-                "no root link: every link is the child of a joint (the joints form a loop)",
-            ))
-        }
-        many => {
-            let names: Vec<String> = many
-                .iter()
-                .take(5)
-                .map(|&l| format!("`{}`", robot.links[l].name))
-                .collect();
-            let more = if many.len() > 5 { ", ..." } else { "" };
-            return Err(Error::invalid(
-                location,
-                "link",
-                format!(
-                    "{} root links (links that are the child of no joint): {}{more}; exactly one is needed",
-                    many.len(),
-                    names.join(", ")
-                ),
-            ));
-        }
-    };
-
-    // Depth-first traversal from the root (explicit stack: no recursion limit on long chains).
+/// The joints and bodies, visiting the joints in `order`: a moving joint starts a body, a fixed
+/// joint welds its child link into the body it hangs on (or drops it with the fixed base).
+fn merge(
+    robot: &Robot,
+    tree: &Tree,
+    root: usize,
+    order: &[usize],
+    location: &str,
+) -> Result<(Vec<Joint>, Vec<Inertia>, Findings)> {
     let mut attach: Vec<Option<Attachment>> = vec![None; robot.links.len()];
     attach[root] = Some(Attachment {
         body: None,
@@ -305,142 +260,131 @@ fn build(robot: &urdf_rs::Robot, location: &str) -> Result<Model> {
     });
     let mut joints: Vec<Joint> = Vec::new();
     let mut bodies: Vec<Inertia> = Vec::new();
-    let mut notes: Vec<String> = Vec::new();
-    let mut warnings: Vec<String> = Vec::new();
-    let mut stack: Vec<usize> = child_joints[root].values().rev().copied().collect();
-    while let Some(ji) = stack.pop() {
+    let mut findings = Findings::default();
+    for &ji in order {
         let j = &robot.joints[ji];
         let loc = format!("{location}: joint `{}`", j.name);
-        let parent_link = link_index[j.parent.link.as_str()];
-        let child = joint_child[ji];
-        // Parents are attached before their child joints are pushed.
-        let Some(up) = attach[parent_link] else {
-            return Err(Error::invalid(
-                loc,
-                "parent",
-                "internal error: parent link not attached",
-            ));
-        };
-        let origin = origin_pose(&j.origin, &loc, "origin")?;
-        let placement = up.pose.compose(&origin);
-        let here = match j.joint_type {
-            urdf_rs::JointType::Fixed => Attachment {
+        let (parent_link, child) = tree.ends[ji];
+        // The depth-first order attaches a parent link before its child joints.
+        let up = attach[parent_link].ok_or_else(|| Error::invalid(&loc, "parent", "internal error: not attached"))?;
+        let placement = up.pose.compose(&origin_transform(&j.origin, &loc, "origin")?);
+        let here = if j.kind == Kind::Fixed {
+            Attachment {
                 body: up.body,
                 pose: placement,
-            },
-            _ => {
-                let (kind, continuous) = match j.joint_type {
-                    urdf_rs::JointType::Prismatic => (JointType::Prismatic, false),
-                    urdf_rs::JointType::Continuous => (JointType::Revolute, true),
-                    _ => (JointType::Revolute, false),
-                };
-                let limits = if continuous {
-                    None
-                } else if j.limit == urdf_rs::JointLimit::default() {
-                    warnings.push(format!(
-                        "{loc}: {} joint without <limit>: loaded without position limits",
-                        urdf_type_name(&j.joint_type)
-                    ));
-                    None
-                } else if j.limit.lower.is_infinite() && j.limit.upper.is_infinite() {
-                    None
-                } else {
-                    Some((j.limit.lower, j.limit.upper))
-                };
-                let mimic = j.mimic.as_ref().map(|m| m.joint.clone());
-                if let Some(m) = &j.mimic {
-                    let mut how = Vec::new();
-                    if let Some(k) = m.multiplier {
-                        how.push(format!("multiplier {k}"));
-                    }
-                    if let Some(o) = m.offset {
-                        how.push(format!("offset {o}"));
-                    }
-                    let how = if how.is_empty() {
-                        String::new()
-                    } else {
-                        format!(" ({})", how.join(", "))
-                    };
-                    notes.push(format!(
-                        "joint `{}` mimics joint `{}`{how} in the URDF: treated as an independent joint, \
-                         as Pinocchio does by default",
-                        j.name, m.joint
-                    ));
-                }
-                let axis = Vector3::from(j.axis.xyz.0);
-                let mut joint = match kind {
-                    JointType::Revolute => Joint::revolute(j.name.clone(), up.body, placement, axis),
-                    JointType::Prismatic => Joint::prismatic(j.name.clone(), up.body, placement, axis),
-                };
-                if let Some((lower, upper)) = limits {
-                    joint = joint.with_limits(lower, upper);
-                }
-                if continuous {
-                    joint = joint.with_continuous();
-                }
-                if let Some(m) = mimic {
-                    joint = joint.with_mimic(m);
-                }
-                joints.push(joint);
-                bodies.push(Inertia::zero());
-                Attachment {
-                    body: Some(joints.len() - 1),
-                    pose: Transform::identity(),
-                }
+            }
+        } else {
+            joints.push(moving_joint(j, up.body, placement, &loc, &mut findings)?);
+            bodies.push(Inertia::zero());
+            Attachment {
+                body: Some(joints.len() - 1),
+                pose: Transform::identity(),
             }
         };
         if let Some(b) = here.body {
-            let part = link_inertias[child].transformed(&here.pose);
-            bodies[b] = weld(&bodies[b], &part);
+            bodies[b] = bodies[b].combined(&tree.link_inertia[child].transformed(&here.pose));
         }
         attach[child] = Some(here);
-        stack.extend(child_joints[child].values().rev().copied());
     }
-
-    // Links the traversal did not reach hang in a loop of joints away from the root.
-    if let Some(l) = (0..robot.links.len()).find(|&l| attach[l].is_none()) {
-        return Err(Error::invalid(
-            format!("{location}: link `{}`", robot.links[l].name),
-            "parent",
-            format!(
-                "not connected to the root link `{}` (its joints form a loop)",
-                robot.links[root].name
-            ),
-        ));
-    }
-
-    // Errors and the model's own warnings name the location (the file); the model the robot.
-    let name = if robot.name.is_empty() {
-        location
-    } else {
-        robot.name.as_str()
-    };
-    let findings = Findings { warnings, notes };
-    Model::with_findings_at(
-        name.to_string(),
-        location,
-        joints,
-        bodies,
-        Vector3::from(GRAVITY),
-        findings,
-    )
+    Ok((joints, bodies, findings))
 }
 
-fn urdf_type_name(t: &urdf_rs::JointType) -> &'static str {
-    match t {
-        urdf_rs::JointType::Revolute => "revolute",
-        urdf_rs::JointType::Continuous => "continuous",
-        urdf_rs::JointType::Prismatic => "prismatic",
-        urdf_rs::JointType::Fixed => "fixed",
-        urdf_rs::JointType::Floating => "floating",
-        urdf_rs::JointType::Planar => "planar",
-        urdf_rs::JointType::Spherical => "spherical",
+/// A revolute, continuous or prismatic joint, with its limits and mimic findings.
+fn moving_joint(
+    j: &xml::Joint,
+    parent: Option<usize>,
+    placement: Transform,
+    loc: &str,
+    findings: &mut Findings,
+) -> Result<Joint> {
+    let axis = Vector3::from(j.axis);
+    let mut joint = match j.kind {
+        Kind::Prismatic => Joint::prismatic(&j.name, parent, placement, axis),
+        _ => Joint::revolute(&j.name, parent, placement, axis),
+    };
+    match (j.kind, j.limit) {
+        (Kind::Continuous, _) => joint = joint.with_continuous(),
+        (_, None) => findings.warnings.push(format!(
+            "{loc}: {} joint without <limit>: loaded without position limits",
+            j.kind.name()
+        )),
+        (_, Some((lower, upper))) => {
+            if let Some((lower, upper)) = crate::model::checked_limits(loc, "limit", lower, upper)? {
+                joint = joint.with_limits(lower, upper);
+            }
+        }
     }
+    if let Some(m) = &j.mimic {
+        let mut how = Vec::new();
+        if let Some(k) = m.multiplier {
+            how.push(format!("multiplier {k}"));
+        }
+        if let Some(o) = m.offset {
+            how.push(format!("offset {o}"));
+        }
+        let how = if how.is_empty() {
+            String::new()
+        } else {
+            format!(" ({})", how.join(", "))
+        };
+        findings.notes.push(format!(
+            "joint `{}` mimics joint `{}`{how} in the URDF: treated as an independent joint, \
+             as Pinocchio does by default",
+            j.name, m.joint
+        ));
+        joint = joint.with_mimic(&m.joint);
+    }
+    Ok(joint)
+}
+
+/// The transform of a URDF `<origin>`, checked to be finite (and `quat_xyzw` non-zero).
+fn origin_transform(o: &Origin, location: &str, field: &str) -> Result<Transform> {
+    let finite = |v: &[f64]| v.iter().all(|x| x.is_finite());
+    if !finite(&o.xyz) || !finite(&o.rpy) {
+        return Err(Error::invalid(
+            location,
+            field,
+            format!("xyz and rpy must be finite, got xyz {:?} rpy {:?}", o.xyz, o.rpy),
+        ));
+    }
+    let Some([x, y, z, w]) = o.quat_xyzw else {
+        return Ok(Transform::from_xyz_rpy(o.xyz, o.rpy));
+    };
+    let largest = [x, y, z, w].iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    if !finite(&[x, y, z, w]) || largest == 0.0 {
+        return Err(Error::invalid(
+            location,
+            format!("{field}.quat_xyzw"),
+            format!("must be a finite non-zero quaternion, got {:?}", [x, y, z, w]),
+        ));
+    }
+    // Scaled first so that the norm cannot overflow.
+    let q = UnitQuaternion::from_quaternion(Quaternion::new(w, x, y, z) / largest);
+    Ok(Transform::new(*q.to_rotation_matrix().matrix(), Vector3::from(o.xyz)))
+}
+
+/// The link's mass properties in the link frame (checked).
+fn link_inertia(link: &xml::Link, location: &str) -> Result<Inertia> {
+    let Some(inertial) = &link.inertial else {
+        return Ok(Inertia::zero());
+    };
+    let loc = format!("{location}: link `{}`", link.name);
+    let origin = origin_transform(&inertial.origin, &loc, "inertial.origin")?;
+    let [ixx, iyy, izz, ixy, iyz, ixz] = inertial.inertia;
+    let local = Inertia::new(
+        inertial.mass,
+        Vector3::zeros(),
+        Inertia::tensor(ixx, iyy, izz, ixy, iyz, ixz),
+    );
+    // Errors only: the warnings (triangle inequality) are reported once per body by Model::new.
+    local.validate(&loc)?;
+    Ok(local.transformed(&origin))
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::JointType;
     use nalgebra::Matrix3;
 
     const INERTIAL: &str =
@@ -780,7 +724,7 @@ mod tests {
             // lower > upper
             (
                 robot(&[link("a"), link("b"), joint("jl", "revolute", "a", "b").replace(r#"lower="-1""#, r#"lower="2""#)]),
-                &["jl", "limits"],
+                &["jl", "field `limit`", "lower 2"],
             ),
             // non-finite origin
             (
@@ -855,18 +799,6 @@ mod tests {
             "\u{0}\u{feff}",
         ] {
             let _ = load_urdf_str(s, "garbage");
-            let _ = find_unknown_joint_type(s);
         }
-    }
-
-    #[test]
-    fn attribute_scan() {
-        assert_eq!(attribute(r#" name="a" type='ball'"#, "type"), Some("ball"));
-        assert_eq!(attribute(r#" xtype="x" type = "b""#, "type"), Some("b"));
-        assert_eq!(attribute(r#" name="a""#, "type"), None);
-        assert_eq!(
-            find_unknown_joint_type(r#"<!-- <joint name="c" type="weird"> --><joint name="j" type="ball">"#),
-            Some(("j".to_string(), "ball".to_string()))
-        );
     }
 }
