@@ -7,7 +7,9 @@ use std::path::Path;
 
 /// A model bundled with rodyn.
 pub struct Bundled {
+    /// The name to load it by (`rodyn info ur5`, [`bundled`]).
     pub name: &'static str,
+    /// One line on what the robot is and where the file comes from.
     pub description: &'static str,
     source: Source,
 }
@@ -72,14 +74,17 @@ pub fn bundled(name: &str) -> Option<Result<Model>> {
     })
 }
 
-/// A bundled model by name, or a model file: `.urdf` (URDF) or `.toml` (DH table).
+/// A bundled model by name, or a model file: `.urdf` or `.xml` (URDF), `.toml` (DH table); the
+/// extension in any case.
 pub fn load_model(spec: &str) -> Result<Model> {
     if let Some(m) = bundled(spec) {
         return m;
     }
     let path = Path::new(spec);
-    match path.extension().and_then(|e| e.to_str()) {
-        Some("urdf") | Some("URDF") | Some("xml") => crate::urdf::load_urdf_file(path),
+    // Extensions match whatever their case (`.URDF`, `.Toml`).
+    let extension = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    match extension.as_deref() {
+        Some("urdf" | "xml") => crate::urdf::load_urdf_file(path),
         Some("toml") => crate::dh::load_dh_file(path),
         _ => {
             let names: Vec<&str> = MODELS.iter().map(|b| b.name).collect();

@@ -28,25 +28,27 @@
 
 use crate::error::{Error, Result};
 use crate::inertia::{Axis, Inertia, Shape};
-use crate::model::{Joint, JointType, Model};
+use crate::model::{checked_limits, Findings, Joint, JointType, Model};
 use crate::spatial::Transform;
 use nalgebra::{Matrix3, Vector3};
 use serde::Deserialize;
 use std::path::Path;
 
+/// A DH table file, as written.
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct DhFile {
     name: Option<String>,
-    convention: String,
+    convention: Convention,
     gravity: Option<[f64; 3]>,
     links: Vec<DhLink>,
 }
 
+/// One `[[links]]` entry, as written.
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct DhLink {
-    joint: String,
+    joint: DhJoint,
     name: Option<String>,
     a: f64,
     alpha: f64,
@@ -54,29 +56,160 @@ struct DhLink {
     theta: f64,
     mass: f64,
     com: Option<[f64; 3]>,
-    inertia: Option<toml::Value>,
-    shape: Option<toml::Value>,
+    inertia: Option<Tensor>,
+    shape: Option<ShapeSpec>,
     qlim: Option<[f64; 2]>,
 }
 
-/// Which DH convention a table is written in.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+/// `joint = "revolute"` or `"prismatic"`: the joints a DH row can describe.
+#[derive(Deserialize)]
+#[serde(try_from = "String")]
+enum DhJoint {
+    Revolute,
+    Prismatic,
+}
+
+impl TryFrom<String> for DhJoint {
+    type Error = String;
+    fn try_from(s: String) -> std::result::Result<Self, String> {
+        match s.as_str() {
+            "revolute" => Ok(DhJoint::Revolute),
+            "prismatic" => Ok(DhJoint::Prismatic),
+            other => Err(format!(
+                "unsupported joint type `{}`: a DH row has a \"revolute\" or a \"prismatic\" joint",
+                shorten(other)
+            )),
+        }
+    }
+}
+
+/// `inertia = [Ixx, Iyy, Izz, Ixy, Iyz, Ixz]` or a 3×3 nested array (kg·m²).
+#[derive(Deserialize)]
+#[serde(try_from = "toml::Value")]
+struct Tensor(Matrix3<f64>);
+
+impl TryFrom<toml::Value> for Tensor {
+    type Error = String;
+    fn try_from(v: toml::Value) -> std::result::Result<Self, String> {
+        let bad = || {
+            format!(
+                "must be [Ixx, Iyy, Izz, Ixy, Iyz, Ixz] or a 3×3 nested array of numbers (kg m^2), got {}",
+                shorten(&v.to_string())
+            )
+        };
+        let num = |x: &toml::Value| x.as_float().or_else(|| x.as_integer().map(|i| i as f64));
+        let arr = v.as_array().ok_or_else(bad)?;
+        if arr.len() == 6 {
+            let mut x = [0.0; 6];
+            for (k, e) in arr.iter().enumerate() {
+                x[k] = num(e).ok_or_else(bad)?;
+            }
+            Ok(Tensor(Inertia::tensor(x[0], x[1], x[2], x[3], x[4], x[5])))
+        } else if arr.len() == 3 {
+            let mut m = Matrix3::zeros();
+            for (r, row) in arr.iter().enumerate() {
+                let row = row.as_array().filter(|r| r.len() == 3).ok_or_else(bad)?;
+                for (c, e) in row.iter().enumerate() {
+                    m[(r, c)] = num(e).ok_or_else(bad)?;
+                }
+            }
+            Ok(Tensor(m))
+        } else {
+            Err(bad())
+        }
+    }
+}
+
+/// `shape = { kind = "cylinder" | "box" | "rod", ... }`, dimensions in m.
+#[derive(Deserialize)]
+#[serde(tag = "kind", rename_all = "lowercase", deny_unknown_fields)]
+enum ShapeSpec {
+    Cylinder {
+        radius: f64,
+        length: f64,
+        axis: AxisName,
+    },
+    Box {
+        width: f64,
+        height: f64,
+        length: f64,
+        axis: AxisName,
+    },
+    Rod {
+        length: f64,
+        axis: AxisName,
+    },
+}
+
+/// `axis = "x" | "-x" | "y" | "-y" | "z" | "-z"`.
+#[derive(Deserialize)]
+#[serde(try_from = "String")]
+struct AxisName(Axis);
+
+impl TryFrom<String> for AxisName {
+    type Error = String;
+    fn try_from(s: String) -> std::result::Result<Self, String> {
+        Axis::parse(&s).map(AxisName).ok_or_else(|| {
+            format!(
+                "must be one of \"x\", \"-x\", \"y\", \"-y\", \"z\", \"-z\", got \"{}\"",
+                shorten(&s)
+            )
+        })
+    }
+}
+
+impl From<ShapeSpec> for Shape {
+    fn from(s: ShapeSpec) -> Shape {
+        match s {
+            ShapeSpec::Cylinder { radius, length, axis } => Shape::Cylinder {
+                radius,
+                length,
+                axis: axis.0,
+            },
+            ShapeSpec::Box {
+                width,
+                height,
+                length,
+                axis,
+            } => Shape::Box {
+                width,
+                height,
+                length,
+                axis: axis.0,
+            },
+            ShapeSpec::Rod { length, axis } => Shape::Rod { length, axis: axis.0 },
+        }
+    }
+}
+
+/// Which DH convention a table is written in (`convention = "standard"` or `"modified"`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Convention {
+    /// Denavit–Hartenberg: A_i = Rz(θ) Tz(d) Tx(a) Rx(α), joint i about/along z_{i−1}.
     Standard,
+    /// Craig: A_i = Rx(α) Tx(a) Rz(θ) Tz(d), joint i about/along z_i.
     Modified,
 }
 
 /// One row of a DH table, with its body.
 #[derive(Clone, Debug)]
 pub struct DhRow {
+    /// Joint name.
     pub name: String,
+    /// Revolute (θ varies) or prismatic (d varies).
     pub kind: JointType,
+    /// Link length a, m.
     pub a: f64,
+    /// Link twist α, rad.
     pub alpha: f64,
+    /// Link offset d, m (a prismatic joint's variable is added to it).
     pub d: f64,
+    /// Joint angle θ, rad (a revolute joint's variable is added to it).
     pub theta: f64,
     /// The link's mass properties in DH frame i.
     pub inertia: Inertia,
+    /// Position limits (rad or m), if any.
     pub limits: Option<(f64, f64)>,
 }
 
@@ -93,29 +226,7 @@ pub fn load_dh_file(path: &Path) -> Result<Model> {
 /// Reads a DH model from TOML text; `location` names the source in error messages and
 /// `default_name` is used when the file has no `name`.
 pub fn load_dh_str(text: &str, location: &str, default_name: &str) -> Result<Model> {
-    let file: DhFile = toml::from_str(text).map_err(|e| Error::Parse {
-        location: location.to_string(),
-        message: e.to_string().trim_end().to_string(),
-    })?;
-    let convention = match file.convention.as_str() {
-        "standard" => Convention::Standard,
-        "modified" => Convention::Modified,
-        other => {
-            return Err(Error::invalid(
-                location,
-                "convention",
-                format!("must be \"standard\" or \"modified\", got \"{other}\""),
-            ))
-        }
-    };
-    let gravity = Vector3::from(file.gravity.unwrap_or([0.0, 0.0, -9.81]));
-    if gravity.iter().any(|g| !g.is_finite()) {
-        return Err(Error::invalid(
-            location,
-            "gravity",
-            format!("must be finite, got {:?}", gravity.as_slice()),
-        ));
-    }
+    let file = parse(text, location)?;
     if file.links.is_empty() {
         return Err(Error::invalid(
             location,
@@ -123,42 +234,55 @@ pub fn load_dh_str(text: &str, location: &str, default_name: &str) -> Result<Mod
             "at least one [[links]] entry is needed",
         ));
     }
-    let mut rows = Vec::with_capacity(file.links.len());
-    for (i, l) in file.links.iter().enumerate() {
+    let mut rows: Vec<DhRow> = Vec::with_capacity(file.links.len());
+    for (i, l) in file.links.into_iter().enumerate() {
         let loc = format!("{location}: links[{i}]");
-        rows.push(parse_link(l, i, &loc)?);
+        let row = checked_row(l, i, &loc)?;
+        if let Some(first) = rows.iter().position(|r| r.name == row.name) {
+            return Err(Error::invalid(
+                loc,
+                "name",
+                format!(
+                    "joint name `{}` is already the name of links[{first}]",
+                    shorten(&row.name)
+                ),
+            ));
+        }
+        rows.push(row);
     }
     let name = file.name.unwrap_or_else(|| default_name.to_string());
-    build_dh_model(&name, convention, &rows, gravity)
+    let gravity = Vector3::from(file.gravity.unwrap_or([0.0, 0.0, -9.81]));
+    build_at(&name, location, file.convention, &rows, gravity)
 }
 
-fn parse_link(l: &DhLink, i: usize, loc: &str) -> Result<DhRow> {
-    let kind = match l.joint.as_str() {
-        "revolute" => JointType::Revolute,
-        "prismatic" => JointType::Prismatic,
-        other => {
-            return Err(Error::UnsupportedJoint {
-                location: loc.to_string(),
-                joint: l.name.clone().unwrap_or_else(|| format!("joint{}", i + 1)),
-                kind: other.to_string(),
-            })
+/// The TOML text deserialised; errors name the entry (`links[2].shape`), the line and column,
+/// with long values and source lines cut.
+fn parse(text: &str, location: &str) -> Result<DhFile> {
+    serde_path_to_error::deserialize(toml::Deserializer::new(text)).map_err(|e| {
+        let path = e.path().to_string();
+        let e = e.into_inner();
+        let location = match path.as_str() {
+            "" | "." => location.to_string(),
+            _ => format!("{location}: {path}"),
+        };
+        let mut message = shorten_message(e.message().trim_end());
+        if let Some(span) = e.span() {
+            message = format!("{message} ({})", source_excerpt(text, span.start));
         }
-    };
+        Error::Parse { location, message }
+    })
+}
+
+/// One entry checked (every message names `links[i]` and the field) and turned into a row.
+fn checked_row(l: DhLink, i: usize, loc: &str) -> Result<DhRow> {
     for (field, v) in [("a", l.a), ("alpha", l.alpha), ("d", l.d), ("theta", l.theta)] {
         if !v.is_finite() {
             return Err(Error::invalid(loc, field, format!("must be finite, got {v}")));
         }
     }
-    if !(l.mass.is_finite() && l.mass >= 0.0) {
-        return Err(Error::invalid(
-            loc,
-            "mass",
-            format!("must be finite and ≥ 0 kg, got {}", l.mass),
-        ));
-    }
-    let inertia = match (&l.shape, &l.com, &l.inertia) {
+    let inertia = match (l.shape, l.com, l.inertia) {
         (Some(shape), None, None) => {
-            let shape = parse_shape(shape, loc)?;
+            let shape = Shape::from(shape);
             shape.validate(loc)?;
             shape.inertia(l.mass)
         }
@@ -169,33 +293,24 @@ fn parse_link(l: &DhLink, i: usize, loc: &str) -> Result<DhRow> {
                 "give either `shape` or `com` + `inertia`, not both",
             ))
         }
-        (None, com, inertia) => {
-            let com = Vector3::from(com.unwrap_or([0.0; 3]));
-            let tensor = match inertia {
-                Some(v) => parse_inertia(v, loc)?,
-                None => Matrix3::zeros(),
-            };
-            Inertia::new(l.mass, com, tensor)
-        }
+        (None, com, tensor) => Inertia::new(
+            l.mass,
+            Vector3::from(com.unwrap_or([0.0; 3])),
+            tensor.map_or_else(Matrix3::zeros, |t| t.0),
+        ),
     };
     // Errors here point at the TOML entry; the triangle-inequality warning comes from Model::new.
     inertia.validate(loc)?;
     let limits = match l.qlim {
-        Some([lo, hi]) => {
-            if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
-                return Err(Error::invalid(
-                    loc,
-                    "qlim",
-                    format!("must be [lower, upper] with lower ≤ upper, got [{lo}, {hi}]"),
-                ));
-            }
-            Some((lo, hi))
-        }
+        Some([lower, upper]) => checked_limits(loc, "qlim", lower, upper)?,
         None => None,
     };
     Ok(DhRow {
-        name: l.name.clone().unwrap_or_else(|| format!("joint{}", i + 1)),
-        kind,
+        name: l.name.unwrap_or_else(|| format!("joint{}", i + 1)),
+        kind: match l.joint {
+            DhJoint::Revolute => JointType::Revolute,
+            DhJoint::Prismatic => JointType::Prismatic,
+        },
         a: l.a,
         alpha: l.alpha,
         d: l.d,
@@ -205,110 +320,63 @@ fn parse_link(l: &DhLink, i: usize, loc: &str) -> Result<DhRow> {
     })
 }
 
-fn parse_inertia(v: &toml::Value, loc: &str) -> Result<Matrix3<f64>> {
-    let bad = || {
-        Error::invalid(
-            loc,
-            "inertia",
-            format!("must be [Ixx, Iyy, Izz, Ixy, Iyz, Ixz] or a 3×3 nested array of numbers (kg m^2), got {v}"),
-        )
-    };
-    let num = |x: &toml::Value| x.as_float().or_else(|| x.as_integer().map(|i| i as f64));
-    let arr = v.as_array().ok_or_else(bad)?;
-    if arr.len() == 6 {
-        let mut x = [0.0; 6];
-        for (k, e) in arr.iter().enumerate() {
-            x[k] = num(e).ok_or_else(bad)?;
-        }
-        Ok(Inertia::tensor(x[0], x[1], x[2], x[3], x[4], x[5]))
-    } else if arr.len() == 3 {
-        let mut m = Matrix3::zeros();
-        for (r, row) in arr.iter().enumerate() {
-            let row = row.as_array().filter(|r| r.len() == 3).ok_or_else(bad)?;
-            for (c, e) in row.iter().enumerate() {
-                m[(r, c)] = num(e).ok_or_else(bad)?;
-            }
-        }
-        Ok(m)
-    } else {
-        Err(bad())
+/// Longest value or message echoed in an error, in characters.
+const MAX_ECHO: usize = 80;
+
+/// At most [`MAX_ECHO`] characters of `s`, with the full length said when cut.
+fn shorten(s: &str) -> String {
+    match s.char_indices().nth(MAX_ECHO) {
+        None => s.to_string(),
+        Some((cut, _)) => format!("{}... ({} bytes)", &s[..cut], s.len()),
     }
 }
 
-fn parse_shape(v: &toml::Value, loc: &str) -> Result<Shape> {
-    let table = v.as_table().ok_or_else(|| {
-        Error::invalid(
-            loc,
-            "shape",
-            format!("must be a table such as {{ kind = \"rod\", length = 1.0, axis = \"-x\" }}, got {v}"),
-        )
-    })?;
-    let get = |key: &str| -> Result<f64> {
-        let x = table
-            .get(key)
-            .ok_or_else(|| Error::invalid(loc, format!("shape.{key}"), "is missing"))?;
-        x.as_float()
-            .or_else(|| x.as_integer().map(|i| i as f64))
-            .ok_or_else(|| Error::invalid(loc, format!("shape.{key}"), format!("must be a number (m), got {x}")))
-    };
-    let kind = table
-        .get("kind")
-        .and_then(|k| k.as_str())
-        .ok_or_else(|| Error::invalid(loc, "shape.kind", "must be \"cylinder\", \"box\" or \"rod\""))?;
-    let axis_str = table.get("axis").and_then(|a| a.as_str()).ok_or_else(|| {
-        Error::invalid(
-            loc,
-            "shape.axis",
-            "must be one of \"x\", \"-x\", \"y\", \"-y\", \"z\", \"-z\"",
-        )
-    })?;
-    let axis = Axis::parse(axis_str).ok_or_else(|| {
-        Error::invalid(
-            loc,
-            "shape.axis",
-            format!("must be one of \"x\", \"-x\", \"y\", \"-y\", \"z\", \"-z\", got \"{axis_str}\""),
-        )
-    })?;
-    let allowed: &[&str] = match kind {
-        "cylinder" => &["kind", "axis", "radius", "length"],
-        "box" => &["kind", "axis", "width", "height", "length"],
-        "rod" => &["kind", "axis", "length"],
-        other => {
-            return Err(Error::invalid(
-                loc,
-                "shape.kind",
-                format!("must be \"cylinder\", \"box\" or \"rod\", got \"{other}\""),
-            ))
-        }
-    };
-    if let Some(extra) = table.keys().find(|k| !allowed.contains(&k.as_str())) {
-        return Err(Error::invalid(
-            loc,
-            format!("shape.{extra}"),
-            format!("is not a field of a {kind} shape (fields: {})", allowed.join(", ")),
-        ));
+/// A deserialiser message, which may quote a whole value: at most twice [`MAX_ECHO`].
+fn shorten_message(s: &str) -> String {
+    match s.char_indices().nth(2 * MAX_ECHO) {
+        None => s.to_string(),
+        Some((cut, _)) => format!("{}... ({} bytes)", &s[..cut], s.len()),
     }
-    Ok(match kind {
-        "cylinder" => Shape::Cylinder {
-            radius: get("radius")?,
-            length: get("length")?,
-            axis,
-        },
-        "box" => Shape::Box {
-            width: get("width")?,
-            height: get("height")?,
-            length: get("length")?,
-            axis,
-        },
-        _ => Shape::Rod {
-            length: get("length")?,
-            axis,
-        },
-    })
 }
 
-/// Builds the model of a DH table.
+/// "line L, column C: `the line`", the line cut to [`MAX_ECHO`] characters around the column.
+fn source_excerpt(text: &str, offset: usize) -> String {
+    let offset = (0..=offset.min(text.len()))
+        .rev()
+        .find(|&o| text.is_char_boundary(o))
+        .unwrap_or(0);
+    let start = text[..offset].rfind('\n').map_or(0, |p| p + 1);
+    let end = text[offset..].find('\n').map_or(text.len(), |p| offset + p);
+    let line = 1 + text[..start].matches('\n').count();
+    let column = 1 + text[start..offset].chars().count();
+    let source: Vec<char> = text[start..end].trim_end_matches('\r').chars().collect();
+    let from = (column - 1)
+        .saturating_sub(MAX_ECHO / 2)
+        .min(source.len().saturating_sub(MAX_ECHO));
+    let to = (from + MAX_ECHO).min(source.len());
+    let mut shown: String = source[from..to].iter().collect();
+    if from > 0 {
+        shown.insert_str(0, "...");
+    }
+    if to < source.len() {
+        shown.push_str("...");
+    }
+    format!("line {line}, column {column}: `{shown}`")
+}
+
+/// Builds the model of a DH table (checked by [`Model::new`]; messages name the model).
 pub fn build_dh_model(name: &str, convention: Convention, rows: &[DhRow], gravity: Vector3<f64>) -> Result<Model> {
+    build_at(name, name, convention, rows, gravity)
+}
+
+/// [`build_dh_model`] with messages naming `location` (the file).
+fn build_at(
+    name: &str,
+    location: &str,
+    convention: Convention,
+    rows: &[DhRow],
+    gravity: Vector3<f64>,
+) -> Result<Model> {
     let mut joints = Vec::with_capacity(rows.len());
     let mut bodies = Vec::with_capacity(rows.len());
     for (i, r) in rows.iter().enumerate() {
@@ -336,5 +404,5 @@ pub fn build_dh_model(name: &str, convention: Convention, rows: &[DhRow], gravit
         joints.push(joint);
         bodies.push(body);
     }
-    Model::new(name, joints, bodies, gravity)
+    Model::with_findings_at(name.to_string(), location, joints, bodies, gravity, Findings::default())
 }

@@ -472,22 +472,26 @@ fn number(element: &str, attr: &str, value: &str) -> std::result::Result<f64, St
 
 /// Exactly `N` whitespace-separated numbers.
 fn numbers<const N: usize>(element: &str, attr: &str, value: &str) -> std::result::Result<[f64; N], String> {
-    let count = value.split_whitespace().count();
-    if count != N {
-        return Err(format!(
-            "{element} {attr}=\"{}\": expected {N} numbers, got {count}",
-            shorten(value)
-        ));
-    }
     let mut out = [0.0; N];
-    for (x, token) in out.iter_mut().zip(value.split_whitespace()) {
-        *x = token.parse().map_err(|_| {
+    let mut count = 0;
+    for token in value.split_whitespace() {
+        let x: f64 = token.parse().map_err(|_| {
             format!(
                 "{element} {attr}=\"{}\": `{}` is not a number",
                 shorten(value),
                 shorten(token)
             )
         })?;
+        if let Some(slot) = out.get_mut(count) {
+            *slot = x;
+        }
+        count += 1;
+    }
+    if count != N {
+        return Err(format!(
+            "{element} {attr}=\"{}\": expected {N} numbers, got {count}",
+            shorten(value)
+        ));
     }
     Ok(out)
 }
