@@ -24,15 +24,22 @@ pub struct Inertia {
 /// Along which axis of the link frame a shape extends from the frame origin.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Axis {
+    /// +x
     PosX,
+    /// −x
     NegX,
+    /// +y
     PosY,
+    /// −y
     NegY,
+    /// +z
     PosZ,
+    /// −z
     NegZ,
 }
 
 impl Axis {
+    /// `"x"` (or `"+x"`), `"-x"`, `"y"`, `"-y"`, `"z"`, `"-z"`; anything else is `None`.
     pub fn parse(s: &str) -> Option<Axis> {
         Some(match s {
             "x" | "+x" => Axis::PosX,
@@ -61,17 +68,33 @@ impl Axis {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Shape {
     /// Circular cross-section of `radius` (the lecture's Case 2).
-    Cylinder { radius: f64, length: f64, axis: Axis },
+    Cylinder {
+        /// m
+        radius: f64,
+        /// m, along `axis`
+        length: f64,
+        /// The direction the link extends in from the frame origin.
+        axis: Axis,
+    },
     /// Rectangular cross-section `width` × `height` (the lecture's Case 1): `width` and `height`
     /// lie along the two other axes in x, y, z order.
     Box {
+        /// m, along the first of the two other axes
         width: f64,
+        /// m, along the second of the two other axes
         height: f64,
+        /// m, along `axis`
         length: f64,
+        /// The direction the link extends in from the frame origin.
         axis: Axis,
     },
     /// Slender link: the limit of either shape as its cross-section goes to zero.
-    Rod { length: f64, axis: Axis },
+    Rod {
+        /// m, along `axis`
+        length: f64,
+        /// The direction the link extends in from the frame origin.
+        axis: Axis,
+    },
 }
 
 impl Shape {
@@ -135,6 +158,7 @@ impl Shape {
 }
 
 impl Inertia {
+    /// No mass, no rotational inertia.
     pub fn zero() -> Self {
         Inertia {
             mass: 0.0,
@@ -143,6 +167,7 @@ impl Inertia {
         }
     }
 
+    /// Mass (kg), centre of mass (m, body frame) and the tensor about the COM (kg·m²).
     pub fn new(mass: f64, com: Vector3<f64>, inertia: Matrix3<f64>) -> Self {
         Inertia { mass, com, inertia }
     }

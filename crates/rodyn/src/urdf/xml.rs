@@ -16,13 +16,18 @@ pub const MAX_DEPTH: usize = 256;
 /// The joint types rodyn models.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Kind {
+    /// `revolute`: about the axis, within limits.
     Revolute,
+    /// `continuous`: revolute without limits.
     Continuous,
+    /// `prismatic`: along the axis.
     Prismatic,
+    /// `fixed`: no motion; the child link is welded to the parent.
     Fixed,
 }
 
 impl Kind {
+    /// The URDF spelling.
     pub fn name(self) -> &'static str {
         match self {
             Kind::Revolute => "revolute",
@@ -36,8 +41,11 @@ impl Kind {
 /// An `<origin>`: `xyz` (m), `rpy` (rad) or, from URDF 1.1 on, `quat_xyzw`.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Origin {
+    /// Translation, m.
     pub xyz: [f64; 3],
+    /// Roll, pitch, yaw, rad: R = Rz(yaw) Ry(pitch) Rx(roll).
     pub rpy: [f64; 3],
+    /// A quaternion (x, y, z, w), not necessarily normalised, instead of `rpy`.
     pub quat_xyzw: Option<[f64; 4]>,
 }
 
@@ -45,44 +53,63 @@ pub struct Origin {
 /// as `[ixx, iyy, izz, ixy, iyz, ixz]`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Inertial {
+    /// The inertial frame in the link frame.
     pub origin: Origin,
+    /// kg
     pub mass: f64,
+    /// `[ixx, iyy, izz, ixy, iyz, ixz]`, kg·m².
     pub inertia: [f64; 6],
 }
 
 /// A `<link>`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Link {
+    /// `name`
     pub name: String,
+    /// `<inertial>`, if any (none: a massless link).
     pub inertial: Option<Inertial>,
 }
 
 /// A `<mimic>`.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Mimic {
+    /// The mimicked joint.
     pub joint: String,
+    /// `multiplier`, if given.
     pub multiplier: Option<f64>,
+    /// `offset`, if given.
     pub offset: Option<f64>,
 }
 
 /// A `<joint>`. `limit` is `(lower, upper)` of a `<limit>` element, if there is one.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Joint {
+    /// `name`
     pub name: String,
+    /// `type`
     pub kind: Kind,
+    /// The joint frame in the parent link frame.
     pub origin: Origin,
+    /// `<parent link>`
     pub parent: String,
+    /// `<child link>`
     pub child: String,
+    /// `<axis xyz>` as written, (1, 0, 0) when absent.
     pub axis: [f64; 3],
+    /// `<limit lower upper>`, rad or m.
     pub limit: Option<(f64, f64)>,
+    /// `<mimic>`, if any.
     pub mimic: Option<Mimic>,
 }
 
 /// The parts of a `<robot>` rodyn uses, in document order.
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct Robot {
+    /// `<robot name>` (empty when absent).
     pub name: String,
+    /// Every `<link>`.
     pub links: Vec<Link>,
+    /// Every `<joint>`.
     pub joints: Vec<Joint>,
     /// Non-fatal findings (e.g. `quat_xyzw` in a URDF 1.0 document, ignored as urdfdom does).
     pub warnings: Vec<String>,
