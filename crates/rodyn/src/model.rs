@@ -358,6 +358,100 @@ pub(crate) fn checked_limits(location: &str, field: &str, lower: f64, upper: f64
 }
 
 #[cfg(test)]
+mod check_tests {
+    use super::*;
+
+    #[test]
+    fn unit_axis_normalises_any_finite_non_zero_vector() {
+        let s = std::f64::consts::FRAC_1_SQRT_2;
+        for (v, want) in [
+            (Vector3::new(0.0, -3.0, 4.0), Vector3::new(0.0, -0.6, 0.8)),
+            (Vector3::new(1e200, 1e200, 0.0), Vector3::new(s, s, 0.0)),
+            (Vector3::new(-f64::MAX, 0.0, f64::MAX), Vector3::new(-s, 0.0, s)),
+            (Vector3::new(0.0, 3e-300, 4e-300), Vector3::new(0.0, 0.6, 0.8)),
+            (Vector3::new(5e-324, 0.0, 0.0), Vector3::x()),
+        ] {
+            let u = unit_axis("m", "axis", &v).unwrap();
+            assert!((u - want).norm() < 1e-15, "{v:?} -> {u:?}");
+        }
+        // Ordinary axes are the plain quotient, bit for bit.
+        let v = Vector3::new(0.3, -0.2, 0.9);
+        assert_eq!(unit_axis("m", "axis", &v).unwrap(), v / v.norm());
+        for bad in [
+            Vector3::zeros(),
+            Vector3::new(f64::NAN, 1.0, 0.0),
+            Vector3::new(0.0, f64::INFINITY, 0.0),
+        ] {
+            let e = unit_axis("file: joint `j`", "axis", &bad).unwrap_err().to_string();
+            assert!(
+                e.starts_with("file: joint `j`: field `axis`") && e.contains("non-zero finite"),
+                "{e}"
+            );
+        }
+    }
+
+    #[test]
+    fn limits_and_gravity_checks() {
+        assert_eq!(checked_limits("m", "qlim", -1.0, 2.0).unwrap(), Some((-1.0, 2.0)));
+        assert_eq!(checked_limits("m", "qlim", 0.0, 0.0).unwrap(), Some((0.0, 0.0)));
+        assert_eq!(
+            checked_limits("m", "qlim", f64::NEG_INFINITY, 1.0).unwrap(),
+            Some((f64::NEG_INFINITY, 1.0))
+        );
+        assert_eq!(
+            checked_limits("m", "qlim", f64::NEG_INFINITY, f64::INFINITY).unwrap(),
+            None
+        );
+        for (lo, hi) in [
+            (2.0, 1.0),
+            (f64::NAN, 1.0),
+            (0.0, f64::NAN),
+            (f64::INFINITY, f64::NEG_INFINITY),
+        ] {
+            let e = checked_limits("t.toml: links[1]", "qlim", lo, hi)
+                .unwrap_err()
+                .to_string();
+            assert!(e.starts_with("t.toml: links[1]: field `qlim`: lower"), "{e}");
+        }
+        assert!(check_gravity("m", &Vector3::new(0.0, 0.0, -9.81)).is_ok());
+        let e = check_gravity("g.toml", &Vector3::new(0.0, f64::INFINITY, 0.0))
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("g.toml: field `gravity`") && e.contains("inf"), "{e}");
+    }
+
+    #[test]
+    fn model_new_runs_the_same_checks() {
+        let joint = |axis: Vector3<f64>| Joint::revolute("j", None, Transform::identity(), axis);
+        let m = Model::new(
+            "m",
+            vec![joint(Vector3::new(1e200, 0.0, 1e200))],
+            vec![Inertia::zero()],
+            Vector3::zeros(),
+        )
+        .unwrap();
+        assert!((m.joints()[0].axis.norm() - 1.0).abs() < 1e-15);
+        let e = Model::new(
+            "m",
+            vec![joint(Vector3::zeros())],
+            vec![Inertia::zero()],
+            Vector3::zeros(),
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("joint `j`: field `axis`"), "{e}");
+        let limited = joint(Vector3::z()).with_limits(1.0, -1.0);
+        let e = Model::new("m", vec![limited], vec![Inertia::zero()], Vector3::zeros()).unwrap_err();
+        assert!(e.to_string().contains("field `limits`: lower 1"), "{e}");
+        let e = Model::new("m", vec![], vec![], Vector3::new(f64::NAN, 0.0, 0.0)).unwrap_err();
+        assert!(e.to_string().contains("gravity"), "{e}");
+        let e = Model::new("m", vec![], vec![], Vector3::zeros())
+            .unwrap()
+            .with_gravity(Vector3::new(0.0, 0.0, f64::INFINITY));
+        assert!(e.unwrap_err().to_string().contains("gravity"));
+    }
+}
+
+#[cfg(test)]
 mod tests {
     use super::*;
 
