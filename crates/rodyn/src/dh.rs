@@ -32,6 +32,7 @@ use crate::model::{checked_limits, Findings, Joint, JointType, Model};
 use crate::spatial::Transform;
 use nalgebra::{Matrix3, Vector3};
 use serde::Deserialize;
+use std::collections::HashMap;
 use std::path::Path;
 
 /// A DH table file, as written.
@@ -235,10 +236,11 @@ pub fn load_dh_str(text: &str, location: &str, default_name: &str) -> Result<Mod
         ));
     }
     let mut rows: Vec<DhRow> = Vec::with_capacity(file.links.len());
+    let mut names: HashMap<String, usize> = HashMap::with_capacity(file.links.len());
     for (i, l) in file.links.into_iter().enumerate() {
         let loc = format!("{location}: links[{i}]");
         let row = checked_row(l, i, &loc)?;
-        if let Some(first) = rows.iter().position(|r| r.name == row.name) {
+        if let Some(first) = names.insert(row.name.clone(), i) {
             return Err(Error::invalid(
                 loc,
                 "name",

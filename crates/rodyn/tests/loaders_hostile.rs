@@ -552,3 +552,25 @@ fn the_transform_of_a_fixed_chain_through_quaternions_composes() {
     let got = m.joints()[0].placement;
     assert!((got.rot - want.rot).abs().max() < 1e-15 && (got.trans - want.trans).norm() < 1e-15);
 }
+
+#[test]
+fn long_chains_load() {
+    // 10,000 links deep in the kinematic tree (not in the XML): no recursion, no quadratic step.
+    let n = 10_000;
+    let mut xml = String::from(r#"<robot name="chain"><link name="l0"/>"#);
+    for i in 1..=n {
+        xml += &format!(
+            r#"<link name="l{i}">{INERTIAL}</link><joint name="j{i}" type="continuous"><parent link="l{}"/><child link="l{i}"/><origin xyz="0 0 0.1"/><axis xyz="0 1 0"/></joint>"#,
+            i - 1
+        );
+    }
+    xml += "</robot>";
+    let m = load_urdf_str(&xml, "chain").unwrap();
+    assert_eq!(m.nv(), n);
+    assert_eq!(m.joints()[n - 1].parent, Some(n - 2));
+    assert_eq!(m.joints()[n - 1].name, format!("j{n}"));
+    let text = dh_text(&DH_LINK.repeat(5_000));
+    let m = load_dh_str(&text, "long.toml", "m").unwrap();
+    assert_eq!(m.nv(), 5_000);
+    assert_eq!(m.joints()[4_999].name, "joint5000");
+}

@@ -162,7 +162,12 @@ pub fn read(xml: &str, location: &str) -> Result<Robot> {
     loop {
         let event = reader.read_event().map_err(|e| {
             let at = reader.error_position() as usize;
-            parse_error(location, xml, at, format!("not well-formed XML: {e}"))
+            parse_error(
+                location,
+                xml,
+                at,
+                format!("not well-formed XML: {}", shorten(&e.to_string())),
+            )
         })?;
         let at = reader.buffer_position() as usize;
         let step = match event {
@@ -554,9 +559,9 @@ impl Attrs {
     }
 }
 
-/// At most 80 characters of a value for a message.
+/// At most 160 characters of a value or a parser message, for an error message.
 pub fn shorten(s: &str) -> String {
-    const MAX: usize = 80;
+    const MAX: usize = 160;
     match s.char_indices().nth(MAX) {
         None => s.to_string(),
         Some((cut, _)) => format!("{}... ({} bytes)", &s[..cut], s.len()),
