@@ -42,7 +42,7 @@ use crate::spatial::Transform;
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use std::collections::HashMap;
 use std::path::Path;
-use xml::{Kind, Origin, Robot};
+use xml::{shorten as short, Kind, Origin, Robot};
 
 pub use xml::MAX_DEPTH;
 
@@ -79,11 +79,11 @@ fn build(robot: &Robot, location: &str) -> Result<Model> {
     // Links the traversal did not reach hang in a loop of joints away from the root.
     if let Some(l) = reached.iter().position(|r| !r) {
         return Err(Error::invalid(
-            format!("{location}: link `{}`", robot.links[l].name),
+            format!("{location}: link `{}`", short(&robot.links[l].name)),
             "parent",
             format!(
                 "not connected to the root link `{}` (its joints form a loop)",
-                robot.links[root].name
+                short(&robot.links[root].name)
             ),
         ));
     }
@@ -122,7 +122,7 @@ impl Tree {
         for (i, l) in robot.links.iter().enumerate() {
             if let Some(first) = link_index.insert(l.name.as_str(), i) {
                 return Err(Error::invalid(
-                    format!("{location}: link `{}`", l.name),
+                    format!("{location}: link `{}`", short(&l.name)),
                     "name",
                     format!(
                         "two links have this name (links {} and {} of the file)",
@@ -142,7 +142,7 @@ impl Tree {
         let mut child_joints: Vec<Vec<usize>> = vec![Vec::new(); robot.links.len()];
         let mut ends = Vec::with_capacity(robot.joints.len());
         for (ji, j) in robot.joints.iter().enumerate() {
-            let loc = format!("{location}: joint `{}`", j.name);
+            let loc = format!("{location}: joint `{}`", short(&j.name));
             if let Some(first) = joint_names.insert(j.name.as_str(), ji) {
                 return Err(Error::invalid(
                     loc,
@@ -158,7 +158,7 @@ impl Tree {
                 link_index
                     .get(link)
                     .copied()
-                    .ok_or_else(|| Error::invalid(&loc, field, format!("link `{link}` does not exist")))
+                    .ok_or_else(|| Error::invalid(&loc, field, format!("link `{}` does not exist", short(link))))
             };
             let parent = find("parent", &j.parent)?;
             let child = find("child", &j.child)?;
@@ -168,7 +168,8 @@ impl Tree {
                     "child",
                     format!(
                         "link `{}` is already the child of joint `{}` (a link has at most one parent joint)",
-                        j.child, robot.joints[other].name
+                        short(&j.child),
+                        short(&robot.joints[other].name)
                     ),
                 ));
             }
@@ -203,7 +204,7 @@ impl Tree {
                 let names: Vec<String> = many
                     .iter()
                     .take(5)
-                    .map(|&l| format!("`{}`", robot.links[l].name))
+                    .map(|&l| format!("`{}`", short(&robot.links[l].name)))
                     .collect();
                 let more = if many.len() > 5 { ", ..." } else { "" };
                 Err(Error::invalid(
@@ -263,7 +264,7 @@ fn merge(
     let mut findings = Findings::default();
     for &ji in order {
         let j = &robot.joints[ji];
-        let loc = format!("{location}: joint `{}`", j.name);
+        let loc = format!("{location}: joint `{}`", short(&j.name));
         let (parent_link, child) = tree.ends[ji];
         // The depth-first order attaches a parent link before its child joints.
         let up = attach[parent_link].ok_or_else(|| Error::invalid(&loc, "parent", "internal error: not attached"))?;
@@ -330,7 +331,8 @@ fn moving_joint(
         findings.notes.push(format!(
             "joint `{}` mimics joint `{}`{how} in the URDF: treated as an independent joint, \
              as Pinocchio does by default",
-            j.name, m.joint
+            short(&j.name),
+            short(&m.joint)
         ));
         joint = joint.with_mimic(&m.joint);
     }
@@ -368,7 +370,7 @@ fn link_inertia(link: &xml::Link, location: &str) -> Result<Inertia> {
     let Some(inertial) = &link.inertial else {
         return Ok(Inertia::zero());
     };
-    let loc = format!("{location}: link `{}`", link.name);
+    let loc = format!("{location}: link `{}`", short(&link.name));
     let origin = origin_transform(&inertial.origin, &loc, "inertial.origin")?;
     let [ixx, iyy, izz, ixy, iyz, ixz] = inertial.inertia;
     let local = Inertia::new(

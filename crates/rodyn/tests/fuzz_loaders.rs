@@ -222,11 +222,12 @@ fn campaign(name: &str, seeds: Vec<String>, load: impl Fn(String) -> rodyn::Resu
 
 #[test]
 fn mutated_urdfs_load_or_fail_cleanly() {
+    // Names and values are cut in messages too: a couple of KB at most.
     campaign(
         "URDF",
         model_files("urdf"),
         |t| rodyn::urdf::load_urdf_str(&t, "fuzz"),
-        None,
+        Some(2000),
     );
 }
 

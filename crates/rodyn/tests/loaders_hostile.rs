@@ -574,3 +574,30 @@ fn long_chains_load() {
     assert_eq!(m.nv(), 5_000);
     assert_eq!(m.joints()[4_999].name, "joint5000");
 }
+
+#[test]
+fn long_names_and_values_are_cut_in_urdf_messages() {
+    let long = "n".repeat(100_000);
+    let cases = [
+        plain().replace(r#"type="revolute""#, &format!(r#"type="{long}""#)),
+        plain()
+            .replace(r#"name="j""#, &format!(r#"name="{long}" type="{long}""#))
+            .replace(r#" type="revolute""#, ""),
+        plain().replace(
+            r#"<link name="base"/>"#,
+            &format!(r#"<link name="{long}"/><link name="{long}"/>"#),
+        ),
+        plain().replace(r#"<child link="a"/>"#, &format!(r#"<child link="{long}"/>"#)),
+        plain().replace(r#"<axis xyz="0 0 1"/>"#, &format!(r#"<axis xyz="0 0 {long}"/>"#)),
+        plain().replace(
+            r#"<axis xyz="0 0 1"/>"#,
+            &format!(r#"<axis xyz="{}"/>"#, "1 ".repeat(50_000)),
+        ),
+        plain().replace("</robot>", &format!("</{long}>")),
+        plain().replace(r#"<link name="base"/>"#, &format!(r#"<link name="base" {long}/>"#)),
+    ];
+    for xml in cases {
+        let msg = err(&xml);
+        assert!(msg.len() < 1000, "{} bytes: {}", msg.len(), &msg[..1000]);
+    }
+}

@@ -417,8 +417,8 @@ fn joint_start(e: &BytesStart, reader: &Reader<&[u8]>) -> Step<JointParts> {
         "fixed" => Kind::Fixed,
         other => {
             return Err(Failure::Unsupported {
-                joint: name,
-                kind: other.to_string(),
+                joint: shorten(&name),
+                kind: shorten(other),
             })
         }
     };
@@ -542,7 +542,7 @@ impl Attrs {
             let key = String::from_utf8_lossy(a.key.as_ref()).into_owned();
             let value = a
                 .decode_and_unescape_value(reader.decoder())
-                .map_err(|err| format!("{what} {key}: {err}"))?;
+                .map_err(|err| format!("{what} {}: {}", shorten(&key), shorten(&err.to_string())))?;
             out.push((key, value.into_owned()));
         }
         Ok(Attrs {
