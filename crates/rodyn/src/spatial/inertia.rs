@@ -1,7 +1,6 @@
 //! Rigid-body spatial inertia in compact form.
 
 use super::{ArticulatedInertia, Force, Motion, Transform};
-use crate::inertia::Inertia;
 use nalgebra::{Matrix3, Vector3};
 use std::ops::{Add, AddAssign};
 
@@ -12,8 +11,11 @@ use std::ops::{Add, AddAssign};
 /// Composite inertias (sums) stay exact in this form, zero masses included (no division).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SpatialInertia {
+    /// Mass m, kg.
     pub mass: f64,
+    /// First moment h = m c about the frame origin, kg·m.
     pub h: Vector3<f64>,
+    /// Rotational inertia about the frame origin, kg·m² (symmetric).
     pub i: Matrix3<f64>,
 }
 
@@ -24,6 +26,7 @@ impl Default for SpatialInertia {
 }
 
 impl SpatialInertia {
+    /// The inertia of nothing (all zero).
     #[inline(always)]
     pub fn zero() -> SpatialInertia {
         SpatialInertia {
@@ -33,13 +36,13 @@ impl SpatialInertia {
         }
     }
 
-    /// From mass, centre of mass and inertia tensor about the centre of mass (same frame).
-    pub fn from_inertia(b: &Inertia) -> SpatialInertia {
-        let c = b.com;
+    /// From the mass (kg), the centre of mass c (m) and the rotational inertia about the centre
+    /// of mass (kg·m²), all in the same frame: h = m c, i = I_c + m (|c|² 1 − c cᵀ).
+    pub fn from_mass_com(mass: f64, com: Vector3<f64>, inertia_com: Matrix3<f64>) -> SpatialInertia {
         SpatialInertia {
-            mass: b.mass,
-            h: c * b.mass,
-            i: b.inertia + (Matrix3::identity() * c.norm_squared() - c * c.transpose()) * b.mass,
+            mass,
+            h: com * mass,
+            i: inertia_com + (Matrix3::identity() * com.norm_squared() - com * com.transpose()) * mass,
         }
     }
 
@@ -85,7 +88,7 @@ impl SpatialInertia {
         }
     }
 
-    /// The centre of mass (the origin for a massless body).
+    /// The centre of mass c = h / m, m (the origin for a massless body).
     pub fn com(&self) -> Vector3<f64> {
         if self.mass > 0.0 {
             self.h / self.mass
@@ -96,7 +99,7 @@ impl SpatialInertia {
 
     /// The dense 6×6 matrix blocks, as an articulated-body inertia.
     #[inline(always)]
-    pub fn to_articulated(&self) -> ArticulatedInertia {
+    pub(crate) fn to_articulated(self) -> ArticulatedInertia {
         ArticulatedInertia {
             a: self.i,
             b: self.h.cross_matrix(),
