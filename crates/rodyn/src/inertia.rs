@@ -24,22 +24,22 @@ pub struct Inertia {
 /// Along which axis of the link frame a shape extends from the frame origin.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Axis {
-    /// +x (`"x"` or `"+x"`).
+    /// +x
     PosX,
-    /// −x (`"-x"`).
+    /// −x
     NegX,
-    /// +y (`"y"` or `"+y"`).
+    /// +y
     PosY,
-    /// −y (`"-y"`).
+    /// −y
     NegY,
-    /// +z (`"z"` or `"+z"`).
+    /// +z
     PosZ,
-    /// −z (`"-z"`).
+    /// −z
     NegZ,
 }
 
 impl Axis {
-    /// The axis written as `"x"`, `"+x"`, `"-x"`, ... (`None` for anything else).
+    /// `"x"` (or `"+x"`), `"-x"`, `"y"`, `"-y"`, `"z"`, `"-z"`; anything else is `None`.
     pub fn parse(s: &str) -> Option<Axis> {
         Some(match s {
             "x" | "+x" => Axis::PosX,
@@ -69,30 +69,30 @@ impl Axis {
 pub enum Shape {
     /// Circular cross-section of `radius` (the lecture's Case 2).
     Cylinder {
-        /// m.
+        /// m
         radius: f64,
-        /// m.
+        /// m, along `axis`
         length: f64,
-        /// The direction it extends in.
+        /// The direction the link extends in from the frame origin.
         axis: Axis,
     },
     /// Rectangular cross-section `width` × `height` (the lecture's Case 1): `width` and `height`
     /// lie along the two other axes in x, y, z order.
     Box {
-        /// m, along the first of the two other axes.
+        /// m, along the first of the two other axes
         width: f64,
-        /// m, along the second of the two other axes.
+        /// m, along the second of the two other axes
         height: f64,
-        /// m, along `axis`.
+        /// m, along `axis`
         length: f64,
-        /// The direction it extends in.
+        /// The direction the link extends in from the frame origin.
         axis: Axis,
     },
     /// Slender link: the limit of either shape as its cross-section goes to zero.
     Rod {
-        /// m.
+        /// m, along `axis`
         length: f64,
-        /// The direction it extends in.
+        /// The direction the link extends in from the frame origin.
         axis: Axis,
     },
 }
@@ -158,7 +158,7 @@ impl Shape {
 }
 
 impl Inertia {
-    /// No mass: a massless body.
+    /// No mass, no rotational inertia.
     pub fn zero() -> Self {
         Inertia {
             mass: 0.0,
@@ -167,8 +167,7 @@ impl Inertia {
         }
     }
 
-    /// `mass` (kg) at `com` (m, body frame) with the `inertia` tensor about the centre of mass
-    /// (kg·m², body-frame axes). Not checked here: [`Model::new`](crate::Model::new) validates it.
+    /// Mass (kg), centre of mass (m, body frame) and the tensor about the COM (kg·m²).
     pub fn new(mass: f64, com: Vector3<f64>, inertia: Matrix3<f64>) -> Self {
         Inertia { mass, com, inertia }
     }
@@ -200,12 +199,15 @@ impl Inertia {
 
     /// Two bodies welded together (both in the same frame): masses add, the COM is the
     /// mass-weighted mean, and each tensor moves to the new COM by the parallel-axis theorem.
+    /// A massless part still adds its rotational inertia (its parallel-axis term vanishes); when
+    /// both parts are massless the COM is `self.com` (any point would do).
     pub fn combined(&self, other: &Inertia) -> Inertia {
         let mass = self.mass + other.mass;
-        if mass == 0.0 {
-            return Inertia::zero();
-        }
-        let com = (self.com * self.mass + other.com * other.mass) / mass;
+        let com = if mass > 0.0 {
+            (self.com * self.mass + other.com * other.mass) / mass
+        } else {
+            self.com
+        };
         let inertia = self.inertia
             + parallel_axis(self.mass, &(self.com - com))
             + other.inertia
@@ -417,6 +419,42 @@ mod tests {
         // Off-diagonal of J is +∫xy dm while the tensor has −∫xy dm.
         let io = body.inertia_about_origin();
         assert!((io[(0, 1)] + want[(0, 1)]).abs() < 1e-14);
+    }
+
+    /// ∫ r rᵀ dm adds over the parts of a body, so J(a ∪ b) = J(a) + J(b): an independent
+    /// reference for `combined`, massless parts with rotational inertia included.
+    #[test]
+    fn combined_adds_pseudo_inertias_massless_parts_included() {
+        let spinning_massless = Inertia::new(
+            0.0,
+            Vector3::new(0.4, -0.1, 0.2),
+            Inertia::tensor(0.3, 0.2, 0.4, 0.01, -0.02, 0.03),
+        );
+        let massive = Inertia::new(
+            2.0,
+            Vector3::new(-0.2, 0.5, 0.1),
+            Inertia::tensor(0.05, 0.06, 0.07, 0.0, 0.001, -0.002),
+        );
+        let massless_too = Inertia::new(0.0, Vector3::zeros(), Inertia::tensor(0.1, 0.1, 0.1, 0.0, 0.0, 0.0));
+        for (a, b) in [
+            (spinning_massless, massive),
+            (massive, spinning_massless),
+            (spinning_massless, massless_too),
+            (massive, massive),
+        ] {
+            let c = a.combined(&b);
+            close4(&c.pseudo_inertia(), &(a.pseudo_inertia() + b.pseudo_inertia()));
+            assert_eq!(c.mass, a.mass + b.mass);
+        }
+        // Both massless: the tensors simply add (the old code returned zero here).
+        let c = spinning_massless.combined(&massless_too);
+        assert!(
+            (c.inertia - (spinning_massless.inertia + massless_too.inertia))
+                .abs()
+                .max()
+                < 1e-15
+        );
+        assert!(c.inertia.abs().max() > 0.1);
     }
 
     #[test]

@@ -208,13 +208,7 @@ impl Model {
                 format!("{} joints but {} bodies", joints.len(), bodies.len()),
             ));
         }
-        if gravity.iter().any(|g| !g.is_finite()) {
-            return Err(Error::invalid(
-                &name,
-                "gravity",
-                format!("must be finite, got {:?}", gravity.as_slice()),
-            ));
-        }
+        check_gravity(&name, &gravity)?;
         let n = joints.len();
         let mut children = vec![Vec::new(); n + 1];
         for (i, j) in joints.iter_mut().enumerate() {
@@ -228,27 +222,13 @@ impl Model {
                     ));
                 }
             }
-            let norm = j.axis.norm();
-            if !(norm.is_finite() && norm > 1e-12) {
-                return Err(Error::invalid(
-                    loc,
-                    "axis",
-                    format!("must be a non-zero finite vector, got {:?}", j.axis.as_slice()),
-                ));
-            }
-            j.axis /= norm;
+            j.axis = unit_axis(&loc, "axis", &j.axis)?;
             let p = &j.placement;
             if p.rot.iter().chain(p.trans.iter()).any(|v| !v.is_finite()) {
                 return Err(Error::invalid(loc, "origin", "must be finite"));
             }
             if let Some((lo, hi)) = j.limits {
-                if lo.is_nan() || hi.is_nan() || lo > hi {
-                    return Err(Error::invalid(
-                        loc,
-                        "limits",
-                        format!("lower {lo} must not exceed upper {hi}"),
-                    ));
-                }
+                checked_limits(&loc, "limits", lo, hi)?;
             }
             children[j.parent.unwrap_or(n)].push(i);
         }
@@ -326,13 +306,7 @@ impl Model {
     /// The same robot under another gravity vector (m/s², base frame). A [`Data`](crate::Data)
     /// made for `self` serves the result too.
     pub fn with_gravity(mut self, g: Vector3<f64>) -> Result<Model> {
-        if g.iter().any(|v| !v.is_finite()) {
-            return Err(Error::invalid(
-                &self.name,
-                "gravity",
-                format!("must be finite, got {:?}", g.as_slice()),
-            ));
-        }
+        check_gravity(&self.name, &g)?;
         self.gravity = g;
         Ok(self)
     }
@@ -375,6 +349,147 @@ impl Model {
             out.push(pose);
         }
         out
+    }
+}
+
+// The checks of a model's numbers, one function each; `Model::new` and every loader call them
+// (the loaders first, with the file, entry and field in `location`).
+
+/// Checks a gravity vector (m/s², base frame): every component finite.
+pub(crate) fn check_gravity(location: &str, g: &Vector3<f64>) -> Result<()> {
+    if g.iter().any(|v| !v.is_finite()) {
+        return Err(Error::invalid(
+            location,
+            "gravity",
+            format!("must be finite, got {:?}", g.as_slice()),
+        ));
+    }
+    Ok(())
+}
+
+/// The unit vector along a joint axis, which must be finite and non-zero. Vectors whose norm
+/// would overflow or underflow (`1e200 1e200 0`) are scaled by their largest component first.
+pub(crate) fn unit_axis(location: &str, field: &str, axis: &Vector3<f64>) -> Result<Vector3<f64>> {
+    let largest = axis.amax();
+    if axis.iter().any(|v| !v.is_finite()) || largest == 0.0 {
+        return Err(Error::invalid(
+            location,
+            field,
+            format!("must be a non-zero finite vector, got {:?}", axis.as_slice()),
+        ));
+    }
+    // The direct quotient in the ordinary range keeps existing models bit for bit.
+    if (1e-100..=1e100).contains(&largest) {
+        return Ok(axis / axis.norm());
+    }
+    let scaled = axis / largest;
+    Ok(scaled / scaled.norm())
+}
+
+/// Checks position limits (rad or m): neither bound NaN, `lower ≤ upper` (a bound may be
+/// infinite: unbounded on that side). Both bounds infinite means no limits: `None`.
+pub(crate) fn checked_limits(location: &str, field: &str, lower: f64, upper: f64) -> Result<Option<(f64, f64)>> {
+    if lower.is_nan() || upper.is_nan() || lower > upper {
+        return Err(Error::invalid(
+            location,
+            field,
+            format!("lower {lower} must not exceed upper {upper}"),
+        ));
+    }
+    Ok((lower.is_finite() || upper.is_finite()).then_some((lower, upper)))
+}
+
+#[cfg(test)]
+mod check_tests {
+    use super::*;
+
+    #[test]
+    fn unit_axis_normalises_any_finite_non_zero_vector() {
+        let s = std::f64::consts::FRAC_1_SQRT_2;
+        for (v, want) in [
+            (Vector3::new(0.0, -3.0, 4.0), Vector3::new(0.0, -0.6, 0.8)),
+            (Vector3::new(1e200, 1e200, 0.0), Vector3::new(s, s, 0.0)),
+            (Vector3::new(-f64::MAX, 0.0, f64::MAX), Vector3::new(-s, 0.0, s)),
+            (Vector3::new(0.0, 3e-300, 4e-300), Vector3::new(0.0, 0.6, 0.8)),
+            (Vector3::new(5e-324, 0.0, 0.0), Vector3::x()),
+        ] {
+            let u = unit_axis("m", "axis", &v).unwrap();
+            assert!((u - want).norm() < 1e-15, "{v:?} -> {u:?}");
+        }
+        // Ordinary axes are the plain quotient, bit for bit.
+        let v = Vector3::new(0.3, -0.2, 0.9);
+        assert_eq!(unit_axis("m", "axis", &v).unwrap(), v / v.norm());
+        for bad in [
+            Vector3::zeros(),
+            Vector3::new(f64::NAN, 1.0, 0.0),
+            Vector3::new(0.0, f64::INFINITY, 0.0),
+        ] {
+            let e = unit_axis("file: joint `j`", "axis", &bad).unwrap_err().to_string();
+            assert!(
+                e.starts_with("file: joint `j`: field `axis`") && e.contains("non-zero finite"),
+                "{e}"
+            );
+        }
+    }
+
+    #[test]
+    fn limits_and_gravity_checks() {
+        assert_eq!(checked_limits("m", "qlim", -1.0, 2.0).unwrap(), Some((-1.0, 2.0)));
+        assert_eq!(checked_limits("m", "qlim", 0.0, 0.0).unwrap(), Some((0.0, 0.0)));
+        assert_eq!(
+            checked_limits("m", "qlim", f64::NEG_INFINITY, 1.0).unwrap(),
+            Some((f64::NEG_INFINITY, 1.0))
+        );
+        assert_eq!(
+            checked_limits("m", "qlim", f64::NEG_INFINITY, f64::INFINITY).unwrap(),
+            None
+        );
+        for (lo, hi) in [
+            (2.0, 1.0),
+            (f64::NAN, 1.0),
+            (0.0, f64::NAN),
+            (f64::INFINITY, f64::NEG_INFINITY),
+        ] {
+            let e = checked_limits("t.toml: links[1]", "qlim", lo, hi)
+                .unwrap_err()
+                .to_string();
+            assert!(e.starts_with("t.toml: links[1]: field `qlim`: lower"), "{e}");
+        }
+        assert!(check_gravity("m", &Vector3::new(0.0, 0.0, -9.81)).is_ok());
+        let e = check_gravity("g.toml", &Vector3::new(0.0, f64::INFINITY, 0.0))
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("g.toml: field `gravity`") && e.contains("inf"), "{e}");
+    }
+
+    #[test]
+    fn model_new_runs_the_same_checks() {
+        let joint = |axis: Vector3<f64>| Joint::revolute("j", None, Transform::identity(), axis);
+        let m = Model::new(
+            "m",
+            vec![joint(Vector3::new(1e200, 0.0, 1e200))],
+            vec![Inertia::zero()],
+            Vector3::zeros(),
+        )
+        .unwrap();
+        assert!((m.joints()[0].axis.norm() - 1.0).abs() < 1e-15);
+        let e = Model::new(
+            "m",
+            vec![joint(Vector3::zeros())],
+            vec![Inertia::zero()],
+            Vector3::zeros(),
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("joint `j`: field `axis`"), "{e}");
+        let limited = joint(Vector3::z()).with_limits(1.0, -1.0);
+        let e = Model::new("m", vec![limited], vec![Inertia::zero()], Vector3::zeros()).unwrap_err();
+        assert!(e.to_string().contains("field `limits`: lower 1"), "{e}");
+        let e = Model::new("m", vec![], vec![], Vector3::new(f64::NAN, 0.0, 0.0)).unwrap_err();
+        assert!(e.to_string().contains("gravity"), "{e}");
+        let e = Model::new("m", vec![], vec![], Vector3::zeros())
+            .unwrap()
+            .with_gravity(Vector3::new(0.0, 0.0, f64::INFINITY));
+        assert!(e.unwrap_err().to_string().contains("gravity"));
     }
 }
 
