@@ -1264,12 +1264,12 @@ fn names_from_files_are_escaped_and_cut() {
 
 // ---------------------------------------------------------------- complexity
 
+/// Links of the long chain of [`rnea_on_a_long_chain_builds_only_what_it_uses`]: the CLI builds
+/// no O(n²) Lagrange–Euler workspace for RNEA, and `Model::new` lays out the tree in O(n).
+const LONG_CHAIN: usize = 10_000;
+
 /// A planar chain of `n` revolute links (DH, α = 0), each `a` m long with mass `m` kg at its
 /// middle, under gravity −9.81 y.
-/// Links of the long chain of [`rnea_on_a_long_chain_builds_only_what_it_uses`]. The CLI no
-/// longer builds the O(n²) Lagrange–Euler workspace for RNEA; 10,000 links in milliseconds
-/// also needs `Data::new` (today O(n³) for a chain: its subtree lists and branch zeros) to be O(n).
-const LONG_CHAIN: usize = 1_000;
 
 fn planar_chain(n: usize, a: f64, m: f64) -> String {
     let mut t = String::from("name = \"chain\"\nconvention = \"standard\"\ngravity = [0.0, -9.81, 0.0]\n");

@@ -48,7 +48,7 @@
 //! All on by default; `default-features = false` leaves the algorithms and the Lagrange–Euler
 //! engine alone, with models built by [`Model::new`].
 //!
-//! * `urdf`: the URDF loader ([`urdf`], with `urdf-rs`);
+//! * `urdf`: the URDF loader ([`urdf`], with `quick-xml`);
 //! * `dh`: DH tables in TOML ([`dh`]) and the symbolic engine ([`symbolic`], which reads them), with
 //!   `toml` and `serde`;
 //! * `bundled`: the models shipped in the crate, by name ([`bundled`]; needs `urdf` and `dh`);
