@@ -1270,7 +1270,6 @@ const LONG_CHAIN: usize = 10_000;
 
 /// A planar chain of `n` revolute links (DH, α = 0), each `a` m long with mass `m` kg at its
 /// middle, under gravity −9.81 y.
-
 fn planar_chain(n: usize, a: f64, m: f64) -> String {
     let mut t = String::from("name = \"chain\"\nconvention = \"standard\"\ngravity = [0.0, -9.81, 0.0]\n");
     for _ in 0..n {
