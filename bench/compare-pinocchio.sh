@@ -135,6 +135,8 @@ for name in names:
             p = list(csv.reader(f))
         with open(f"{d}/{name}.{algo}.rodyn.csv") as f:
             r = list(csv.reader(f))
+        if algo == "gravity":  # the oracle names gravity torques tau1..taun, rodyn g1..gn
+            r[0] = ["tau" + c[1:] if c.startswith("g") else c for c in r[0]]
         if p[0] != r[0] or len(p) != len(r):
             out[f"{name}/{algo}"] = f"columns or rows differ: {p[0][:3]} x {len(p)} vs {r[0][:3]} x {len(r)}"
             continue

@@ -55,8 +55,6 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
         ..
     } = data;
     sin_cos_all(q, sin, cos);
-    // Slices of the known length n + 1 (slots): lets the compiler drop bounds checks.
-    let (x, ic, ic_s, m_root) = (&mut x[..=n], &mut ic[..=n], &mut ic_s[..=n], &mut m_root[..=n]);
     // Entries of joints on different branches are zero and written by nobody below.
     tree.clear_branch_zeros(m);
 

@@ -51,10 +51,11 @@ pub(crate) struct CanonicalTree {
     /// The subtree of slot i (i included, ascending) is `subtree[subtree_range[i].0..subtree_range[i].1]`.
     pub subtree_range: Vec<(usize, usize)>,
     /// The entries of M and C that are zero for every q are those of joints on different branches
-    /// (neither an ancestor of the other). For a depth-first order they are, in row r (0-based
-    /// joint index), the columns `zeros_from[r]..nv` and their transposes (`zeros_from[r] = nv`:
-    /// none; always so for a serial chain). `None` for other orders: the whole matrix is cleared.
-    pub zeros_from: Option<Vec<usize>>,
+    /// (neither an ancestor of the other). For a depth-first order they are, for each listed
+    /// `(r, c0)` (0-based joint indices; only rows that have any), the columns `c0..nv` of row r
+    /// and their transposes — none for a serial chain. `None` for other orders: the whole matrix
+    /// is cleared.
+    pub zeros_from: Option<Vec<(usize, usize)>>,
 }
 
 impl CanonicalTree {
@@ -69,9 +70,9 @@ impl CanonicalTree {
     #[inline]
     pub(crate) fn clear_branch_zeros(&self, m: &mut nalgebra::DMatrix<f64>) {
         match &self.zeros_from {
-            Some(from) => {
-                let n = from.len();
-                for (r, &c0) in from.iter().enumerate() {
+            Some(rows) => {
+                let n = m.nrows();
+                for &(r, c0) in rows {
                     for c in c0..n {
                         m[(r, c)] = 0.0;
                         m[(c, r)] = 0.0;
@@ -162,7 +163,10 @@ impl CanonicalTree {
         let (subtree, subtree_range, zeros_from) = if depth_first {
             let ranges = (0..count).map(|i| (i, i + size[i])).collect();
             // Row r (slot r + 1): the joints after its subtree are on other branches.
-            let zeros_from = (1..count).map(|i| i + size[i] - 1).collect();
+            let zeros_from = (1..count)
+                .map(|i| (i - 1, i + size[i] - 1))
+                .filter(|&(_, c0)| c0 < n)
+                .collect();
             ((0..count).collect(), ranges, Some(zeros_from))
         } else {
             let mut subtree = Vec::new();
