@@ -21,9 +21,13 @@ pub const ROBOTS: [&str; 5] = [
 /// (`tree_mix`: a branching tree with the URDF features the bundled robots lack).
 pub const SYNTHETIC: [&str; 1] = ["tree_mix"];
 
-/// [`ROBOTS`] then [`SYNTHETIC`]: every robot that has fixtures.
+/// Robots of `crates/rodyn/models/urdf/` that are not bundled in the binary (`dual_panda`: two
+/// Panda arms on a revolute torso, 19 DOF, made by `scripts/make-dual-panda.py`).
+pub const UNBUNDLED: [&str; 1] = ["dual_panda"];
+
+/// [`ROBOTS`], [`UNBUNDLED`] then [`SYNTHETIC`]: every robot that has fixtures.
 pub fn all_robots() -> Vec<&'static str> {
-    ROBOTS.iter().chain(SYNTHETIC.iter()).copied().collect()
+    ROBOTS.iter().chain(UNBUNDLED.iter()).chain(SYNTHETIC.iter()).copied().collect()
 }
 
 /// The crate's bundled models (`crates/rodyn/models/`; `models/` at the workspace root links there).
