@@ -1,11 +1,14 @@
 #!/usr/bin/env bash
 # compare-pinocchio.sh — rodyn against Pinocchio 4.1 (C++), per call, on the same states,
-# interleaved in time, per robot and algorithm (rnea, crba, aba, gravity, nle, coriolis).
+# interleaved in time, per robot and algorithm (rnea, crba, aba, gravity, nle, coriolis, minv,
+# rnea_derivatives, aba_derivatives, kinematics, jacobian, regressor: every one that this rodyn
+# build's `rodyn bench --json` reports; the others show "-").
 #
 #   bench/compare-pinocchio.sh [ROBOT ...]
 #
-# ROBOT          a bundled robot (ur5, panda, kinova, finger-edu, double-pendulum) or a path to a
-#                .urdf file; default: the five bundled URDF robots.
+# ROBOT          a robot of models/urdf/ (ur5, panda, kinova, finger-edu, double-pendulum, and
+#                dual-panda: two Pandas on a torso, 19 DOF, a branched tree) or a path to a .urdf
+#                file; default: those six.
 # For each robot: 1000 random states (`oracle.sh random-states --n 1000 --seed 1`, into a work
 # folder, not the repository); rodyn is built once (`cargo build --release -p rodyn-cli`); then
 # RUNS rounds, each timing every robot with `../shared/anchors/bench.sh --states F URDF`
@@ -14,9 +17,13 @@
 # time over REPS repetitions of >= MIN_REP_MS ms each, over all 1000 states.
 #
 # Prints a markdown report on stdout (date, command, machine, load, then the table: robot, nv,
-# algorithm, rodyn ns and Pinocchio native ns (medians over the rounds), rodyn / Pinocchio (the
-# median of the per-round ratios) and the min-max of the per-round ratios; the wheel build's
-# median is shown for information). Before timing, rodyn's results are checked against
+# algorithm, Pinocchio's variant, rodyn ns and Pinocchio native ns (medians over the rounds),
+# rodyn / Pinocchio (the median of the per-round ratios) and the min-max of the per-round
+# ratios; the wheel build's median is shown for information). Where Pinocchio has a LOCAL and a
+# WORLD variant (crba, aba) the faster one (lower median over the rounds, per robot) is the
+# reference and is named in the table. Mapping of rodyn's keys to bench.sh's: kinematics = fk
+# (all placements), jacobian = frame_jac (one frame's, from q), rnea_derivatives = rnea_derivs,
+# aba_derivatives = aba_derivs; the others have the same name. Before timing, rodyn's results are checked against
 # `oracle.sh` on the same states (rnea, crba, aba, gravity, coriolis): a disagreement beyond
 # 1e-9 relative is flagged in the table and makes the exit status 3. Progress goes to stderr.
 #
@@ -37,7 +44,8 @@ ANCHORS_WORK="${ANCHORS_WORK:-$HOME/.cache/rodyn-anchors}"
 RUNS="${RUNS:-3}"
 REPS="${REPS:-10}"
 MIN_REP_MS="${MIN_REP_MS:-50}"
-ALGOS="rnea,crba,aba,gravity,nle,coriolis"
+# rodyn's keys in the order of the table (those this build lacks show "-").
+ALGOS="rnea,crba,aba,gravity,nle,coriolis,minv,rnea_derivatives,aba_derivatives,kinematics,jacobian,regressor"
 
 case "${1:-}" in
   -h|--help) awk 'NR > 1 && /^#/ { sub(/^# ?/, ""); print; next } NR > 1 { exit }' "$0"; exit 0 ;;
@@ -60,13 +68,14 @@ if [ ${#missing[@]} -gt 0 ]; then
 fi
 export ANCHORS_WORK
 
-# The robots: name used by rodyn's tables, URDF path.
+# The robots: name used by rodyn's tables, URDF path (models/urdf/NAME.urdf; dual_panda is not
+# bundled in the binary but lives there too, made by scripts/make-dual-panda.py).
 declare -A BUNDLED=(
   [ur5]=ur5_robot [panda]=panda [kinova]=kinova [finger-edu]=finger_edu
-  [double-pendulum]=double_pendulum_continuous
+  [double-pendulum]=double_pendulum_continuous [dual-panda]=dual_panda
 )
 ARGS_GIVEN="$*"
-[ $# -gt 0 ] || set -- ur5 panda kinova finger-edu double-pendulum
+[ $# -gt 0 ] || set -- ur5 panda kinova finger-edu double-pendulum dual-panda
 URDFS=() NAMES=()
 for r in "$@"; do
   if [ -n "${BUNDLED[$r]:-}" ]; then
@@ -100,6 +109,20 @@ TARGET="${CARGO_TARGET_DIR:-$REPO/target}"
 case "$TARGET" in /*) ;; *) TARGET="$REPO/$TARGET" ;; esac
 RODYN="$TARGET/release/rodyn"
 [ -x "$RODYN" ] || die "$RODYN: not built"
+# The algorithms of ALGOS this build can time: `rodyn bench --help` lists the values of --only
+# ("- rnea: ..."); a key written with "_" may be spelled with "-" there.
+VALUES="$("$RODYN" bench --help | sed -n 's/^ *- \([a-z0-9_-]*\):.*/\1/p')"
+ONLY="" HAVE=""
+for a in ${ALGOS//,/ }; do
+  for v in "$a" "${a//_/-}"; do
+    if printf '%s\n' "$VALUES" | grep -qx -- "$v"; then
+      ONLY="${ONLY:+$ONLY,}$v" HAVE="${HAVE:+$HAVE,}$a"
+      break
+    fi
+  done
+done
+[ -n "$ONLY" ] || die "rodyn bench --help lists none of $ALGOS"
+say "rodyn times: $HAVE (not yet in this build: $(comm -23 <(tr , '\n' <<< "$ALGOS" | sort) <(tr , '\n' <<< "$HAVE" | sort) | paste -sd, - || true))"
 
 for k in "${!URDFS[@]}"; do
   st="$W/${NAMES[$k]}.states.csv"
@@ -165,7 +188,7 @@ run_pinocchio() { # k round
 run_rodyn() { # k round
   local k=$1 r=$2 name=${NAMES[$1]}
   "$RODYN" bench "${URDFS[$k]}" --states "$W/$name.states.csv" --json --reps "$REPS" \
-    --min-rep-ms "$MIN_REP_MS" --only "$ALGOS" > "$W/rodyn.$name.r$r.json" \
+    --min-rep-ms "$MIN_REP_MS" ${ONLY:+--only "$ONLY"} > "$W/rodyn.$name.r$r.json" \
     || die "rodyn bench failed on $name"
 }
 
@@ -194,7 +217,11 @@ python3 - "$W" "$RUNS" "$ALGOS" "${NAMES[@]}" <<'EOF'
 import glob, json, os, statistics, sys
 
 W, runs, algos, names = sys.argv[1], int(sys.argv[2]), sys.argv[3].split(","), sys.argv[4:]
-PIN_KEY = {"crba": "crba_local", "aba": "aba_local"}
+# rodyn key -> bench.sh's raw keys (two: Pinocchio's LOCAL and WORLD variants; the faster is used).
+PIN_KEYS = {"crba": ["crba_local", "crba_world"], "aba": ["aba_local", "aba_world"],
+            "kinematics": ["fk"], "jacobian": ["frame_jac"], "rnea_derivatives": ["rnea_derivs"],
+            "aba_derivatives": ["aba_derivs"]}
+VARIANT = {"crba_local": "LOCAL", "crba_world": "WORLD", "aba_local": "LOCAL", "aba_world": "WORLD"}
 
 def parse_pin(path):
     """bench_pin.cpp's raw output: '# model=... nv=N ...', then 'algo median_ns min_ns max_ns wall_med' rows."""
@@ -223,41 +250,50 @@ bad = []
 def check_cell(name, a):
     v = check.get(f"{name}/{a}")
     if v is None:
-        return "- (no oracle)"
+        return "- (no oracle)" if a == "nle" else "- (not checked)"
     if isinstance(v, float) and v <= 1e-9:
         return f"{v:.0e}"
     bad.append(f"{name}/{a}")
     return f"**MISMATCH** ({v:.1e})" if isinstance(v, float) else f"**MISMATCH** ({v})"
 
+med = statistics.median
 rows = []
 for name in names:
     nvs = set()
-    per = {a: {"rodyn": [], "native": [], "wheel": [], "ratio": []} for a in algos}
+    rodyn = {a: [] for a in algos}
+    native, wheel = [], []
     for r in range(1, runs + 1):
         rj = json.load(open(os.path.join(W, f"rodyn.{name}.r{r}.json")))
         nvs.add(("rodyn", rj["dof"]))
-        native, nv = parse_pin(one(os.path.join(W, "pin-raw", f"{name}.r{r}", f"*.{name}.native.run1.txt")))
-        wheel, _ = parse_pin(one(os.path.join(W, "pin-raw", f"{name}.r{r}", f"*.{name}.wheel.run1.txt")))
+        nat, nv = parse_pin(one(os.path.join(W, "pin-raw", f"{name}.r{r}", f"*.{name}.native.run1.txt")))
+        whl, _ = parse_pin(one(os.path.join(W, "pin-raw", f"{name}.r{r}", f"*.{name}.wheel.run1.txt")))
         nvs.add(("pinocchio", nv))
+        native.append(nat)
+        wheel.append(whl)
         for a in algos:
-            key = PIN_KEY.get(a, a)
-            if a not in rj or key not in native:
-                sys.exit(f"compare-pinocchio: error: {name} round {r}: no {a} timing (rodyn: {a in rj}, pinocchio: {key in native})")
-            ro, pn = rj[a]["median_ns"], native[key]
-            per[a]["rodyn"].append(ro)
-            per[a]["native"].append(pn)
-            per[a]["wheel"].append(wheel.get(key, float("nan")))
-            per[a]["ratio"].append(ro / pn)
+            if a in rj:
+                rodyn[a].append(rj[a]["median_ns"])
     if len({v for _, v in nvs}) != 1:
         sys.exit(f"compare-pinocchio: error: {name}: the two disagree on the number of DOF: {sorted(nvs)}")
     nv = nvs.pop()[1]
     for i, a in enumerate(algos):
-        p = per[a]
-        med = statistics.median
-        rows.append([name if i == 0 else "", str(nv) if i == 0 else "", a,
-                     f"{med(p['rodyn']):.0f}", f"{med(p['native']):.0f}", f"{med(p['wheel']):.0f}",
-                     f"**{med(p['ratio']):.2f}**", f"{min(p['ratio']):.2f}–{max(p['ratio']):.2f}",
-                     " ".join(f"{x:.2f}" for x in p["ratio"]), check_cell(name, a)])
+        keys = [k for k in PIN_KEYS.get(a, [a]) if all(k in nat for nat in native)]
+        if not keys:
+            sys.exit(f"compare-pinocchio: error: {name}: bench.sh reported no {'/'.join(PIN_KEYS.get(a, [a]))}")
+        key = min(keys, key=lambda k: med([nat[k] for nat in native]))
+        pin = [nat[key] for nat in native]
+        variant = VARIANT.get(key, "")
+        cells = [name if i == 0 else "", str(nv) if i == 0 else "", a, variant]
+        if len(rodyn[a]) == runs:
+            ratio = [ro / pn for ro, pn in zip(rodyn[a], pin)]
+            cells += [f"{med(rodyn[a]):.0f}", f"{med(pin):.0f}",
+                      f"{med([w.get(key, float('nan')) for w in wheel]):.0f}",
+                      f"**{med(ratio):.2f}**", f"{min(ratio):.2f}–{max(ratio):.2f}",
+                      " ".join(f"{x:.2f}" for x in ratio), check_cell(name, a)]
+        else:  # not in this rodyn build
+            cells += ["-", f"{med(pin):.0f}", f"{med([w.get(key, float('nan')) for w in wheel]):.0f}",
+                      "-", "-", "-", "-"]
+        rows.append(cells)
 
 m = {k[5:].lower(): v for k, v in os.environ.items() if k.startswith("META_")}
 cmd = "bench/compare-pinocchio.sh" + (" " + m["args"] if m["args"] else "")
@@ -272,15 +308,18 @@ print(f"""# rodyn vs Pinocchio 4.1 (C++), ns per call
   back to back (order flipped every round); each tool reports the median over {m['reps']} repetitions
   (each >= {m['min_rep_ms']} ms of thread CPU time) of ns per call over all states.
 * columns: rodyn and Pinocchio (native: header-only, -O3 -march=native) are medians over the rounds; the ratio is
-  rodyn / Pinocchio native per round: median and min–max over the rounds (< 1: rodyn faster); crba and aba are
-  Pinocchio's Convention::LOCAL; "wheel" is Pinocchio's precompiled library, for information; the last column is
+  rodyn / Pinocchio native per round: median and min–max over the rounds (< 1: rodyn faster); for crba and aba the
+  reference is the faster (per robot, over the rounds) of Pinocchio's Convention::LOCAL and WORLD, named in the
+  "Pinocchio variant" column; rodyn's kinematics is bench.sh's fk (all placements), jacobian its frame_jac (one
+  frame's, from q), rnea/aba_derivatives its rnea/aba_derivs; "-": not in this rodyn build (Pinocchio's time is
+  still shown); "wheel" is Pinocchio's precompiled library, for information; the last column is
   the largest |rodyn − Pinocchio| / (1 + |Pinocchio|) over all states and outputs of rodyn's batch command
   (`inverse`, `mass-matrix`, `forward`, `gravity`, `coriolis`) against `oracle.sh` (checked once, before timing).
 """)
-head = ["robot", "nv", "algorithm", "rodyn ns", "Pinocchio ns (native)", "Pinocchio ns (wheel)",
+head = ["robot", "nv", "algorithm", "Pinocchio variant", "rodyn ns", "Pinocchio ns (native)", "Pinocchio ns (wheel)",
         "rodyn / Pinocchio", "ratio min–max", "per round", "max rel. err vs oracle"]
 print("| " + " | ".join(head) + " |")
-print("|---|---:|---|---:|---:|---:|---:|---:|---|---:|")
+print("|---|---:|---|---|---:|---:|---:|---:|---:|---|---:|")
 for r in rows:
     print("| " + " | ".join(r) + " |")
 if bad:

@@ -6,6 +6,7 @@
 //! pass 2, i = n … 1:  U_i = I^A_i S_i;   D_i = S_iᵀ U_i;   u_i = τ_i − S_iᵀ p^A_i
 //!                     I^a = I^A_i − U_i D_i⁻¹ U_iᵀ;   p^a = p^A_i + I^a c_i + U_i D_i⁻¹ u_i
 //!                     I^A_λ += ^λX_i* I^a ^iX_λ;      p^A_λ += ^λX_i* p^a
+//!                     (I^a S_i = 0: its row and column along S_i are zero and skipped)
 //! pass 3, i = 1 … n:  a' = ^iX_λ a_λ + c_i   (a_0 = −g)
 //!                     q̈_i = D_i⁻¹ (u_i − U_iᵀ a');   a_i = a' + S_i q̈_i
 //! ```
@@ -93,7 +94,11 @@ pub fn aba<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f64], tau: &[
             let iai = ia[i].sub_rank_one(&u_i, d_inv_i);
             let pai = pa[i] + iai.mul_motion(&c[i]) + u_i * (d_inv_i * u_bias_i);
             let xi = &x[i];
-            ia[j.parent] += iai.transformed(xi);
+            // I^a S = 0 (row and column along S are zero): the transform skips them.
+            ia[j.parent] += match j.kind {
+                JointType::Revolute => iai.transformed_zero_wz(xi),
+                JointType::Prismatic => iai.transformed_zero_vz(xi),
+            };
             pa[j.parent] += xi.act_force(&pai);
         }
     }

@@ -1,7 +1,7 @@
 //! Symmetric 6×6 inertias (articulated-body inertias) in 3×3 blocks.
 
 use super::{Force, Motion, Transform};
-use nalgebra::Matrix3;
+use nalgebra::{Matrix2, Matrix3, Matrix3x2, Vector3};
 use std::ops::{AddAssign, Sub};
 
 /// A symmetric 6×6 inertia [[a, b], [bᵀ, c]] (a, c symmetric), mapping a motion (w, v) to the
@@ -55,13 +55,50 @@ impl ArticulatedInertia {
     /// (ᴬX_B* I ᴮX_A). With primes for the rotated blocks (E · Eᵀ) and P = r̃:
     /// a'' = a' + P b'ᵀ + (P b'ᵀ)ᵀ − P c' P, b'' = b' + P c', c'' = c'
     /// (only the upper triangles of the symmetric blocks are computed).
+    // (The ABA now uses the two variants below; this general one is kept for other callers and
+    // as their reference in the tests.)
+    #[cfg_attr(not(test), allow(dead_code))]
     #[inline(always)]
     pub fn transformed(&self, x: &Transform) -> ArticulatedInertia {
         let e = &x.rot;
-        let r = &x.trans;
         let a = sym_congruence(e, &self.a);
         let c = sym_congruence(e, &self.c);
         let b = e * (self.b * e.transpose());
+        Self::shifted(a, b, c, &x.trans)
+    }
+
+    /// [`transformed`](Self::transformed) for an inertia with zero row and column 2 (angular z):
+    /// the ABA's I^a = I^A − U D⁻¹ Uᵀ after a revolute joint about z (I^a S = 0), so a has zero
+    /// row and column 2 and b zero row 2. The rotations then use only the first two columns of E.
+    #[inline(always)]
+    pub fn transformed_zero_wz(&self, x: &Transform) -> ArticulatedInertia {
+        let e = &x.rot;
+        let e2 = e.fixed_columns::<2>(0);
+        let a = sym_congruence_2(&e2.into_owned(), &self.a.fixed_view::<2, 2>(0, 0).into_owned());
+        let c = sym_congruence(e, &self.c);
+        // E b Eᵀ with row 2 of b zero: E₂ (b₀₁ Eᵀ), b₀₁ the first two rows.
+        let b = e2 * (self.b.fixed_rows::<2>(0) * e.transpose());
+        Self::shifted(a, b, c, &x.trans)
+    }
+
+    /// [`transformed`](Self::transformed) for an inertia with zero row and column 5 (linear z):
+    /// the ABA's I^a after a prismatic joint along z, so c has zero row and column 2 and b zero
+    /// column 2.
+    #[inline(always)]
+    pub fn transformed_zero_vz(&self, x: &Transform) -> ArticulatedInertia {
+        let e = &x.rot;
+        let e2 = e.fixed_columns::<2>(0).into_owned();
+        let a = sym_congruence(e, &self.a);
+        let c = sym_congruence_2(&e2, &self.c.fixed_view::<2, 2>(0, 0).into_owned());
+        // E b Eᵀ with column 2 of b zero: E (b₀₁ E₂ᵀ), b₀₁ the first two columns.
+        let b = e * (self.b.fixed_columns::<2>(0) * e2.transpose());
+        Self::shifted(a, b, c, &x.trans)
+    }
+
+    /// The translation part of [`transformed`](Self::transformed), given the rotated blocks
+    /// a', b', c' and r.
+    #[inline(always)]
+    fn shifted(a: Matrix3<f64>, b: Matrix3<f64>, c: Matrix3<f64>, r: &Vector3<f64>) -> ArticulatedInertia {
         // W = P c' (column j: r × c'_j), Z = P b'ᵀ (column j: r × row j of b').
         let w = Matrix3::from_columns(&[r.cross(&c.column(0)), r.cross(&c.column(1)), r.cross(&c.column(2))]);
         let z = Matrix3::from_columns(&[
@@ -83,6 +120,16 @@ impl ArticulatedInertia {
             c,
         }
     }
+}
+
+/// E₂ s E₂ᵀ (3×3, symmetric) for a 3×2 E₂ and a symmetric 2×2 s: T = s E₂ᵀ, then the upper
+/// triangle of E₂ T.
+#[inline(always)]
+fn sym_congruence_2(e: &Matrix3x2<f64>, s: &Matrix2<f64>) -> Matrix3<f64> {
+    let t = s * e.transpose();
+    let et = |i: usize, j: usize| e[(i, 0)] * t[(0, j)] + e[(i, 1)] * t[(1, j)];
+    let (s00, s01, s02, s11, s12, s22) = (et(0, 0), et(0, 1), et(0, 2), et(1, 1), et(1, 2), et(2, 2));
+    Matrix3::new(s00, s01, s02, s01, s11, s12, s02, s12, s22)
 }
 
 /// E s Eᵀ for a symmetric s: T = s Eᵀ, then the upper triangle of E T.

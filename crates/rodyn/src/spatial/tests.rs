@@ -323,3 +323,29 @@ fn vectors_arithmetic_and_components() {
     let about_r = Transform::translation(r.x, r.y, r.z).act_inv_force(&at);
     assert!(about_r.n.norm() < TOL && (about_r.f - fv).norm() < TOL);
 }
+
+#[test]
+fn articulated_transforms_with_a_zero_row_along_s_are_the_dense_6x6() {
+    let mut rng = StdRng::seed_from_u64(6);
+    for _ in 0..50 {
+        let t = transform(&mut rng);
+        // I − U Uᵀ / D with U = I s: the ABA's I^a, whose row and column along s vanish.
+        for (axis, name) in [(2usize, "transformed_zero_wz"), (5, "transformed_zero_vz")] {
+            let y = articulated(&mut rng);
+            let mut s = Vector6::zeros();
+            s[axis] = 1.0;
+            let u6 = dense_articulated(&y) * s;
+            let u = Force::new(u6.fixed_rows::<3>(0).into_owned(), u6.fixed_rows::<3>(3).into_owned());
+            let ya = y.sub_rank_one(&u, 1.0 / u6[axis]);
+            let dense = dense_articulated(&ya);
+            assert!((dense * s).norm() < TOL, "{name}: I^a s = 0");
+            let got = if axis == 2 {
+                ya.transformed_zero_wz(&t)
+            } else {
+                ya.transformed_zero_vz(&t)
+            };
+            let want = x_force(&t) * dense * x_motion(&t).try_inverse().unwrap();
+            close6(name, &dense_articulated(&got), &want);
+        }
+    }
+}
