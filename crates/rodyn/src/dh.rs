@@ -16,7 +16,14 @@
 //! # or: shape = { kind = "cylinder", radius = 0.05, length = 1.0, axis = "-x" }
 //! qlim = [-3.14, 3.14]             # optional
 //! name = "shoulder"                # optional joint name (default joint1, joint2, ...)
+//!                                  # and name of the link's frame (default link1, link2, ...)
+//! # optional, at the top level (before the first [[links]]; or as a [tool] table):
+//! # tool = { xyz = [0.0, 0.0, 0.1], rpy = [0.0, 0.0, 0.0] }   # m, rad: the frame `tool`
 //! ```
+//!
+//! Frames ([`Model::frames`]): one [`FrameKind::Body`] frame per link at DH frame i, named after
+//! the row's `name` (default `link1`, `link2`, ...), and with `tool` a [`FrameKind::Tool`] frame
+//! `tool` at DH frame n · Tx Ty Tz(xyz) · Rz(yaw) Ry(pitch) Rx(roll) (URDF `<origin>` order).
 //!
 //! Standard: A_i = Rz(θ) Tz(d) Tx(a) Rx(α), joint i moves about/along z_{i−1}.
 //! Modified: A_i = Rx(α) Tx(a) Rz(θ) Tz(d), joint i moves about/along z_i.
@@ -28,7 +35,7 @@
 
 use crate::error::{Error, Result};
 use crate::inertia::{Axis, Inertia, Shape};
-use crate::model::{checked_limits, Findings, Joint, JointType, Model};
+use crate::model::{checked_limits, Findings, Frame, FrameKind, Joint, JointType, Model};
 use crate::spatial::Transform;
 use nalgebra::{Matrix3, Vector3};
 use serde::Deserialize;
@@ -42,7 +49,31 @@ struct DhFile {
     name: Option<String>,
     convention: Convention,
     gravity: Option<[f64; 3]>,
+    tool: Option<ToolSpec>,
     links: Vec<DhLink>,
+}
+
+/// `tool = { xyz = [..], rpy = [..] }`: the tool frame in DH frame n (m, rad; both default 0).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ToolSpec {
+    xyz: Option<[f64; 3]>,
+    rpy: Option<[f64; 3]>,
+}
+
+impl ToolSpec {
+    /// The tool transform, checked finite (messages name `location: tool`).
+    fn transform(&self, location: &str) -> Result<Transform> {
+        let loc = format!("{location}: tool");
+        let xyz = self.xyz.unwrap_or([0.0; 3]);
+        let rpy = self.rpy.unwrap_or([0.0; 3]);
+        for (field, v) in [("xyz", xyz), ("rpy", rpy)] {
+            if v.iter().any(|x| !x.is_finite()) {
+                return Err(Error::invalid(&loc, field, format!("must be finite, got {v:?}")));
+            }
+        }
+        Ok(Transform::from_xyz_rpy(xyz, rpy))
+    }
 }
 
 /// One `[[links]]` entry, as written.
@@ -237,8 +268,10 @@ pub fn load_dh_str(text: &str, location: &str, default_name: &str) -> Result<Mod
     }
     let mut rows: Vec<DhRow> = Vec::with_capacity(file.links.len());
     let mut names: HashMap<String, usize> = HashMap::with_capacity(file.links.len());
+    let mut frame_names = Vec::with_capacity(file.links.len());
     for (i, l) in file.links.into_iter().enumerate() {
         let loc = format!("{location}: links[{i}]");
+        frame_names.push(l.name.clone().unwrap_or_else(|| format!("link{}", i + 1)));
         let row = checked_row(l, i, &loc)?;
         if let Some(first) = names.insert(row.name.clone(), i) {
             return Err(Error::invalid(
@@ -254,7 +287,30 @@ pub fn load_dh_str(text: &str, location: &str, default_name: &str) -> Result<Mod
     }
     let name = file.name.unwrap_or_else(|| default_name.to_string());
     let gravity = Vector3::from(file.gravity.unwrap_or([0.0, 0.0, -9.81]));
-    build_at(&name, location, file.convention, &rows, gravity)
+    let tool = file.tool.map(|t| t.transform(location)).transpose()?;
+    let frames = dh_frames(file.convention, &rows, &frame_names, tool);
+    build_at(&name, location, file.convention, &rows, gravity)?.with_frames_at(location, frames)
+}
+
+/// The frames of a DH model: link i's frame (DH frame i) in body i's frame — Tx(a) Rx(α) under the
+/// standard convention, the identity under the modified one — named `names[i]`, then `tool` (in
+/// DH frame n) as the frame `tool`.
+fn dh_frames(convention: Convention, rows: &[DhRow], names: &[String], tool: Option<Transform>) -> Vec<Frame> {
+    let link_frame = |r: &DhRow| match convention {
+        Convention::Standard => Transform::translation(r.a, 0.0, 0.0).compose(&Transform::rot_x(r.alpha)),
+        Convention::Modified => Transform::identity(),
+    };
+    let mut frames: Vec<Frame> = rows
+        .iter()
+        .zip(names)
+        .enumerate()
+        .map(|(i, (r, name))| Frame::new(name.clone(), FrameKind::Body, Some(i), link_frame(r)))
+        .collect();
+    if let (Some(tool), Some(last)) = (tool, rows.last()) {
+        let placement = link_frame(last).compose(&tool);
+        frames.push(Frame::new("tool", FrameKind::Tool, Some(rows.len() - 1), placement));
+    }
+    frames
 }
 
 /// The TOML text deserialised; errors name the entry (`links[2].shape`), the line and column,
@@ -367,8 +423,11 @@ fn source_excerpt(text: &str, offset: usize) -> String {
 }
 
 /// Builds the model of a DH table (checked by [`Model::new`]; messages name the model).
+/// Its frames are the links' DH frames, named `link1`, `link2`, ...
 pub fn build_dh_model(name: &str, convention: Convention, rows: &[DhRow], gravity: Vector3<f64>) -> Result<Model> {
-    build_at(name, name, convention, rows, gravity)
+    let names: Vec<String> = (1..=rows.len()).map(|i| format!("link{i}")).collect();
+    let frames = dh_frames(convention, rows, &names, None);
+    build_at(name, name, convention, rows, gravity)?.with_frames(frames)
 }
 
 /// [`build_dh_model`] with messages naming `location` (the file).

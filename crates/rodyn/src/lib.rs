@@ -86,6 +86,6 @@ pub mod urdf;
 pub use data::Data;
 pub use error::{Error, Result};
 pub use inertia::{Axis, Inertia, Shape};
-pub use model::{Findings, Joint, JointType, Model};
+pub use model::{Findings, Frame, FrameKind, Joint, JointType, Model};
 pub use scalar::Real;
 pub use spatial::Transform;

@@ -16,8 +16,10 @@
 //! its `Data` records; clones keep it.
 
 mod canonical;
+mod frames;
 
 pub(crate) use canonical::{CanonicalJoint, CanonicalTree};
+pub use frames::{Frame, FrameKind};
 
 use crate::error::{Error, Result};
 use crate::inertia::Inertia;
@@ -158,6 +160,10 @@ pub struct Model {
     id: u64,
     /// The canonical joint frames the algorithms run on.
     tree: CanonicalTree,
+    /// Named frames on the bodies (see [`Frame`]).
+    frames: Vec<Frame>,
+    /// Frame index by name.
+    frame_index: std::collections::HashMap<String, usize>,
 }
 
 impl Model {
@@ -238,6 +244,17 @@ impl Model {
             }
         }
         let tree = CanonicalTree::new(&joints, &bodies);
+        // One Body frame per joint, named after the joint; loaders replace them (with_frames).
+        let frames: Vec<Frame> = joints
+            .iter()
+            .enumerate()
+            .map(|(i, j)| Frame::new(j.name.clone(), FrameKind::Body, Some(i), Transform::identity()))
+            .collect();
+        // Joint names may repeat in a model built by hand: the first one keeps the name.
+        let mut frame_index = std::collections::HashMap::with_capacity(frames.len());
+        for (k, f) in frames.iter().enumerate() {
+            frame_index.entry(f.name.clone()).or_insert(k);
+        }
         Ok(Model {
             name: model_name,
             joints,
@@ -248,7 +265,36 @@ impl Model {
             notes,
             id: NEXT_MODEL_ID.fetch_add(1, Ordering::Relaxed),
             tree,
+            frames,
+            frame_index,
         })
+    }
+
+    /// The named frames (see [`Frame`]): those of the loader (URDF links and joints, DH links and
+    /// tool), or one [`FrameKind::Body`] frame per joint, named after the joint, for a model built
+    /// with [`Model::new`] and no [`Model::with_frames`].
+    pub fn frames(&self) -> &[Frame] {
+        &self.frames
+    }
+
+    /// The index in [`Model::frames`] of the frame called `name`.
+    pub fn frame_id(&self, name: &str) -> Option<usize> {
+        self.frame_index.get(name).copied()
+    }
+
+    /// The same model with `frames` instead of its frames. Checks that the names are non-empty
+    /// and unique, the parents are bodies of the model and the placements are finite, with a
+    /// rotation matrix (to 1e-9); errors name the model and the frame.
+    pub fn with_frames(self, frames: Vec<Frame>) -> Result<Model> {
+        let location = self.name.clone();
+        self.with_frames_at(&location, frames)
+    }
+
+    /// [`Model::with_frames`] with messages naming `location` (a loader's file).
+    pub(crate) fn with_frames_at(mut self, location: &str, frames: Vec<Frame>) -> Result<Model> {
+        self.frame_index = frames::check_frames(location, self.nv(), &frames)?;
+        self.frames = frames;
+        Ok(self)
     }
 
     /// Number of degrees of freedom.
@@ -542,6 +588,37 @@ mod tests {
         );
         let plain = Model::new("p", joints, vec![Inertia::zero()], Vector3::zeros()).unwrap();
         assert!(plain.warnings().is_empty() && plain.notes().is_empty());
+    }
+
+    #[test]
+    fn default_frames_and_with_frames() {
+        let t = Transform::translation(0.0, 0.0, 0.5);
+        let joints = vec![
+            Joint::revolute("a", None, t, Vector3::z()),
+            Joint::revolute("b", Some(0), t, Vector3::x()),
+        ];
+        let m = Model::new("m", joints, vec![Inertia::zero(); 2], Vector3::zeros()).unwrap();
+        let names: Vec<&str> = m.frames().iter().map(|f| f.name.as_str()).collect();
+        assert_eq!(names, ["a", "b"]);
+        assert!(m
+            .frames()
+            .iter()
+            .all(|f| f.kind == FrameKind::Body && f.placement == Transform::identity()));
+        assert_eq!(
+            (m.frames()[1].parent, m.frame_id("b"), m.frame_id("c")),
+            (Some(1), Some(1), None)
+        );
+        let tool = Frame::new("tool", FrameKind::Tool, Some(1), t);
+        let m = m.with_frames(vec![tool.clone()]).unwrap();
+        assert_eq!(
+            (m.frames(), m.frame_id("tool"), m.frame_id("a")),
+            (&[tool][..], Some(0), None)
+        );
+        let e = m
+            .with_frames(vec![Frame::new("x", FrameKind::Body, Some(2), t)])
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("m: frame `x`: field `parent`"), "{e}");
     }
 
     /// A tree: 0 on the base, 1 and 2 on 0, 3 on 2.

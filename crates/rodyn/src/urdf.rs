@@ -37,7 +37,7 @@ mod xml;
 
 use crate::error::{Error, Result};
 use crate::inertia::Inertia;
-use crate::model::{Findings, Joint, Model};
+use crate::model::{Findings, Frame, FrameKind, Joint, Model};
 use crate::spatial::Transform;
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use std::collections::HashMap;
@@ -87,8 +87,9 @@ fn build(robot: &Robot, location: &str) -> Result<Model> {
             ),
         ));
     }
-    let (joints, bodies, mut findings) = merge(robot, &tree, root, &order, location)?;
+    let (joints, bodies, mut findings, attach) = merge(robot, &tree, root, &order, location)?;
     findings.warnings.splice(0..0, robot.warnings.iter().cloned());
+    let frames = frames(robot, &tree, root, &order, &attach, &mut findings);
     let name = if robot.name.is_empty() { location } else { &robot.name };
     Model::with_findings_at(
         name.to_string(),
@@ -97,7 +98,51 @@ fn build(robot: &Robot, location: &str) -> Result<Model> {
         bodies,
         Vector3::from(GRAVITY),
         findings,
-    )
+    )?
+    .with_frames_at(location, frames)
+}
+
+/// Pinocchio's frames of a URDF: the root link, then for each joint in `order` its joint frame
+/// and its child link's frame, both at the child link (a [`FrameKind::Body`] for a link moved by
+/// its joint, [`FrameKind::Fixed`] for a welded one). A joint frame whose name is also a link's
+/// is left out (it coincides with its child link's frame), with a note.
+fn frames(
+    robot: &Robot,
+    tree: &Tree,
+    root: usize,
+    order: &[usize],
+    attach: &[Option<Attachment>],
+    findings: &mut Findings,
+) -> Vec<Frame> {
+    let link_names: std::collections::HashSet<&str> = robot.links.iter().map(|l| l.name.as_str()).collect();
+    let mut frames = Vec::with_capacity(1 + 2 * order.len());
+    frames.push(Frame::new(
+        &robot.links[root].name,
+        FrameKind::Fixed,
+        None,
+        Transform::identity(),
+    ));
+    for &ji in order {
+        let j = &robot.joints[ji];
+        let child = tree.ends[ji].1;
+        // `merge` attached every link the order reaches.
+        let Some(at) = attach[child] else { continue };
+        if link_names.contains(j.name.as_str()) {
+            findings.notes.push(format!(
+                "joint `{}` has the name of a link: the frame of that name is the link's",
+                short(&j.name)
+            ));
+        } else {
+            frames.push(Frame::new(&j.name, FrameKind::Joint, at.body, at.pose));
+        }
+        let kind = if j.kind == Kind::Fixed {
+            FrameKind::Fixed
+        } else {
+            FrameKind::Body
+        };
+        frames.push(Frame::new(&robot.links[child].name, kind, at.body, at.pose));
+    }
+    frames
 }
 
 /// The links and joints of a robot as a tree, by index.
@@ -245,6 +290,9 @@ struct Attachment {
     pose: Transform,
 }
 
+/// What [`merge`] gives: the joints, their bodies, the findings and where each link ended up.
+type Merged = (Vec<Joint>, Vec<Inertia>, Findings, Vec<Option<Attachment>>);
+
 /// The joints and bodies, visiting the joints in `order`: a moving joint starts a body, a fixed
 /// joint welds its child link into the body it hangs on (or drops it with the fixed base).
 fn merge(
@@ -253,7 +301,7 @@ fn merge(
     root: usize,
     order: &[usize],
     location: &str,
-) -> Result<(Vec<Joint>, Vec<Inertia>, Findings)> {
+) -> Result<Merged> {
     let mut attach: Vec<Option<Attachment>> = vec![None; robot.links.len()];
     attach[root] = Some(Attachment {
         body: None,
@@ -287,7 +335,7 @@ fn merge(
         }
         attach[child] = Some(here);
     }
-    Ok((joints, bodies, findings))
+    Ok((joints, bodies, findings, attach))
 }
 
 /// A revolute, continuous or prismatic joint, with its limits and mimic findings.
