@@ -27,7 +27,12 @@ pub const UNBUNDLED: [&str; 1] = ["dual_panda"];
 
 /// [`ROBOTS`], [`UNBUNDLED`] then [`SYNTHETIC`]: every robot that has fixtures.
 pub fn all_robots() -> Vec<&'static str> {
-    ROBOTS.iter().chain(UNBUNDLED.iter()).chain(SYNTHETIC.iter()).copied().collect()
+    ROBOTS
+        .iter()
+        .chain(UNBUNDLED.iter())
+        .chain(SYNTHETIC.iter())
+        .copied()
+        .collect()
 }
 
 /// The crate's bundled models (`crates/rodyn/models/`; `models/` at the workspace root links there).
