@@ -15,6 +15,9 @@
 #     joints.txt    oracle.sh joints (Pinocchio's joint order, types, parents, limits)
 #     bodies.csv    Pinocchio's model after URDF parsing: per joint, the body inertia (mass, com,
 #                   tensor about the com, body frame) and the joint placement in the parent body
+#     frames.csv    oracle.sh frames (every frame: name, parent joint, Pinocchio type)
+#     frame/NAME.csv  oracle.sh frame --frame NAME on the first $FRAME_STATES states: world pose,
+#                   Jacobian (LOCAL_WORLD_ALIGNED) and its time derivative, for the frames FRAMES_<robot>
 # and crates/rodyn/tests/fixtures/pinocchio/README.md (command, Pinocchio version).
 # The same is done for the synthetic test robots of crates/rodyn/tests/fixtures/pinocchio/urdf/
 # (tree_mix.urdf: features the bundled robots lack).
@@ -30,6 +33,14 @@ ROBOTS=(ur5_robot panda kinova finger_edu double_pendulum_continuous)   # models
 SYNTHETIC=(tree_mix)                                                     # $OUT/urdf/R.urdf
 N=200
 SEED=7
+# Frames whose pose, Jacobian and J̇ are fixed (oracle.sh frame), on the first FRAME_STATES states.
+FRAME_STATES=40
+FRAMES_ur5_robot=(tool0 ee_fixed_joint wrist_2_link base)
+FRAMES_panda=(panda_hand panda_hand_tcp panda_leftfinger panda_rightfinger)
+FRAMES_kinova=(j2s6s200_end_effector j2s6s200_link_finger_tip_2)
+FRAMES_finger_edu=(finger_tip_link finger_upper_link)
+FRAMES_double_pendulum_continuous=(link2)
+FRAMES_tree_mix=(alpha_tip slide_end plate_arm zed_link beta_link)
 
 if [ ! -f Cargo.toml ] || [ ! -d crates/rodyn ] || [ ! -d models/urdf ]; then
   echo "error: run this script from the workspace root (where Cargo.toml and models/urdf are)" >&2
@@ -91,6 +102,16 @@ for robot in "${ROBOTS[@]}" "${SYNTHETIC[@]}"; do
   for algo in rnea aba crba gravity coriolis energy; do
     "$ORACLE" "$algo" --urdf "$urdf" --in "$d/states.csv" --out "$d/$algo.csv"
   done
+  # Frames: the list, then pose, Jacobian and J̇ of the chosen frames on the first states.
+  echo "$robot: frames" >&2
+  "$ORACLE" frames --urdf "$urdf" > "$d/frames.csv"
+  head -n "$((FRAME_STATES + 1))" "$d/states.csv" > "$TMP/$robot.frame-states.csv"
+  mkdir -p "$d/frame"
+  frames_var="FRAMES_${robot}[@]"
+  for frame in "${!frames_var}"; do
+    "$ORACLE" frame --urdf "$urdf" --frame "$frame" --in "$TMP/$robot.frame-states.csv" --out "$d/frame/$frame.csv"
+  done
+  rm "$TMP/$robot.frame-states.csv"
 done
 
 {
@@ -112,6 +133,9 @@ done
   echo "for a in rnea aba crba gravity coriolis energy; do"
   echo "  \$A/oracle.sh \$a --urdf \$U --in \$D/states.csv --out \$D/\$a.csv"
   echo "done"
+  echo "\$A/oracle.sh frames --urdf \$U > \$D/frames.csv"
+  echo "head -n $((FRAME_STATES + 1)) \$D/states.csv > S.csv   # the first $FRAME_STATES states"
+  echo "for f in FRAMES; do \$A/oracle.sh frame --urdf \$U --frame \$f --in S.csv --out \$D/frame/\$f.csv; done"
   echo '```'
   echo
   echo "and \`bodies.csv\` is printed by a short script run with the oracle's python (see"
@@ -127,16 +151,19 @@ done
   echo "| \`coriolis.csv\` | \`c1_1..cn_n\`, Pinocchio's Coriolis matrix C(q, qd), row-major (only C·qd is unique) |"
   echo "| \`energy.csv\` | \`kinetic,potential\` |"
   echo "| \`joints.txt\` | output of \`oracle.sh joints\`: Pinocchio's joint order, types, parents, limits |"
+  echo "| \`frames.csv\` | \`name,parent_joint,type\`: every Pinocchio frame (\`universe\` first), its parent joint and type (BODY, JOINT, FIXED_JOINT) |"
+  echo "| \`frame/F.csv\` | \`x,y,z, r1_1..r3_3, j1_1..j6_n, jd1_1..jd6_n\` on the first $FRAME_STATES states: world position and rotation (row-major) of frame F, its Jacobian (rows vx, vy, vz, wx, wy, wz; LOCAL_WORLD_ALIGNED) and J̇(q, qd), row-major |"
   echo "| \`bodies.csv\` | \`joint, mass, cx..cz, ixx, iyy, izz, ixy, iyz, ixz, px..pz, r11..r33\`: per joint, Pinocchio's body inertia (com and tensor about the com, in the body frame) and the joint placement in the parent body frame |"
   echo
   echo "Values are printed with \`%.17g\` (exact f64 round trip). Robots and sizes:"
   echo
-  echo "| robot | n (nv) | sha256 of the URDF |"
-  echo "|---|---:|---|"
+  echo "| robot | n (nv) | sha256 of the URDF | frames with \`frame/\` fixtures |"
+  echo "|---|---:|---|---|"
   for robot in "${ROBOTS[@]}" "${SYNTHETIC[@]}"; do
     nv="$(sed -n 's/.* nv=\([0-9]*\) .*/\1/p' "$TMP/$robot/joints.txt")"
     sha="$(sha256sum "$(urdf_of "$robot")" | cut -d' ' -f1)"
-    echo "| $robot | $nv | $sha |"
+    frames_var="FRAMES_${robot}[@]"
+    echo "| $robot | $nv | $sha | ${!frames_var} |"
   done
 } > "$TMP/README.md"
 

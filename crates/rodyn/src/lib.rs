@@ -71,6 +71,7 @@ pub mod data;
 pub mod dh;
 pub mod error;
 pub mod inertia;
+pub mod kinematics;
 pub mod lagrange_euler;
 pub mod model;
 pub mod scalar;

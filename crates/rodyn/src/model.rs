@@ -20,6 +20,7 @@ mod frames;
 
 pub(crate) use canonical::{CanonicalJoint, CanonicalTree};
 pub use frames::{Frame, FrameKind};
+pub(crate) use frames::{FrameSource, FrameTable};
 
 use crate::error::{Error, Result};
 use crate::inertia::Inertia;
@@ -160,10 +161,8 @@ pub struct Model {
     id: u64,
     /// The canonical joint frames the algorithms run on.
     tree: CanonicalTree,
-    /// Named frames on the bodies (see [`Frame`]).
-    frames: Vec<Frame>,
-    /// Frame index by name.
-    frame_index: std::collections::HashMap<String, usize>,
+    /// Named frames on the bodies (see [`Frame`]), with their canonical placements.
+    frames: FrameTable,
 }
 
 impl Model {
@@ -245,16 +244,13 @@ impl Model {
         }
         let tree = CanonicalTree::new(&joints, &bodies);
         // One Body frame per joint, named after the joint; loaders replace them (with_frames).
+        // Joint names may repeat in a model built by hand: the first one keeps the name.
         let frames: Vec<Frame> = joints
             .iter()
             .enumerate()
             .map(|(i, j)| Frame::new(j.name.clone(), FrameKind::Body, Some(i), Transform::identity()))
             .collect();
-        // Joint names may repeat in a model built by hand: the first one keeps the name.
-        let mut frame_index = std::collections::HashMap::with_capacity(frames.len());
-        for (k, f) in frames.iter().enumerate() {
-            frame_index.entry(f.name.clone()).or_insert(k);
-        }
+        let frames = FrameTable::unchecked(&tree, frames);
         Ok(Model {
             name: model_name,
             joints,
@@ -266,7 +262,6 @@ impl Model {
             id: NEXT_MODEL_ID.fetch_add(1, Ordering::Relaxed),
             tree,
             frames,
-            frame_index,
         })
     }
 
@@ -274,12 +269,12 @@ impl Model {
     /// tool), or one [`FrameKind::Body`] frame per joint, named after the joint, for a model built
     /// with [`Model::new`] and no [`Model::with_frames`].
     pub fn frames(&self) -> &[Frame] {
-        &self.frames
+        &self.frames.frames
     }
 
     /// The index in [`Model::frames`] of the frame called `name`.
     pub fn frame_id(&self, name: &str) -> Option<usize> {
-        self.frame_index.get(name).copied()
+        self.frames.index.get(name).copied()
     }
 
     /// The same model with `frames` instead of its frames. Checks that the names are non-empty
@@ -292,9 +287,14 @@ impl Model {
 
     /// [`Model::with_frames`] with messages naming `location` (a loader's file).
     pub(crate) fn with_frames_at(mut self, location: &str, frames: Vec<Frame>) -> Result<Model> {
-        self.frame_index = frames::check_frames(location, self.nv(), &frames)?;
-        self.frames = frames;
+        self.frames = FrameTable::new(location, &self.tree, frames)?;
         Ok(self)
+    }
+
+    /// The frames with their canonical placements (see `model/frames.rs`).
+    #[inline(always)]
+    pub(crate) fn frame_table(&self) -> &FrameTable {
+        &self.frames
     }
 
     /// Number of degrees of freedom.

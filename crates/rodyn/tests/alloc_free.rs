@@ -5,6 +5,10 @@ use rodyn::algorithms::{
     aba, coriolis_matrix, crba, forward_dynamics_cholesky, gravity, kinetic_energy, mass_matrix_inverse,
     nonlinear_effects, potential_energy, rnea, rnea_with_forces,
 };
+use rodyn::kinematics::{
+    forward_kinematics, frame_acceleration, frame_jacobian, frame_jacobian_dot, frame_velocity, wrench_at_frame,
+    FrameConvention, KinematicsData,
+};
 use rodyn::spatial::Force;
 use rodyn::{Data, Inertia, Joint, JointType, Model, Transform};
 
@@ -70,6 +74,26 @@ fn algorithms_do_not_allocate() {
     let after = allocations();
     assert!(sink.is_finite());
     assert_eq!(after - before, 0, "the algorithms allocated {} times", after - before);
+
+    // The kinematics, on every frame and convention.
+    let mut kd = KinematicsData::new(&model);
+    let mut fext = fext.clone();
+    let before = allocations();
+    for f in 0..model.frames().len() {
+        sink += forward_kinematics(&model, &mut kd, &q)[f].trans.x;
+        for c in FrameConvention::ALL {
+            sink += frame_jacobian(&model, &mut kd, &q, f, c)[(0, 0)];
+            sink += frame_jacobian_dot(&model, &mut kd, &q, &qd, f, c).1[(0, 0)];
+            sink += frame_velocity(&model, &mut kd, &q, &qd, f, c).v.x;
+            sink += frame_acceleration(&model, &mut kd, &q, &qd, &qdd, f, c).w.y;
+            if let Some((b, w)) = wrench_at_frame(&model, &mut kd, &q, f, &fext[0], c) {
+                fext[b] += w;
+            }
+        }
+    }
+    let after = allocations();
+    assert!(sink.is_finite());
+    assert_eq!(after - before, 0, "the kinematics allocated {} times", after - before);
 
     // The counter works: Data::new allocates.
     let before = allocations();

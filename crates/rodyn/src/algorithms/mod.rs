@@ -44,10 +44,10 @@ mod coriolis;
 mod crba;
 mod energy;
 mod gravity;
-mod jcalc;
+pub(crate) mod jcalc;
 mod nle;
 mod rnea;
-mod sincos;
+pub(crate) mod sincos;
 
 pub use crate::data::Data;
 pub use crate::spatial::Force;

@@ -6,8 +6,10 @@
 //! link frame of the joint, the DH body frame; see [`crate::model`]), not in the canonical joint
 //! frames the algorithms run on.
 
+use super::CanonicalTree;
 use crate::error::{Error, Result};
 use crate::spatial::Transform;
+use nalgebra::{Matrix3, Vector3};
 use std::collections::HashMap;
 
 /// What a frame stands for.
@@ -109,6 +111,167 @@ pub(crate) fn check_frames(location: &str, nv: usize, frames: &[Frame]) -> Resul
         }
     }
     Ok(index)
+}
+
+/// A constant pose in a parent frame, classified once so that composing with it costs only
+/// what it needs: nothing (identity), a column shuffle (a signed permutation of the axes, as the
+/// canonical frames of ±x, ±y, ±z joint axes are) or a full product.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Placement {
+    /// The identity.
+    Identity,
+    /// Rotation columns `sign[c] · e_{col[c]}`, then the translation.
+    Permutation {
+        col: [usize; 3],
+        sign: [f64; 3],
+        trans: Vector3<f64>,
+    },
+    /// Any rigid transform.
+    General(Transform),
+}
+
+impl Placement {
+    /// The classification of `t`.
+    pub(crate) fn new(t: &Transform) -> Placement {
+        if t.rot == Matrix3::identity() && t.trans == Vector3::zeros() {
+            return Placement::Identity;
+        }
+        let mut col = [0; 3];
+        let mut sign = [0.0; 3];
+        for c in 0..3 {
+            let column = t.rot.column(c);
+            let nonzero = (0..3).filter(|&r| column[r] != 0.0).count();
+            match (0..3).find(|&r| column[r].abs() == 1.0) {
+                Some(r) if nonzero == 1 => {
+                    col[c] = r;
+                    sign[c] = column[r];
+                }
+                _ => return Placement::General(*t),
+            }
+        }
+        Placement::Permutation {
+            col,
+            sign,
+            trans: t.trans,
+        }
+    }
+
+    /// `parent ∘ self`.
+    #[inline(always)]
+    pub(crate) fn after(&self, parent: &Transform) -> Transform {
+        match self {
+            Placement::Identity => *parent,
+            Placement::Permutation { col, sign, trans } => {
+                let r = &parent.rot;
+                Transform::new(
+                    Matrix3::from_columns(&[
+                        r.column(col[0]) * sign[0],
+                        r.column(col[1]) * sign[1],
+                        r.column(col[2]) * sign[2],
+                    ]),
+                    parent.apply(trans),
+                )
+            }
+            Placement::General(t) => parent.compose(t),
+        }
+    }
+}
+
+/// Where forward kinematics takes a frame's world pose from.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum FrameSource {
+    /// The world pose of model body b (the frame's placement is the identity).
+    Body(usize),
+    /// The world pose of an earlier frame with the same parent and placement.
+    Frame(usize),
+    /// A constant: the frame is on the fixed base.
+    Base(Transform),
+    /// `placement.after(canonical pose of the slot)`.
+    Placed,
+}
+
+/// A frame on the canonical tree (see `canonical.rs`).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct CanonicalFrame {
+    /// Slot of the parent body (0: the base).
+    pub slot: usize,
+    /// The frame's pose in the canonical frame of that slot.
+    pub placement: Placement,
+    /// The cheapest way to its world pose in a full forward-kinematics pass.
+    pub source: FrameSource,
+}
+
+/// A model's frames with everything derived from them once.
+#[derive(Clone, Debug)]
+pub(crate) struct FrameTable {
+    pub frames: Vec<Frame>,
+    pub index: HashMap<String, usize>,
+    pub canonical: Vec<CanonicalFrame>,
+    /// Per body: the model body frame in its canonical frame (Q_bᵀ, see `canonical.rs`).
+    pub bodies: Vec<Placement>,
+}
+
+impl FrameTable {
+    /// The checked frames of a model with canonical tree `tree` (messages name `location`).
+    pub(crate) fn new(location: &str, tree: &CanonicalTree, frames: Vec<Frame>) -> Result<FrameTable> {
+        let nv = tree.joints.len() - 1;
+        let index = check_frames(location, nv, &frames)?;
+        Ok(FrameTable::build(tree, frames, index))
+    }
+
+    /// [`FrameTable::new`] for frames whose names may repeat (a hand-built model's joint names):
+    /// the first frame of a name is the one found by name.
+    pub(crate) fn unchecked(tree: &CanonicalTree, frames: Vec<Frame>) -> FrameTable {
+        let mut index = HashMap::with_capacity(frames.len());
+        for (k, f) in frames.iter().enumerate() {
+            index.entry(f.name.clone()).or_insert(k);
+        }
+        FrameTable::build(tree, frames, index)
+    }
+
+    fn build(tree: &CanonicalTree, frames: Vec<Frame>, index: HashMap<String, usize>) -> FrameTable {
+        let q_tr = |b: usize| Transform::new(tree.joints[b + 1].frame.transpose(), Vector3::zeros());
+        let bodies = (0..tree.joints.len() - 1).map(|b| Placement::new(&q_tr(b))).collect();
+        let mut canonical: Vec<CanonicalFrame> = Vec::with_capacity(frames.len());
+        let mut seen: HashMap<(Option<usize>, [u64; 12]), usize> = HashMap::with_capacity(frames.len());
+        for (k, f) in frames.iter().enumerate() {
+            let (slot, placement) = match f.parent {
+                Some(b) => (b + 1, q_tr(b).compose(&f.placement)),
+                None => (0, f.placement),
+            };
+            // Frames that coincide (a URDF joint frame and its child link's) share one pose.
+            let key = (f.parent, placement_bits(&f.placement));
+            let earlier = seen.get(&key).copied();
+            seen.entry(key).or_insert(k);
+            let source = match (f.parent, earlier) {
+                (None, _) => FrameSource::Base(f.placement),
+                (Some(b), _) if f.placement == Transform::identity() => FrameSource::Body(b),
+                (_, Some(e)) => FrameSource::Frame(e),
+                _ => FrameSource::Placed,
+            };
+            canonical.push(CanonicalFrame {
+                slot,
+                placement: Placement::new(&placement),
+                source,
+            });
+        }
+        FrameTable {
+            frames,
+            index,
+            canonical,
+            bodies,
+        }
+    }
+}
+
+/// The bits of a transform's twelve numbers (equal bits: the same transform; −0 and 0 differ,
+/// which only costs a missed sharing).
+fn placement_bits(t: &Transform) -> [u64; 12] {
+    let mut bits = [0; 12];
+    for (b, v) in bits.iter_mut().zip(t.rot.iter().chain(t.trans.iter())) {
+        *b = v.to_bits();
+    }
+    bits
 }
 
 /// At most 80 characters of a name, for messages.

@@ -1,0 +1,61 @@
+//! The Jacobian of a frame, J(q) (6 × n, rows vx, vy, vz, wx, wy, wz), from one pass along the
+//! frame's path. Column k of a joint on that path, with z_k the joint axis and o_k a point on it
+//! (world), p and R the frame's origin and rotation:
+//!
+//! ```text
+//!                  revolute              prismatic
+//! world-aligned    (z_k × (p − o_k), z_k)  (z_k, 0)
+//! local            Rᵀ · world-aligned      (both halves)
+//! world            (o_k × z_k, z_k)        (z_k, 0)
+//! ```
+//!
+//! and zero for the joints off the path.
+
+use super::forward::frame_pass;
+use super::{FrameConvention, KinematicsData};
+use crate::model::{JointType, Model};
+use nalgebra::{DMatrix, Vector3};
+
+/// The Jacobian J(q) of frame `f` in convention `convention`, into `kd.jacobian` (6 × nv, rows
+/// linear then angular: m/s and rad/s per unit q̇). Also updates the poses along the frame's path
+/// ([`KinematicsData::frame_pose`] of `f`).
+///
+/// # Panics
+/// If `kd` was not made for `model`; if `f` is not a frame of `model`; on a `q` shorter than nv.
+pub fn frame_jacobian<'a>(
+    model: &Model,
+    kd: &'a mut KinematicsData,
+    q: &[f64],
+    f: usize,
+    convention: FrameConvention,
+) -> &'a DMatrix<f64> {
+    let pose = frame_pass::<false, false>(model, kd, q, &[], &[], f);
+    let joints = &model.tree().joints;
+    let KinematicsData {
+        jacobian,
+        oxc,
+        path,
+        path_len,
+        ..
+    } = kd;
+    jacobian.fill(0.0);
+    let p = pose.trans;
+    for &i in &path[..*path_len] {
+        let z: Vector3<f64> = oxc[i].rot.column(2).into_owned();
+        let (lin, ang) = match joints[i].kind {
+            JointType::Revolute => match convention {
+                FrameConvention::World => (oxc[i].trans.cross(&z), z),
+                _ => (z.cross(&(p - oxc[i].trans)), z),
+            },
+            JointType::Prismatic => (z, Vector3::zeros()),
+        };
+        let (lin, ang) = match convention {
+            FrameConvention::Local => (pose.rot.tr_mul(&lin), pose.rot.tr_mul(&ang)),
+            _ => (lin, ang),
+        };
+        let mut col = jacobian.column_mut(i - 1);
+        col.fixed_rows_mut::<3>(0).copy_from(&lin);
+        col.fixed_rows_mut::<3>(3).copy_from(&ang);
+    }
+    jacobian
+}

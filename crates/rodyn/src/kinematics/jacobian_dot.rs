@@ -1,0 +1,84 @@
+//! The time derivative of a frame Jacobian, J̇(q, q̇), with J(q) itself. In world (spatial)
+//! coordinates column k is S_k = ⁰X_k S (the joint's motion axis), fixed in body k, so
+//!
+//! ```text
+//! J̇_world,k = v_k × S_k                                  (v_k: body k's spatial velocity)
+//! world-aligned: J_k = (S_k.v + S_k.w × p, S_k.w)          (the motion at the frame origin p)
+//!               J̇_k = (Ṡ_k.v + Ṡ_k.w × p + S_k.w × ṗ, Ṡ_k.w)   (ṗ: the frame origin's velocity)
+//! local:         J_k = Rᵀ J_k,wa,  J̇_k = Rᵀ (J̇_k,wa − ω × J_k,wa)   (each half; ω: the frame's)
+//! ```
+
+use super::forward::frame_pass;
+use super::{FrameConvention, KinematicsData};
+use crate::algorithms::jcalc::s_motion;
+use crate::model::Model;
+use crate::spatial::Motion;
+use nalgebra::DMatrix;
+
+/// The Jacobian J(q) of frame `f` and its time derivative J̇(q, q̇) in convention `convention`,
+/// into `kd.jacobian` and `kd.jacobian_dot` (6 × nv each, rows linear then angular). Then
+/// J q̇ is the frame velocity ([`frame_velocity`](super::frame_velocity)) and J̇ q̇ + J q̈ its time
+/// derivative in the same coordinates: in world-aligned coordinates the classical acceleration
+/// ([`frame_acceleration`](super::frame_acceleration)), in world coordinates the spatial one.
+///
+/// # Panics
+/// If `kd` was not made for `model`; if `f` is not a frame of `model`; on inputs shorter than nv.
+pub fn frame_jacobian_dot<'a>(
+    model: &Model,
+    kd: &'a mut KinematicsData,
+    q: &[f64],
+    qd: &[f64],
+    f: usize,
+    convention: FrameConvention,
+) -> (&'a DMatrix<f64>, &'a DMatrix<f64>) {
+    let pose = frame_pass::<true, false>(model, kd, q, qd, &[], f);
+    let slot = model.frame_table().canonical[f].slot;
+    let joints = &model.tree().joints;
+    let KinematicsData {
+        jacobian,
+        jacobian_dot,
+        oxc,
+        ov,
+        path,
+        path_len,
+        ..
+    } = kd;
+    jacobian.fill(0.0);
+    jacobian_dot.fill(0.0);
+    let (p, r) = (pose.trans, pose.rot);
+    let vf = ov[slot];
+    // The frame origin's velocity, world axes.
+    let pd = vf.v + vf.w.cross(&p);
+    for &i in &path[..*path_len] {
+        let s = oxc[i].act_motion(&s_motion(joints[i].kind));
+        let sd = ov[i].cross(&s);
+        let (j, jd): (Motion, Motion) = match convention {
+            FrameConvention::World => (s, sd),
+            _ => {
+                let j = Motion::new(s.w, s.v + s.w.cross(&p));
+                let jd = Motion::new(sd.w, sd.v + sd.w.cross(&p) + s.w.cross(&pd));
+                match convention {
+                    FrameConvention::Local => (
+                        Motion::new(r.tr_mul(&j.w), r.tr_mul(&j.v)),
+                        Motion::new(
+                            r.tr_mul(&(jd.w - vf.w.cross(&j.w))),
+                            r.tr_mul(&(jd.v - vf.w.cross(&j.v))),
+                        ),
+                    ),
+                    _ => (j, jd),
+                }
+            }
+        };
+        write_column(jacobian, i - 1, &j);
+        write_column(jacobian_dot, i - 1, &jd);
+    }
+    (jacobian, jacobian_dot)
+}
+
+/// Column `c` of a 6 × n matrix := (m.v, m.w), linear first.
+#[inline(always)]
+fn write_column(m: &mut DMatrix<f64>, c: usize, x: &Motion) {
+    let mut col = m.column_mut(c);
+    col.fixed_rows_mut::<3>(0).copy_from(&x.v);
+    col.fixed_rows_mut::<3>(3).copy_from(&x.w);
+}
