@@ -33,12 +33,20 @@ impl Block {
 /// A quantity computed per state.
 #[derive(Copy, Clone, Debug)]
 pub enum Quantity {
-    Inverse { lagrange_euler: bool },
-    Forward { cholesky: bool },
-    MassMatrix { lagrange_euler: bool },
+    Inverse {
+        lagrange_euler: bool,
+    },
+    Forward {
+        cholesky: bool,
+    },
+    MassMatrix {
+        lagrange_euler: bool,
+    },
     Coriolis,
     Gravity,
     Energy,
+    /// A frame's pose or Jacobian (`kinematics.rs`).
+    Frame(crate::kinematics::FrameQuantity),
 }
 
 /// Per-thread scratch space of the algorithms a command uses: the O(n) algorithms' [`Data`]
@@ -46,6 +54,7 @@ pub enum Quantity {
 pub struct Workspace {
     data: Data,
     le: Option<LeData<f64>>,
+    kin: Option<rodyn::kinematics::KinematicsData>,
 }
 
 impl Workspace {
@@ -54,6 +63,7 @@ impl Workspace {
         Workspace {
             data: Data::new(model),
             le: quantity.uses_lagrange_euler().then(|| LeData::new(model)),
+            kin: matches!(quantity, Quantity::Frame(_)).then(|| rodyn::kinematics::KinematicsData::new(model)),
         }
     }
 
@@ -92,6 +102,7 @@ impl Quantity {
             Quantity::Forward { .. } => &[Block::Q, Block::Qd, Block::Tau],
             Quantity::MassMatrix { .. } | Quantity::Gravity => &[Block::Q],
             Quantity::Coriolis | Quantity::Energy => &[Block::Q, Block::Qd],
+            Quantity::Frame(f) => f.inputs(),
         }
     }
 
@@ -108,6 +119,7 @@ impl Quantity {
             Quantity::Inverse { .. } | Quantity::Forward { .. } | Quantity::Gravity => n,
             Quantity::MassMatrix { .. } | Quantity::Coriolis => n * n,
             Quantity::Energy => 2,
+            Quantity::Frame(f) => f.output_len(n),
         }
     }
 
@@ -119,7 +131,7 @@ impl Quantity {
             Quantity::MassMatrix { .. } => "m",
             Quantity::Coriolis => "c",
             Quantity::Gravity => "g",
-            Quantity::Energy => "",
+            Quantity::Energy | Quantity::Frame(_) => "",
         }
     }
 
@@ -134,6 +146,7 @@ impl Quantity {
                 .flat_map(|i| (1..=n).map(move |j| format!("{p}{i}_{j}")))
                 .collect(),
             Quantity::Energy => vec!["kinetic".into(), "potential".into()],
+            Quantity::Frame(f) => f.output_header(n),
         }
     }
 
@@ -186,6 +199,10 @@ impl Quantity {
                 out[0] = alg::kinetic_energy(model, &mut ws.data, block(0), block(1));
                 out[1] = alg::potential_energy(model, &mut ws.data, block(0));
                 finite("the energy", |k| ["kinetic", "potential"][k].to_string(), out)
+            }
+            Quantity::Frame(f) => {
+                let kd = ws.kin.as_mut().expect("a kinematics workspace for a frame quantity");
+                f.eval(model, kd, input, out)
             }
         }
     }

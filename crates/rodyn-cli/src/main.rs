@@ -10,6 +10,8 @@ mod bench;
 mod clock;
 mod compute;
 mod equations;
+mod jacobian;
+mod kinematics;
 mod outfile;
 mod output;
 mod simulate;
@@ -275,6 +277,11 @@ enum Command {
               value_parser = clap::value_parser!(u64).range(0..=1_000_000_000_000))]
         throughput: u64,
     },
+    /// World poses of the model's frames (links, joints, tools): position, rotation, quaternion,
+    /// roll-pitch-yaw; all frames, or one with --frame (also over a CSV of states)
+    Kinematics(kinematics::KinematicsArgs),
+    /// The Jacobian J(q) of a frame, 6 × n (rows vx, vy, vz, wx, wy, wz), with --qd also dJ/dt
+    Jacobian(jacobian::JacobianArgs),
     /// Simulate the forward dynamics over time (passive or controlled) and write the run as CSV
     Simulate(simulate::SimulateArgs),
     /// A joint-space trajectory through way points, sampled as CSV (t, q, qd, qdd columns)
@@ -467,6 +474,8 @@ fn run(cli: Cli, w: &mut dyn Write) -> Result<()> {
             };
             bench::run(w, &model, states.as_deref(), &opts).with_context(|| format!("bench {}", m.model))?;
         }
+        Command::Kinematics(a) => kinematics::run(w, a)?,
+        Command::Jacobian(a) => jacobian::run(w, a)?,
         Command::Simulate(a) => simulate::run(a)?,
         Command::Trajectory(a) => trajectory::run(a)?,
     }

@@ -137,6 +137,7 @@ pub fn print_info(w: &mut dyn Write, model: &Model, json: bool) -> io::Result<()
             "gravity": g.as_slice(),
             "total_mass": total,
             "joints": js,
+            "frames": crate::kinematics::frames_json(model),
             "notes": model.notes(),
             "warnings": model.warnings(),
             }),
@@ -184,6 +185,7 @@ pub fn print_info(w: &mut dyn Write, model: &Model, json: bool) -> io::Result<()
             num(b.mass)
         )?;
     }
+    crate::kinematics::print_frame_list(w, model)?;
     for note in model.notes() {
         writeln!(w, "note: {}", crate::text::clean_line(note))?;
     }
@@ -237,6 +239,8 @@ pub fn print_quantity(w: &mut dyn Write, model: &Model, q: Quantity, out: &[f64]
             writeln!(w, "potential energy  P = {} J", num(out[1]))?;
             writeln!(w, "Lagrangian    K - P = {} J", num(out[0] - out[1]))
         }
+        // `rodyn kinematics` and `rodyn jacobian` print their own; this is the batch's columns.
+        (Quantity::Frame(f), json) => crate::kinematics::print_values(w, &f.output_header(n), out, json),
     }
 }
 
