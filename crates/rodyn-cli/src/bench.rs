@@ -35,11 +35,15 @@ pub enum Algorithm {
     /// Inverse dynamics, the lecture's Lagrange–Euler engine
     #[value(alias = "lagrange_euler")]
     LagrangeEuler,
+    /// World poses of all bodies and frames (forward kinematics)
+    Kinematics,
+    /// The Jacobian of the model's last frame, from q (world-aligned)
+    Jacobian,
 }
 
 impl Algorithm {
     /// Every algorithm, in the order of the report.
-    pub const ALL: [Algorithm; 8] = [
+    pub const ALL: [Algorithm; 10] = [
         Algorithm::Rnea,
         Algorithm::Crba,
         Algorithm::Aba,
@@ -48,6 +52,8 @@ impl Algorithm {
         Algorithm::Coriolis,
         Algorithm::Cholesky,
         Algorithm::LagrangeEuler,
+        Algorithm::Kinematics,
+        Algorithm::Jacobian,
     ];
 
     /// The name in the report and the JSON key.
@@ -61,6 +67,8 @@ impl Algorithm {
             Algorithm::Coriolis => "coriolis",
             Algorithm::Cholesky => "cholesky",
             Algorithm::LagrangeEuler => "lagrange_euler",
+            Algorithm::Kinematics => "kinematics",
+            Algorithm::Jacobian => "jacobian",
         }
     }
 }
@@ -218,6 +226,9 @@ pub fn run(w: &mut dyn Write, model: &Model, states: Option<&Path>, opts: &Optio
     let mut data = Data::new(model);
     let needs_le = only.is_empty() || only.contains(&Algorithm::LagrangeEuler);
     let mut led = needs_le.then(|| LeData::<f64>::new(model));
+    let mut kd = rodyn::kinematics::KinematicsData::new(model);
+    // The frame of `jacobian`: the model's last (UR5 `tool0`).
+    let last_frame = model.frames().len().checked_sub(1);
     for algo in Algorithm::ALL {
         if !only.is_empty() && !only.contains(&algo) {
             continue;
@@ -255,6 +266,16 @@ pub fn run(w: &mut dyn Write, model: &Model, states: Option<&Path>, opts: &Optio
                 let led = led.as_mut().expect("built when Lagrange–Euler is timed");
                 t!(|q, qd, qdd, _| {
                     black_box(le::inverse_dynamics(led, q, qd, qdd));
+                })
+            }
+            Algorithm::Kinematics => t!(|q, _, _, _| {
+                black_box(rodyn::kinematics::forward_kinematics(model, &mut kd, q));
+            }),
+            Algorithm::Jacobian => {
+                let Some(f) = last_frame else { continue };
+                let wa = rodyn::kinematics::FrameConvention::WorldAligned;
+                t!(|q, _, _, _| {
+                    black_box(rodyn::kinematics::frame_jacobian(model, &mut kd, q, f, wa));
                 })
             }
         };

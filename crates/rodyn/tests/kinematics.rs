@@ -251,7 +251,7 @@ fn check_model(model: &Model, rng: &mut StdRng) -> Result<(), TestCaseError> {
                 // J̇ against the differences of J along q̇, and J from the same call.
                 let (j2, jd) = frame_jacobian_dot(model, &mut kd, &q, &qd, f, c);
                 let (j2, jd) = (j2.clone(), jd.clone());
-                close(&what("J of jacobian_dot", c), j2.as_slice(), j.as_slice(), 1e-13)?;
+                close(&what("J of jacobian_dot", c), j2.as_slice(), j.as_slice(), 0.0)?;
                 let h = 1e-6;
                 let jp = frame_jacobian(model, &mut kd, &axpy(&q, h, &qd), f, c).clone();
                 let jm = frame_jacobian(model, &mut kd, &axpy(&q, -h, &qd), f, c).clone();

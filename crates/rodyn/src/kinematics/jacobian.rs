@@ -14,6 +14,7 @@
 use super::forward::frame_pass;
 use super::{FrameConvention, KinematicsData};
 use crate::model::{JointType, Model};
+use crate::spatial::Transform;
 use nalgebra::{DMatrix, Vector3};
 
 /// The Jacobian J(q) of frame `f` in convention `convention`, into `kd.jacobian` (6 × nv, rows
@@ -39,23 +40,34 @@ pub fn frame_jacobian<'a>(
         ..
     } = kd;
     jacobian.fill(0.0);
-    let p = pose.trans;
     for &i in &path[..*path_len] {
-        let z: Vector3<f64> = oxc[i].rot.column(2).into_owned();
-        let (lin, ang) = match joints[i].kind {
-            JointType::Revolute => match convention {
-                FrameConvention::World => (oxc[i].trans.cross(&z), z),
-                _ => (z.cross(&(p - oxc[i].trans)), z),
-            },
-            JointType::Prismatic => (z, Vector3::zeros()),
-        };
-        let (lin, ang) = match convention {
-            FrameConvention::Local => (pose.rot.tr_mul(&lin), pose.rot.tr_mul(&ang)),
-            _ => (lin, ang),
-        };
+        let (lin, ang) = column(joints[i].kind, &oxc[i], &pose, convention);
         let mut col = jacobian.column_mut(i - 1);
         col.fixed_rows_mut::<3>(0).copy_from(&lin);
         col.fixed_rows_mut::<3>(3).copy_from(&ang);
     }
     jacobian
+}
+
+/// The (linear, angular) column of a joint of kind `kind` whose canonical body frame is at
+/// `joint` (world; the axis is its z axis) for the frame at `frame` (world), in `convention`.
+#[inline(always)]
+pub(crate) fn column(
+    kind: JointType,
+    joint: &Transform,
+    frame: &Transform,
+    convention: FrameConvention,
+) -> (Vector3<f64>, Vector3<f64>) {
+    let z: Vector3<f64> = joint.rot.column(2).into_owned();
+    let (lin, ang) = match kind {
+        JointType::Revolute => match convention {
+            FrameConvention::World => (joint.trans.cross(&z), z),
+            _ => (z.cross(&(frame.trans - joint.trans)), z),
+        },
+        JointType::Prismatic => (z, Vector3::zeros()),
+    };
+    match convention {
+        FrameConvention::Local => (frame.rot.tr_mul(&lin), frame.rot.tr_mul(&ang)),
+        _ => (lin, ang),
+    }
 }

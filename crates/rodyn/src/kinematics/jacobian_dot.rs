@@ -9,6 +9,7 @@
 //! ```
 
 use super::forward::frame_pass;
+use super::jacobian::column;
 use super::{FrameConvention, KinematicsData};
 use crate::algorithms::jcalc::s_motion;
 use crate::model::Model;
@@ -50,26 +51,26 @@ pub fn frame_jacobian_dot<'a>(
     // The frame origin's velocity, world axes.
     let pd = vf.v + vf.w.cross(&p);
     for &i in &path[..*path_len] {
-        let s = oxc[i].act_motion(&s_motion(joints[i].kind));
+        let kind = joints[i].kind;
+        let s = oxc[i].act_motion(&s_motion(kind));
         let sd = ov[i].cross(&s);
-        let (j, jd): (Motion, Motion) = match convention {
-            FrameConvention::World => (s, sd),
+        // J as `frame_jacobian` computes it (the same numbers), then J̇.
+        let (lin, ang) = column(kind, &oxc[i], &pose, convention);
+        let jd = match convention {
+            FrameConvention::World => sd,
             _ => {
-                let j = Motion::new(s.w, s.v + s.w.cross(&p));
                 let jd = Motion::new(sd.w, sd.v + sd.w.cross(&p) + s.w.cross(&pd));
                 match convention {
-                    FrameConvention::Local => (
-                        Motion::new(r.tr_mul(&j.w), r.tr_mul(&j.v)),
-                        Motion::new(
-                            r.tr_mul(&(jd.w - vf.w.cross(&j.w))),
-                            r.tr_mul(&(jd.v - vf.w.cross(&j.v))),
-                        ),
-                    ),
-                    _ => (j, jd),
+                    FrameConvention::Local => {
+                        // The world-aligned column, ω × it, then Rᵀ.
+                        let (wl, wa) = column(kind, &oxc[i], &pose, FrameConvention::WorldAligned);
+                        Motion::new(r.tr_mul(&(jd.w - vf.w.cross(&wa))), r.tr_mul(&(jd.v - vf.w.cross(&wl))))
+                    }
+                    _ => jd,
                 }
             }
         };
-        write_column(jacobian, i - 1, &j);
+        write_column(jacobian, i - 1, &Motion::new(ang, lin));
         write_column(jacobian_dot, i - 1, &jd);
     }
     (jacobian, jacobian_dot)
