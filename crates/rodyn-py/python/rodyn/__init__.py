@@ -17,6 +17,11 @@ model file ``FileNotFoundError``); loader warnings are ``rodyn.ModelWarning``.
 
 Names follow Pinocchio where they mean the same; the aliases ``inverse_dynamics`` (= ``rnea``),
 ``forward_dynamics`` (= ``aba``) and ``mass_matrix`` (= ``crba``) read like the maths.
+
+Frames (URDF links and joints, DH links and tool): ``frames(model)``, ``frame_id(model, name)``,
+``forward_kinematics(model, q[, frame])`` (4 × 4 world poses), ``frame_jacobian(model, q, frame,
+convention)`` (6 × n, rows vx, vy, vz, wx, wy, wz) and ``frame_jacobian_dot(model, q, qd, frame,
+convention)``, with ``convention`` ``"world-aligned"`` (default), ``"local"`` or ``"world"``.
 """
 
 from ._rodyn import (
@@ -28,6 +33,11 @@ from ._rodyn import (
     coriolis_matrix,
     crba,
     forward_dynamics_cholesky,
+    forward_kinematics,
+    frame_id,
+    frame_jacobian,
+    frame_jacobian_dot,
+    frames,
     get_num_threads,
     gravity,
     kinetic_energy,
@@ -55,6 +65,11 @@ __all__ = [
     "crba",
     "forward_dynamics",
     "forward_dynamics_cholesky",
+    "forward_kinematics",
+    "frame_id",
+    "frame_jacobian",
+    "frame_jacobian_dot",
+    "frames",
     "get_num_threads",
     "gravity",
     "inverse_dynamics",

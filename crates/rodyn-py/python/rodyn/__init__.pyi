@@ -147,6 +147,34 @@ def lagrange_euler_terms(
 ) -> LagrangeEulerTerms:
     """The lecture's Lagrange–Euler terms D, h, C, tau, K, P (and h_icd on request)."""
 
+# ---- frames and kinematics
+
+#: A frame: its index in ``frames(model)`` or its name.
+FrameRef = Union[int, str]
+#: ``"world-aligned"`` (Pinocchio's LOCAL_WORLD_ALIGNED), ``"local"`` (LOCAL) or ``"world"`` (WORLD).
+Convention = str
+
+def frames(model: Model) -> list[dict]:
+    """The model's frames, in order: dicts with ``name``, ``kind`` ("body", "joint", "fixed",
+    "tool"), ``parent`` (joint index carrying the frame, None: the base) and ``placement`` (4 × 4
+    pose in that body's frame, m)."""
+
+def frame_id(model: Model, name: str) -> int:
+    """The index of the frame called ``name``; ValueError (listing some frames) if none."""
+
+def forward_kinematics(model: Model, q: ArrayLike, frame: Optional[FrameRef] = None) -> FloatArray:
+    """World poses as 4 × 4 homogeneous matrices: every frame, (F, 4, 4) or (N, F, 4, 4); or one
+    frame, (4, 4) or (N, 4, 4)."""
+
+def frame_jacobian(model: Model, q: ArrayLike, frame: FrameRef, convention: Convention = "world-aligned") -> FloatArray:
+    """J(q) of a frame, (6, n) or (N, 6, n), rows vx, vy, vz, wx, wy, wz."""
+
+def frame_jacobian_dot(
+    model: Model, q: ArrayLike, qd: ArrayLike, frame: FrameRef, convention: Convention = "world-aligned"
+) -> FloatArray:
+    """dJ/dt(q, qd) of a frame, (6, n) or (N, 6, n); world-aligned, dJ/dt @ qd + J @ qdd is the
+    classical acceleration of the frame origin."""
+
 inverse_dynamics = rnea
 forward_dynamics = aba
 mass_matrix = crba

@@ -39,14 +39,23 @@ pub fn frame_jacobian<'a>(
         path_len,
         ..
     } = kd;
-    jacobian.fill(0.0);
+    // The storage is column-major, 6 values per column (a plain `fill` on the matrix iterates
+    // element by element; the slice is one memset).
+    let columns = jacobian.as_mut_slice();
+    columns.fill(0.0);
     for &i in &path[..*path_len] {
         let (lin, ang) = column(joints[i].kind, &oxc[i], &pose, convention);
-        let mut col = jacobian.column_mut(i - 1);
-        col.fixed_rows_mut::<3>(0).copy_from(&lin);
-        col.fixed_rows_mut::<3>(3).copy_from(&ang);
+        write_column(columns, i - 1, &lin, &ang);
     }
     jacobian
+}
+
+/// Column `c` of a 6 × n column-major matrix := (lin, ang).
+#[inline(always)]
+pub(crate) fn write_column(columns: &mut [f64], c: usize, lin: &Vector3<f64>, ang: &Vector3<f64>) {
+    let col = &mut columns[6 * c..6 * c + 6];
+    col[..3].copy_from_slice(lin.as_slice());
+    col[3..].copy_from_slice(ang.as_slice());
 }
 
 /// The (linear, angular) column of a joint of kind `kind` whose canonical body frame is at

@@ -9,7 +9,7 @@
 //! ```
 
 use super::forward::frame_pass;
-use super::jacobian::column;
+use super::jacobian::{column, write_column};
 use super::{FrameConvention, KinematicsData};
 use crate::algorithms::jcalc::s_motion;
 use crate::model::Model;
@@ -44,8 +44,9 @@ pub fn frame_jacobian_dot<'a>(
         path_len,
         ..
     } = kd;
-    jacobian.fill(0.0);
-    jacobian_dot.fill(0.0);
+    let (columns, columns_dot) = (jacobian.as_mut_slice(), jacobian_dot.as_mut_slice());
+    columns.fill(0.0);
+    columns_dot.fill(0.0);
     let (p, r) = (pose.trans, pose.rot);
     let vf = ov[slot];
     // The frame origin's velocity, world axes.
@@ -70,16 +71,8 @@ pub fn frame_jacobian_dot<'a>(
                 }
             }
         };
-        write_column(jacobian, i - 1, &Motion::new(ang, lin));
-        write_column(jacobian_dot, i - 1, &jd);
+        write_column(columns, i - 1, &lin, &ang);
+        write_column(columns_dot, i - 1, &jd.v, &jd.w);
     }
     (jacobian, jacobian_dot)
-}
-
-/// Column `c` of a 6 × n matrix := (m.v, m.w), linear first.
-#[inline(always)]
-fn write_column(m: &mut DMatrix<f64>, c: usize, x: &Motion) {
-    let mut col = m.column_mut(c);
-    col.fixed_rows_mut::<3>(0).copy_from(&x.v);
-    col.fixed_rows_mut::<3>(3).copy_from(&x.w);
 }
