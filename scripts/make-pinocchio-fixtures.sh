@@ -12,6 +12,8 @@
 #     gravity.csv   tau1..taun  = g(q)
 #     coriolis.csv  c1_1..cn_n  (Pinocchio's computeCoriolisMatrix, row-major)
 #     energy.csv    kinetic,potential
+#     rnea_derivatives.csv  dtau_dq1_1..dtau_dqn_n, dtau_dv1_1..  (at q, qd, qdd; row-major)
+#     aba_derivatives.csv   dqdd_dq1_1.., dqdd_dv1_1.., minv1_1..  (at q, qd, tau; row-major)
 #     joints.txt    oracle.sh joints (Pinocchio's joint order, types, parents, limits)
 #     bodies.csv    Pinocchio's model after URDF parsing: per joint, the body inertia (mass, com,
 #                   tensor about the com, body frame) and the joint placement in the parent body
@@ -84,12 +86,15 @@ for robot in "${ROBOTS[@]}" "${SYNTHETIC[@]}"; do
   fi
   d="$TMP/$robot"
   mkdir -p "$d"
-  echo "$robot: states, joints, bodies, rnea, aba, crba, gravity, coriolis, energy" >&2
+  echo "$robot: states, joints, bodies, rnea, aba, crba, gravity, coriolis, energy, derivatives" >&2
   "$ORACLE" random-states --urdf "$urdf" --n "$N" --seed "$SEED" --out "$d/states.csv"
   "$ORACLE" joints --urdf "$urdf" > "$d/joints.txt"
   dump_bodies "$urdf" > "$d/bodies.csv"
   for algo in rnea aba crba gravity coriolis energy; do
     "$ORACLE" "$algo" --urdf "$urdf" --in "$d/states.csv" --out "$d/$algo.csv"
+  done
+  for algo in rnea-derivatives aba-derivatives; do
+    "$ORACLE" "$algo" --urdf "$urdf" --in "$d/states.csv" --out "$d/${algo//-/_}.csv"
   done
 done
 
@@ -112,6 +117,9 @@ done
   echo "for a in rnea aba crba gravity coriolis energy; do"
   echo "  \$A/oracle.sh \$a --urdf \$U --in \$D/states.csv --out \$D/\$a.csv"
   echo "done"
+  echo "for a in rnea-derivatives aba-derivatives; do"
+  echo "  \$A/oracle.sh \$a --urdf \$U --in \$D/states.csv --out \$D/\${a//-/_}.csv"
+  echo "done"
   echo '```'
   echo
   echo "and \`bodies.csv\` is printed by a short script run with the oracle's python (see"
@@ -126,6 +134,8 @@ done
   echo "| \`gravity.csv\` | \`tau1..taun\` = g(q) |"
   echo "| \`coriolis.csv\` | \`c1_1..cn_n\`, Pinocchio's Coriolis matrix C(q, qd), row-major (only C·qd is unique) |"
   echo "| \`energy.csv\` | \`kinetic,potential\` |"
+  echo "| \`rnea_derivatives.csv\` | \`dtau_dq1_1..dtau_dqn_n\`, \`dtau_dv1_1..dtau_dvn_n\`: Pinocchio's computeRNEADerivatives at (q, qd, qdd), row-major, entry i_j = ∂tau_i/∂x_j |"
+  echo "| \`aba_derivatives.csv\` | \`dqdd_dq1_1..\`, \`dqdd_dv1_1..\`, \`minv1_1..\`: computeABADerivatives at (q, qd, tau), row-major, entry i_j = ∂qdd_i/∂x_j; minv = M⁻¹ |"
   echo "| \`joints.txt\` | output of \`oracle.sh joints\`: Pinocchio's joint order, types, parents, limits |"
   echo "| \`bodies.csv\` | \`joint, mass, cx..cz, ixx, iyy, izz, ixy, iyz, ixz, px..pz, r11..r33\`: per joint, Pinocchio's body inertia (com and tensor about the com, in the body frame) and the joint placement in the parent body frame |"
   echo

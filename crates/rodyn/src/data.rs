@@ -6,6 +6,7 @@
 //! `Data` belongs to the model it was made from: every algorithm checks that it is given that
 //! model (or a clone of it) and panics otherwise.
 
+use crate::algorithms::DerivativeBuffers;
 use crate::model::Model;
 use crate::spatial::{ArticulatedInertia, CoriolisBlock, Force, Motion, SpatialInertia, Transform};
 use nalgebra::{DMatrix, DVector};
@@ -30,6 +31,15 @@ pub struct Data {
     pub coriolis: DMatrix<f64>,
     /// M(q)⁻¹: [`mass_matrix_inverse`](crate::algorithms::mass_matrix_inverse).
     pub minv: DMatrix<f64>,
+    /// ∂τ/∂q, entry (i, j) = ∂τ_i/∂q_j: [`rnea_derivatives`](crate::algorithms::rnea_derivatives)
+    /// (and, at q̈ = FD(q, q̇, τ), [`aba_derivatives`](crate::algorithms::aba_derivatives)).
+    pub dtau_dq: DMatrix<f64>,
+    /// ∂τ/∂q̇, entry (i, j) = ∂τ_i/∂q̇_j: [`rnea_derivatives`](crate::algorithms::rnea_derivatives).
+    pub dtau_dqd: DMatrix<f64>,
+    /// ∂q̈/∂q, entry (i, j) = ∂q̈_i/∂q_j: [`aba_derivatives`](crate::algorithms::aba_derivatives).
+    pub dqdd_dq: DMatrix<f64>,
+    /// ∂q̈/∂q̇, entry (i, j) = ∂q̈_i/∂q̇_j: [`aba_derivatives`](crate::algorithms::aba_derivatives).
+    pub dqdd_dqd: DMatrix<f64>,
 
     pub(crate) nv: usize,
     /// The id and name of the model this workspace was made for.
@@ -67,6 +77,8 @@ pub struct Data {
     pub(crate) ob: Vec<CoriolisBlock>,
     /// LTDL factor of M (Featherstone's tree-sparse factorization), in the lower triangle.
     pub(crate) ldl: DMatrix<f64>,
+    /// The derivative algorithms' own per-body buffers (base frame).
+    pub(crate) deriv: DerivativeBuffers,
 }
 
 /// An n × n zero matrix from a zeroed allocation: its pages are mapped on first use, so a
@@ -88,6 +100,10 @@ impl Data {
             nle: DVector::zeros(n),
             coriolis: zero_matrix(n),
             minv: zero_matrix(n),
+            dtau_dq: zero_matrix(n),
+            dtau_dqd: zero_matrix(n),
+            dqdd_dq: zero_matrix(n),
+            dqdd_dqd: zero_matrix(n),
             nv: n,
             model_id: model.id(),
             model_name: model.name().to_string(),
@@ -111,6 +127,7 @@ impl Data {
             ods: vec![Motion::zero(); slots],
             ob: vec![CoriolisBlock::default(); slots],
             ldl: zero_matrix(n),
+            deriv: DerivativeBuffers::new(n),
         }
     }
 

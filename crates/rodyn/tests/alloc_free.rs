@@ -2,8 +2,9 @@
 //! per thread, so the test harness's other threads do not interfere) checks every entry point.
 
 use rodyn::algorithms::{
-    aba, coriolis_matrix, crba, forward_dynamics_cholesky, gravity, kinetic_energy, mass_matrix_inverse,
-    nonlinear_effects, potential_energy, rnea, rnea_with_forces,
+    aba, aba_derivatives, aba_derivatives_with_forces, coriolis_matrix, crba, forward_dynamics_cholesky, gravity,
+    kinetic_energy, mass_matrix_inverse, nonlinear_effects, potential_energy, rnea, rnea_derivatives,
+    rnea_derivatives_with_forces, rnea_with_forces,
 };
 use rodyn::spatial::Force;
 use rodyn::{Data, Inertia, Joint, JointType, Model, Transform};
@@ -66,6 +67,10 @@ fn algorithms_do_not_allocate() {
         sink += mass_matrix_inverse(&model, &mut data, &q)[(0, 0)];
         sink += kinetic_energy(&model, &mut data, &q, &qd);
         sink += potential_energy(&model, &mut data, &q);
+        sink += rnea_derivatives(&model, &mut data, &q, &qd, &qdd).0[(0, 0)];
+        sink += rnea_derivatives_with_forces(&model, &mut data, &q, &qd, &qdd, &fext).1[(0, 0)];
+        sink += aba_derivatives(&model, &mut data, &q, &qd, &qdd).0[(0, 0)];
+        sink += aba_derivatives_with_forces(&model, &mut data, &q, &qd, &qdd, &fext).2[(0, 0)];
     }
     let after = allocations();
     assert!(sink.is_finite());

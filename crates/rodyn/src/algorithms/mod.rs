@@ -13,6 +13,8 @@
 //! | [`aba`] | q̈ = M⁻¹ (τ − C q̇ − g) (forward dynamics) | `data.qdd` |
 //! | [`forward_dynamics_cholesky`] | the same by M's tree-sparse LTDL factorization | `data.qdd` |
 //! | [`mass_matrix_inverse`] | M(q)⁻¹ | `data.minv` |
+//! | [`rnea_derivatives`] ([`_with_forces`](rnea_derivatives_with_forces)) | ∂τ/∂q, ∂τ/∂q̇ (analytical; ∂τ/∂q̈ = M) | `data.dtau_dq`, `data.dtau_dqd` |
+//! | [`aba_derivatives`] ([`_with_forces`](aba_derivatives_with_forces)) | ∂q̈/∂q, ∂q̈/∂q̇, M⁻¹ = ∂q̈/∂τ | `data.dqdd_dq`, `data.dqdd_dqd`, `data.minv` |
 //! | [`kinetic_energy`], [`potential_energy`] | ½ q̇ᵀ M q̇, −Σ mᵢ gᵀ cᵢ | return value |
 //!
 //! **Inputs** q, q̇, q̈, τ are slices of length nv, in model joint order (rad or m, and their
@@ -39,6 +41,7 @@
 //! body does not need. Portable code: no `target-cpu`, no `unsafe`.
 
 mod aba;
+mod aba_derivatives;
 mod cholesky;
 mod coriolis;
 mod crba;
@@ -47,11 +50,13 @@ mod gravity;
 mod jcalc;
 mod nle;
 mod rnea;
+mod rnea_derivatives;
 mod sincos;
 
 pub use crate::data::Data;
 pub use crate::spatial::Force;
 pub use aba::aba;
+pub use aba_derivatives::{aba_derivatives, aba_derivatives_with_forces};
 pub use cholesky::{forward_dynamics_cholesky, mass_matrix_inverse};
 pub use coriolis::coriolis_matrix;
 pub use crba::crba;
@@ -59,3 +64,5 @@ pub use energy::{kinetic_energy, potential_energy};
 pub use gravity::gravity;
 pub use nle::nonlinear_effects;
 pub use rnea::{rnea, rnea_with_forces};
+pub(crate) use rnea_derivatives::DerivativeBuffers;
+pub use rnea_derivatives::{rnea_derivatives, rnea_derivatives_with_forces};
