@@ -35,11 +35,19 @@ pub enum Algorithm {
     /// Inverse dynamics, the lecture's Lagrange–Euler engine
     #[value(alias = "lagrange_euler")]
     LagrangeEuler,
+    /// Inverse mass matrix M(q)⁻¹
+    Minv,
+    /// Analytical derivatives of inverse dynamics, ∂τ/∂q and ∂τ/∂q̇
+    #[value(alias = "rnea_derivatives")]
+    RneaDerivatives,
+    /// Analytical derivatives of forward dynamics, ∂q̈/∂q, ∂q̈/∂q̇ and M⁻¹
+    #[value(alias = "aba_derivatives")]
+    AbaDerivatives,
 }
 
 impl Algorithm {
     /// Every algorithm, in the order of the report.
-    pub const ALL: [Algorithm; 8] = [
+    pub const ALL: [Algorithm; 11] = [
         Algorithm::Rnea,
         Algorithm::Crba,
         Algorithm::Aba,
@@ -48,6 +56,9 @@ impl Algorithm {
         Algorithm::Coriolis,
         Algorithm::Cholesky,
         Algorithm::LagrangeEuler,
+        Algorithm::Minv,
+        Algorithm::RneaDerivatives,
+        Algorithm::AbaDerivatives,
     ];
 
     /// The name in the report and the JSON key.
@@ -61,6 +72,9 @@ impl Algorithm {
             Algorithm::Coriolis => "coriolis",
             Algorithm::Cholesky => "cholesky",
             Algorithm::LagrangeEuler => "lagrange_euler",
+            Algorithm::Minv => "minv",
+            Algorithm::RneaDerivatives => "rnea_derivatives",
+            Algorithm::AbaDerivatives => "aba_derivatives",
         }
     }
 }
@@ -257,6 +271,15 @@ pub fn run(w: &mut dyn Write, model: &Model, states: Option<&Path>, opts: &Optio
                     black_box(le::inverse_dynamics(led, q, qd, qdd));
                 })
             }
+            Algorithm::Minv => t!(|q, _, _, _| {
+                black_box(alg::mass_matrix_inverse(model, d, q));
+            }),
+            Algorithm::RneaDerivatives => t!(|q, qd, qdd, _| {
+                black_box(alg::rnea_derivatives(model, d, q, qd, qdd));
+            }),
+            Algorithm::AbaDerivatives => t!(|q, qd, _, tau| {
+                black_box(alg::aba_derivatives(model, d, q, qd, tau));
+            }),
         };
         let name = algo.key();
         if !json {

@@ -33,12 +33,20 @@ impl Block {
 /// A quantity computed per state.
 #[derive(Copy, Clone, Debug)]
 pub enum Quantity {
-    Inverse { lagrange_euler: bool },
-    Forward { cholesky: bool },
-    MassMatrix { lagrange_euler: bool },
+    Inverse {
+        lagrange_euler: bool,
+    },
+    Forward {
+        cholesky: bool,
+    },
+    MassMatrix {
+        lagrange_euler: bool,
+    },
     Coriolis,
     Gravity,
     Energy,
+    /// The analytical derivatives of inverse or forward dynamics (`derivatives.rs`).
+    Derivatives(crate::derivatives::Dynamics),
 }
 
 /// Per-thread scratch space of the algorithms a command uses: the O(n) algorithms' [`Data`]
@@ -92,6 +100,7 @@ impl Quantity {
             Quantity::Forward { .. } => &[Block::Q, Block::Qd, Block::Tau],
             Quantity::MassMatrix { .. } | Quantity::Gravity => &[Block::Q],
             Quantity::Coriolis | Quantity::Energy => &[Block::Q, Block::Qd],
+            Quantity::Derivatives(d) => d.inputs(),
         }
     }
 
@@ -108,6 +117,7 @@ impl Quantity {
             Quantity::Inverse { .. } | Quantity::Forward { .. } | Quantity::Gravity => n,
             Quantity::MassMatrix { .. } | Quantity::Coriolis => n * n,
             Quantity::Energy => 2,
+            Quantity::Derivatives(d) => d.output_len(n),
         }
     }
 
@@ -119,7 +129,7 @@ impl Quantity {
             Quantity::MassMatrix { .. } => "m",
             Quantity::Coriolis => "c",
             Quantity::Gravity => "g",
-            Quantity::Energy => "",
+            Quantity::Energy | Quantity::Derivatives(_) => "",
         }
     }
 
@@ -134,6 +144,7 @@ impl Quantity {
                 .flat_map(|i| (1..=n).map(move |j| format!("{p}{i}_{j}")))
                 .collect(),
             Quantity::Energy => vec!["kinetic".into(), "potential".into()],
+            Quantity::Derivatives(d) => d.output_header(n),
         }
     }
 
@@ -187,6 +198,7 @@ impl Quantity {
                 out[1] = alg::potential_energy(model, &mut ws.data, block(0));
                 finite("the energy", |k| ["kinetic", "potential"][k].to_string(), out)
             }
+            Quantity::Derivatives(d) => d.eval(model, &mut ws.data, input, out),
         }
     }
 }

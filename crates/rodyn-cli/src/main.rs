@@ -9,6 +9,7 @@ mod batch;
 mod bench;
 mod clock;
 mod compute;
+mod derivatives;
 mod equations;
 mod outfile;
 mod output;
@@ -252,6 +253,9 @@ enum Command {
     },
     /// Closed-form equations of motion: D, h, C (gravity) and τ as expressions, simplified
     Equations(equations::EquationsArgs),
+    /// Analytical derivatives of inverse dynamics (--qdd: ∂τ/∂q, ∂τ/∂q̇) or forward dynamics
+    /// (--tau: ∂q̈/∂q, ∂q̈/∂q̇ and M⁻¹ = ∂q̈/∂τ); entry i,j = ∂out_i/∂in_j
+    Derivatives(derivatives::DerivativesArgs),
     /// Time every algorithm on the given (or 1000 random) states: median ns per call
     Bench {
         #[command(flatten)]
@@ -449,6 +453,7 @@ fn run(cli: Cli, w: &mut dyn Write) -> Result<()> {
             stdout_result(output::print_terms(w, &model, &input, &terms, m.json))?;
         }
         Command::Equations(a) => equations::run(w, &a)?,
+        Command::Derivatives(a) => derivatives::run(w, a)?,
         Command::Bench {
             m,
             states,

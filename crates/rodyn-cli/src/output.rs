@@ -237,6 +237,7 @@ pub fn print_quantity(w: &mut dyn Write, model: &Model, q: Quantity, out: &[f64]
             writeln!(w, "potential energy  P = {} J", num(out[1]))?;
             writeln!(w, "Lagrangian    K - P = {} J", num(out[0] - out[1]))
         }
+        (Quantity::Derivatives(d), _) => crate::derivatives::print(w, model, d, out, json),
     }
 }
 
