@@ -96,17 +96,38 @@ pub fn forward_dynamics_cholesky<'a>(
 
 /// The inverse mass matrix M(q)⁻¹ (symmetric), into `data.minv` (also leaves M in `data.m`).
 ///
+/// From the LTDL factors, column by column (c = 1 … n) with x = M⁻¹ e_c: Lᵀ y = e_c gives
+/// y_c = 1 and y_i = 0 for i > c, so with z = D⁻¹ y the forward substitution L x = z reads
+/// x_c = 1/D_c − Σ_{l ancestor of c} L_cl x_l and x_i = −Σ_{l ancestor of i} L_il x_l (i > c),
+/// where the x_l with l < c are entries M⁻¹_cl of the columns already done (symmetry). O(n·depth)
+/// per column, one division per joint.
+///
 /// # Panics
 /// If `data` was not made for `model` (see [`Data::new`]); on inputs shorter than nv.
 pub fn mass_matrix_inverse<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64> {
     crba(model, data, q);
     let joints = &model.tree().joints;
     let Data { m, ldl, minv, .. } = data;
+    let n = m.nrows();
     ldl.copy_from(m);
     ltdl(joints, ldl);
-    minv.fill_with_identity();
-    for mut col in minv.column_iter_mut() {
-        ltdl_solve(joints, ldl, col.as_mut_slice());
+    // Column-major slices: entry (r, c) at [c n + r]; L_il (l < i) at [l n + i].
+    let f = ldl.as_mut_slice();
+    for i in 0..n {
+        f[i * n + i] = 1.0 / f[i * n + i]; // D⁻¹ on the diagonal (L's is 1)
+    }
+    let x = minv.as_mut_slice();
+    for c in 0..n {
+        for i in c..n {
+            let mut s = if i == c { f[c * n + c] } else { 0.0 };
+            let mut l = joints[i + 1].parent;
+            while l != 0 {
+                s -= f[(l - 1) * n + i] * x[c * n + l - 1];
+                l = joints[l].parent;
+            }
+            x[c * n + i] = s;
+            x[i * n + c] = s;
+        }
     }
     minv
 }
