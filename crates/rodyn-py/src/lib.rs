@@ -8,6 +8,7 @@
 //! `fastcall` (vectorcall entry points of rnea, aba and crba on CPython ≥ 3.10).
 
 mod arrays;
+mod derivatives;
 mod dynamics;
 mod errors;
 mod fastcall;
@@ -39,6 +40,7 @@ fn _rodyn(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(lagrange::lagrange_euler_terms, m)?)?;
     m.add_function(wrap_pyfunction!(threads::set_num_threads, m)?)?;
     m.add_function(wrap_pyfunction!(threads::get_num_threads, m)?)?;
+    derivatives::register(m)?;
     fastcall::install(m)?;
     Ok(())
 }

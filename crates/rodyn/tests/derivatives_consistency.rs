@@ -242,6 +242,7 @@ fn check_model(model: &Model, rng: &mut StdRng) -> Result<(), TestCaseError> {
         close("minv vs central differences in tau", &minv, &fd_tau, FD_TOL)?;
         let m = crba(model, &mut fd_data, &q).clone();
         close("minv M = 1", &(&minv * &m), &DMatrix::identity(n, n), TOL)?;
+        close("M left by aba_derivatives = crba", &data.m, &m, TOL)?;
         // The identity the ABA derivatives rest on: M ∂q̈/∂x = −∂τ/∂x at q̈ = FD(q, q̇, τ).
         let (dq, dqd) = if with_forces {
             rnea_derivatives_with_forces(model, &mut fd_data, &q, &qd, &qdd_fd, &fext)

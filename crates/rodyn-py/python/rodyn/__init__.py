@@ -25,6 +25,7 @@ from ._rodyn import (
     ModelWarning,
     __version__,
     aba,
+    aba_derivatives,
     coriolis_matrix,
     crba,
     forward_dynamics_cholesky,
@@ -38,6 +39,7 @@ from ._rodyn import (
     nonlinear_effects,
     potential_energy,
     rnea,
+    rnea_derivatives,
     set_num_threads,
 )
 
@@ -51,6 +53,7 @@ __all__ = [
     "ModelWarning",
     "__version__",
     "aba",
+    "aba_derivatives",
     "coriolis_matrix",
     "crba",
     "forward_dynamics",
@@ -67,5 +70,6 @@ __all__ = [
     "nonlinear_effects",
     "potential_energy",
     "rnea",
+    "rnea_derivatives",
     "set_num_threads",
 ]

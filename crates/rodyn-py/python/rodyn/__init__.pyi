@@ -1,7 +1,7 @@
 """Type stubs of rodyn (the native module rodyn._rodyn, re-exported by rodyn/__init__.py)."""
 
 import os
-from typing import Optional, Union, overload
+from typing import Optional, Tuple, Union, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -118,6 +118,15 @@ def crba(model: Model, q: ArrayLike, *, out: Optional[FloatArray] = None) -> Flo
 
 def mass_matrix_inverse(model: Model, q: ArrayLike, *, out: Optional[FloatArray] = None) -> FloatArray:
     """M(q)⁻¹. (n, n) or (N, n, n)."""
+
+def rnea_derivatives(model: Model, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> Tuple[FloatArray, FloatArray]:
+    """Analytical (dtau_dq, dtau_dqd) of inverse dynamics, [i, j] = ∂tau_i/∂x_j. (n, n) or (N, n, n) each."""
+
+def aba_derivatives(
+    model: Model, q: ArrayLike, qd: ArrayLike, tau: ArrayLike
+) -> Tuple[FloatArray, FloatArray, FloatArray]:
+    """Analytical (dqdd_dq, dqdd_dqd, minv) of forward dynamics, [i, j] = ∂qdd_i/∂x_j; minv = M(q)⁻¹ = ∂qdd/∂tau.
+    (n, n) or (N, n, n) each."""
 
 def coriolis_matrix(model: Model, q: ArrayLike, qd: ArrayLike, *, out: Optional[FloatArray] = None) -> FloatArray:
     """Coriolis matrix C(q, qd), Christoffel-consistent. (n, n) or (N, n, n)."""

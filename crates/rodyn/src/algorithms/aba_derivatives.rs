@@ -7,17 +7,29 @@
 //! ∂q̈/∂q = −M⁻¹ ∂ID/∂q,     ∂q̈/∂q̇ = −M⁻¹ ∂ID/∂q̇,     ∂q̈/∂τ = M⁻¹.
 //! ```
 //!
-//! Steps: M⁻¹ from the mass matrix's tree-sparse LTDL factors ([`mass_matrix_inverse`]);
-//! q̈ = M⁻¹ (τ − b) with b = C q̇ + g − Σ Jᵀ f_ext from one RNEA pass without accelerations; the
-//! derivatives of ID at (q, q̇, q̈) ([`rnea_derivatives`](super::rnea_derivatives)); two n × n
-//! products.
+//! Everything comes from one set of base-frame quantities (those of `rnea_derivatives.rs`):
+//!
+//! ```text
+//! pass 1, i = 1 … n:  poses, S_i, v_i, Ψ̇_i, the accelerations a⁰_i at q̈ = 0, Ψ̈⁰_i, I_i, B_i,
+//!                     f⁰_i = I_i a⁰_i + v_i ×* I_i v_i − f_ext,i
+//! pass 2, i = n … 1:  composites I^c_i, B^c_i, F⁰_i;   b_i = S_iᵀ F⁰_i   (b = C q̇ + g − Σ Jᵀ f_ext)
+//!                     G_i = I^c_i S_i;   M_ji = M_ij = S_jᵀ G_i   (j ⪯ i: the CRBA in the base frame)
+//! M⁻¹ from M's LTDL factors (cholesky.rs);   q̈ = M⁻¹ (τ − b)
+//! pass 3, i = 1 … n:  α_i = α_λ + S_i q̈_i;   Ψ̈_i = Ψ̈⁰_i + α_λ × S_i     (a_i = a⁰_i + α_i)
+//! pass 4, i = n … 1:  R_i = Σ_{j ⪰ i} G_j q̈_j;   F_i = F⁰_i + I^c_i α_λ + R_i   (= Σ_{l ⪰ i} f_l)
+//!                     the entries of ∂τ/∂q, ∂τ/∂q̇ (rnea_derivatives.rs)
+//! ∂q̈/∂q = −M⁻¹ ∂τ/∂q,   ∂q̈/∂q̇ = −M⁻¹ ∂τ/∂q̇
+//! ```
+//!
+//! (F_i: with a_l = a⁰_l + α_l and α_l = α_λ(i) + Σ_{i ⪯ j ⪯ l} S_j q̈_j for l ⪰ i,
+//! Σ_{l ⪰ i} I_l α_l = I^c_i α_λ(i) + Σ_{j ⪰ i} I^c_j S_j q̈_j.)
 
-use super::cholesky::mass_matrix_inverse;
-use super::rnea::{rnea_pass, OUT_NLE};
-use super::rnea_derivatives::derivatives_pass;
+use super::cholesky::inverse_from_mass_matrix;
+use super::rnea_derivatives::{entries, forward_pass, DerivativeBuffers};
+use super::sincos::sin_cos_all;
 use crate::data::Data;
 use crate::model::Model;
-use crate::spatial::Force;
+use crate::spatial::{Force, Motion};
 use nalgebra::DMatrix;
 
 /// The partial derivatives of forward dynamics ∂q̈/∂q, ∂q̈/∂q̇ (entry (i, j) = ∂q̈_i/∂x_j) and
@@ -60,37 +72,103 @@ pub fn aba_derivatives_with_forces<'a>(
     (&data.dqdd_dq, &data.dqdd_dqd, &data.minv)
 }
 
+/// The passes of the module documentation.
 fn aba_derivatives_pass(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], tau: &[f64], fext: Option<&[Force]>) {
-    let n = model.nv();
+    data.check_model(model);
+    let n = data.nv;
     debug_assert!(q.len() == n && qd.len() == n && tau.len() == n);
-    mass_matrix_inverse(model, data, q);
-    // b = C q̇ + g − Σ Jᵀ f_ext into data.nle; then q̈ = M⁻¹ (τ − b).
-    rnea_pass::<true, false, OUT_NLE>(model, data, q, qd, qd, fext);
-    // The buffer leaves `data` while `data` is borrowed below (moving a Vec does not allocate).
-    let mut qdd = std::mem::take(&mut data.deriv.rhs);
-    {
-        let Data {
-            minv, nle, qdd: out, ..
-        } = &mut *data;
-        for (r, &t) in qdd.iter_mut().zip(tau) {
-            *r = t;
-        }
-        for (r, &b) in qdd.iter_mut().zip(nle.iter()) {
-            *r -= b;
-        }
-        out.gemv(1.0, minv, &nalgebra::DVectorView::from_slice(&qdd, n), 0.0);
-        qdd.copy_from_slice(out.as_slice());
-    }
-    derivatives_pass(model, data, q, qd, &qdd, fext);
-    data.deriv.rhs = qdd;
+    let tree = model.tree();
+    let joints = &tree.joints[..=n];
     let Data {
+        sin,
+        cos,
+        m,
+        ldl,
         minv,
+        qdd,
         dtau_dq,
         dtau_dqd,
         dqdd_dq,
         dqdd_dqd,
+        deriv: bufs,
         ..
     } = data;
+    sin_cos_all(q, sin, cos);
+    // Pass 1.
+    forward_pass(model, bufs, sin, cos, q, qd, None, fext);
+    let DerivativeBuffers {
+        s,
+        dv_dq,
+        da_dq,
+        ic,
+        bc,
+        fc,
+        g,
+        alpha,
+        r,
+        rhs,
+        ..
+    } = bufs;
+    let (s, dv_dq, da_dq) = (&s[..=n], &dv_dq[..=n], &mut da_dq[..=n]);
+    let (ic, bc, fc) = (&mut ic[..=n], &mut bc[..=n], &mut fc[..=n]);
+    let (g, alpha, r, rhs) = (&mut g[..=n], &mut alpha[..=n], &mut r[..=n], &mut rhs[..n]);
+
+    // Pass 2: composites, the bias b into τ − b, and M.
+    tree.clear_branch_zeros(m);
+    for k in (1..=n).rev() {
+        let c = k - 1;
+        let gk = ic[k].mul_motion(&s[k]);
+        g[k] = gk;
+        rhs[c] = tau[c] - s[k].dot(&fc[k]);
+        m[(c, c)] = s[k].dot(&gk);
+        let mut j = joints[k].parent;
+        while j != 0 {
+            let mjk = s[j].dot(&gk);
+            m[(j - 1, c)] = mjk;
+            m[(c, j - 1)] = mjk;
+            j = joints[j].parent;
+        }
+        let p = joints[k].parent;
+        if p != 0 {
+            let (y, b, f) = (ic[k], bc[k], fc[k]);
+            ic[p] += y;
+            bc[p].b11 += b.b11;
+            bc[p].p += b.p;
+            fc[p] += f;
+        }
+        r[k] = Force::zero();
+    }
+
+    // M⁻¹ and q̈ = M⁻¹ (τ − b).
+    inverse_from_mass_matrix(joints, m, ldl, minv);
+    qdd.fill(0.0);
+    for (col, &x) in minv.column_iter().zip(rhs.iter()) {
+        for (y, &mc) in qdd.iter_mut().zip(col.iter()) {
+            *y += mc * x;
+        }
+    }
+
+    // Pass 3.
+    alpha[0] = Motion::zero();
+    for i in 1..=n {
+        let ap = alpha[joints[i].parent];
+        da_dq[i] += ap.cross(&s[i]);
+        alpha[i] = ap + s[i] * qdd[i - 1];
+    }
+
+    // Pass 4.
+    tree.clear_branch_zeros(dtau_dq);
+    tree.clear_branch_zeros(dtau_dqd);
+    for k in (1..=n).rev() {
+        let p = joints[k].parent;
+        let rk = r[k] + g[k] * qdd[k - 1];
+        let f = fc[k] + ic[k].mul_motion(&alpha[p]) + rk;
+        entries(joints, k, s, dv_dq, da_dq, &ic[k], &bc[k], &f, dtau_dq, dtau_dqd);
+        if p != 0 {
+            r[p] += rk;
+        }
+    }
+
     neg_product(minv, dtau_dq, dqdd_dq);
     neg_product(minv, dtau_dqd, dqdd_dqd);
 }

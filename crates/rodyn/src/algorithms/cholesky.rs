@@ -106,8 +106,19 @@ pub fn forward_dynamics_cholesky<'a>(
 /// If `data` was not made for `model` (see [`Data::new`]); on inputs shorter than nv.
 pub fn mass_matrix_inverse<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64> {
     crba(model, data, q);
-    let joints = &model.tree().joints;
     let Data { m, ldl, minv, .. } = data;
+    inverse_from_mass_matrix(&model.tree().joints, m, ldl, minv);
+    minv
+}
+
+/// M⁻¹ into `minv` from M (`m`, both triangles), by the column recursion of
+/// [`mass_matrix_inverse`]; `ldl` is scratch (left holding L and D⁻¹).
+pub(crate) fn inverse_from_mass_matrix(
+    joints: &[CanonicalJoint],
+    m: &DMatrix<f64>,
+    ldl: &mut DMatrix<f64>,
+    minv: &mut DMatrix<f64>,
+) {
     let n = m.nrows();
     ldl.copy_from(m);
     ltdl(joints, ldl);
@@ -129,5 +140,4 @@ pub fn mass_matrix_inverse<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> 
             x[i * n + c] = s;
         }
     }
-    minv
 }

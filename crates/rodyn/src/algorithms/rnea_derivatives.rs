@@ -38,7 +38,7 @@
 use super::jcalc::pose_in_parent;
 use super::sincos::sin_cos_all;
 use crate::data::Data;
-use crate::model::{JointType, Model};
+use crate::model::{CanonicalJoint, JointType, Model};
 use crate::spatial::{CoriolisBlock, Force, Motion, SpatialInertia, Transform};
 use nalgebra::{DMatrix, Matrix3, Vector3};
 
@@ -47,19 +47,24 @@ use nalgebra::{DMatrix, Matrix3, Vector3};
 #[derive(Clone, Debug)]
 pub(crate) struct DerivativeBuffers {
     /// Body poses ⁰T_i.
-    ox: Vec<Transform>,
+    pub(crate) ox: Vec<Transform>,
     /// Joint axes S_i.
-    s: Vec<Motion>,
+    pub(crate) s: Vec<Motion>,
     /// Velocities v_i and accelerations a_i (a_0 = −g).
-    v: Vec<Motion>,
-    a: Vec<Motion>,
+    pub(crate) v: Vec<Motion>,
+    pub(crate) a: Vec<Motion>,
     /// Ψ̇_i = v_λ × S_i and Ψ̈_i = a_λ × S_i + v_λ × Ψ̇_i.
-    dv_dq: Vec<Motion>,
-    da_dq: Vec<Motion>,
+    pub(crate) dv_dq: Vec<Motion>,
+    pub(crate) da_dq: Vec<Motion>,
     /// Body, then composite, inertias, Coriolis operators and forces.
-    ic: Vec<SpatialInertia>,
-    bc: Vec<CoriolisBlock>,
-    fc: Vec<Force>,
+    pub(crate) ic: Vec<SpatialInertia>,
+    pub(crate) bc: Vec<CoriolisBlock>,
+    pub(crate) fc: Vec<Force>,
+    /// ABA derivatives: G_i = I^c_i S_i, the accelerations α_i = Σ_{j ⪯ i} S_j q̈_j and the
+    /// subtree sums R_i = Σ_{j ⪰ i} G_j q̈_j.
+    pub(crate) g: Vec<Force>,
+    pub(crate) alpha: Vec<Motion>,
+    pub(crate) r: Vec<Force>,
     /// ABA derivatives: τ − C q̇ − g + Σ Jᵀ f_ext, length nv.
     pub(crate) rhs: Vec<f64>,
 }
@@ -78,6 +83,9 @@ impl DerivativeBuffers {
             ic: vec![SpatialInertia::zero(); slots],
             bc: vec![CoriolisBlock::default(); slots],
             fc: vec![Force::zero(); slots],
+            g: vec![Force::zero(); slots],
+            alpha: vec![Motion::zero(); slots],
+            r: vec![Force::zero(); slots],
             rhs: vec![0.0; n],
         }
     }
@@ -146,14 +154,7 @@ fn coriolis_block(y: &SpatialInertia, v: &Motion, mom: &Force) -> CoriolisBlock 
 }
 
 /// The two passes of the module documentation; writes `data.dtau_dq`, `data.dtau_dqd`, `data.tau`.
-pub(crate) fn derivatives_pass(
-    model: &Model,
-    data: &mut Data,
-    q: &[f64],
-    qd: &[f64],
-    qdd: &[f64],
-    fext: Option<&[Force]>,
-) {
+fn derivatives_pass(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], qdd: &[f64], fext: Option<&[Force]>) {
     data.check_model(model);
     let n = data.nv;
     debug_assert!(q.len() == n && qd.len() == n && qdd.len() == n);
@@ -165,10 +166,58 @@ pub(crate) fn derivatives_pass(
         tau,
         dtau_dq,
         dtau_dqd,
-        deriv,
+        deriv: b,
         ..
     } = data;
     sin_cos_all(q, sin, cos);
+    forward_pass(model, b, sin, cos, q, qd, Some(qdd), fext);
+    tree.clear_branch_zeros(dtau_dq);
+    tree.clear_branch_zeros(dtau_dqd);
+    let DerivativeBuffers {
+        s,
+        dv_dq,
+        da_dq,
+        ic,
+        bc,
+        fc,
+        ..
+    } = b;
+    let (s, dv_dq, da_dq) = (&s[..=n], &dv_dq[..=n], &da_dq[..=n]);
+    let (ic, bc, fc) = (&mut ic[..=n], &mut bc[..=n], &mut fc[..=n]);
+
+    // Backward: the composites of k are complete when k is reached (children come after parents).
+    for k in (1..=n).rev() {
+        let f = fc[k];
+        tau[k - 1] = s[k].dot(&f);
+        entries(joints, k, s, dv_dq, da_dq, &ic[k], &bc[k], &f, dtau_dq, dtau_dqd);
+        let p = joints[k].parent;
+        if p != 0 {
+            let (y, bk) = (ic[k], bc[k]);
+            ic[p] += y;
+            bc[p].b11 += bk.b11;
+            bc[p].p += bk.p;
+            fc[p] += f;
+        }
+    }
+}
+
+/// The forward pass, base frame: poses, axes S, velocities, Ψ̇, accelerations (with q̈, or with
+/// q̈ = 0 when `qdd` is `None`), Ψ̈, and each body's inertia, Coriolis operator and force
+/// I a + v ×* I v − f_ext, into the buffers `b`. `sin`, `cos` hold those of q.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn forward_pass(
+    model: &Model,
+    b: &mut DerivativeBuffers,
+    sin: &[f64],
+    cos: &[f64],
+    q: &[f64],
+    qd: &[f64],
+    qdd: Option<&[f64]>,
+    fext: Option<&[Force]>,
+) {
+    let n = q.len();
+    let joints = &model.tree().joints[..=n];
     let DerivativeBuffers {
         ox,
         s,
@@ -180,7 +229,7 @@ pub(crate) fn derivatives_pass(
         bc,
         fc,
         ..
-    } = deriv;
+    } = b;
     // Slices of the known length n + 1 (slots): lets the compiler drop bounds checks.
     let (ox, s, v, a) = (&mut ox[..=n], &mut s[..=n], &mut v[..=n], &mut a[..=n]);
     let (dv_dq, da_dq, ic, bc, fc) = (
@@ -190,10 +239,6 @@ pub(crate) fn derivatives_pass(
         &mut bc[..=n],
         &mut fc[..=n],
     );
-    tree.clear_branch_zeros(dtau_dq);
-    tree.clear_branch_zeros(dtau_dqd);
-
-    // Forward: poses, axes, motions, Ψ̇, Ψ̈, and each body's inertia, Coriolis operator and force.
     v[0] = Motion::zero();
     a[0] = Motion::new(Vector3::zeros(), -model.gravity());
     for i in 1..=n {
@@ -206,7 +251,10 @@ pub(crate) fn derivatives_pass(
         let dvi = vp.cross(&si); // Ψ̇_i = v_λ × S_i = Ṡ_i
         let dai = ap.cross(&si) + vp.cross(&dvi); // Ψ̈_i
         let vi = vp + si * qd[k];
-        let ai = ap + si * qdd[k] + dvi * qd[k]; // a_λ + S q̈ + Ṡ q̇
+        let mut ai = ap + dvi * qd[k]; // a_λ + S q̈ + Ṡ q̇
+        if let Some(qdd) = qdd {
+            ai += si * qdd[k];
+        }
         let yi = j.inertia.transformed(&oxi);
         let mom = yi.mul_motion(&vi);
         let mut fi = yi.mul_motion(&ai) + vi.cross_force(&mom);
@@ -225,37 +273,41 @@ pub(crate) fn derivatives_pass(
         ic[i] = yi;
         fc[i] = fi;
     }
+}
 
-    // Backward: the composites of k are complete when k is reached (children come after parents).
-    for k in (1..=n).rev() {
-        let (sk, dvk, dak) = (s[k], dv_dq[k], da_dq[k]);
-        let (yc, b, f) = (&ic[k], &bc[k], fc[k]);
-        let two_b_dv = b.mul_motion(&dvk) * 2.0;
-        let phi = sk.cross_force(&f) + yc.mul_motion(&dak) + two_b_dv; // Φ_k
-        let phi_d = (yc.mul_motion(&dvk) + b.mul_motion(&sk)) * 2.0; // Φ̇_k
-        let g = yc.mul_motion(&sk); // G_k
-        let h = b.tr_mul_motion(&sk) * 2.0; // H_k
-        let c = k - 1;
-        tau[c] = sk.dot(&f);
-        dtau_dq[(c, c)] = sk.dot(&phi);
-        dtau_dqd[(c, c)] = sk.dot(&phi_d);
-        let mut j = joints[k].parent;
-        while j != 0 {
-            let r = j - 1;
-            let sj = &s[j];
-            dtau_dq[(r, c)] = sj.dot(&phi);
-            dtau_dq[(c, r)] = da_dq[j].dot(&g) + dv_dq[j].dot(&h);
-            dtau_dqd[(r, c)] = sj.dot(&phi_d);
-            dtau_dqd[(c, r)] = (dv_dq[j] * 2.0).dot(&g) + sj.dot(&h);
-            j = joints[j].parent;
-        }
-        let p = joints[k].parent;
-        if p != 0 {
-            let (y, bk) = (ic[k], bc[k]);
-            ic[p] += y;
-            bc[p].b11 += bk.b11;
-            bc[p].p += bk.p;
-            fc[p] += f;
-        }
+/// Row and column k of ∂τ/∂q and ∂τ/∂q̇ (the entries of joint k with itself and its ancestors;
+/// module documentation), given the subtree composites of k: inertia `yc`, Coriolis operator
+/// `b`, force `f`.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn entries(
+    joints: &[CanonicalJoint],
+    k: usize,
+    s: &[Motion],
+    dv_dq: &[Motion],
+    da_dq: &[Motion],
+    yc: &SpatialInertia,
+    b: &CoriolisBlock,
+    f: &Force,
+    dtau_dq: &mut DMatrix<f64>,
+    dtau_dqd: &mut DMatrix<f64>,
+) {
+    let (sk, dvk, dak) = (s[k], dv_dq[k], da_dq[k]);
+    let phi = sk.cross_force(f) + yc.mul_motion(&dak) + b.mul_motion(&dvk) * 2.0; // Φ_k
+    let phi_d = (yc.mul_motion(&dvk) + b.mul_motion(&sk)) * 2.0; // Φ̇_k
+    let g = yc.mul_motion(&sk); // G_k
+    let h = b.tr_mul_motion(&sk) * 2.0; // H_k
+    let c = k - 1;
+    dtau_dq[(c, c)] = sk.dot(&phi);
+    dtau_dqd[(c, c)] = sk.dot(&phi_d);
+    let mut j = joints[k].parent;
+    while j != 0 {
+        let r = j - 1;
+        let sj = &s[j];
+        dtau_dq[(r, c)] = sj.dot(&phi);
+        dtau_dq[(c, r)] = da_dq[j].dot(&g) + dv_dq[j].dot(&h);
+        dtau_dqd[(r, c)] = sj.dot(&phi_d);
+        dtau_dqd[(c, r)] = (dv_dq[j] * 2.0).dot(&g) + sj.dot(&h);
+        j = joints[j].parent;
     }
 }
