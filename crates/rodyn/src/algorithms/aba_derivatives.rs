@@ -107,6 +107,7 @@ fn aba_derivatives_pass(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], t
         alpha,
         r,
         rhs,
+        anc,
         ..
     } = bufs;
     let (s, dv_dq, da_dq) = (&s[..=n], &dv_dq[..=n], &mut da_dq[..=n]);
@@ -140,7 +141,7 @@ fn aba_derivatives_pass(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], t
     }
 
     // M⁻¹ and q̈ = M⁻¹ (τ − b).
-    inverse_from_mass_matrix(joints, m, ldl, minv);
+    inverse_from_mass_matrix(joints, anc, m, ldl, minv);
     qdd.fill(0.0);
     for (col, &x) in minv.column_iter().zip(rhs.iter()) {
         for (y, &mc) in qdd.iter_mut().zip(col.iter()) {

@@ -35,6 +35,7 @@
 //! body, so they enter only through F in the term S_k ×* F_k. One forward and one backward pass:
 //! O(n · depth).
 
+use super::cholesky::Ancestors;
 use super::jcalc::pose_in_parent;
 use super::sincos::sin_cos_all;
 use crate::data::Data;
@@ -67,6 +68,8 @@ pub(crate) struct DerivativeBuffers {
     pub(crate) r: Vec<Force>,
     /// ABA derivatives: τ − C q̇ − g + Σ Jᵀ f_ext, length nv.
     pub(crate) rhs: Vec<f64>,
+    /// M⁻¹: the ancestor lists (built per call).
+    pub(crate) anc: Ancestors,
 }
 
 impl DerivativeBuffers {
@@ -87,6 +90,7 @@ impl DerivativeBuffers {
             alpha: vec![Motion::zero(); slots],
             r: vec![Force::zero(); slots],
             rhs: vec![0.0; n],
+            anc: Ancestors::new(n),
         }
     }
 }
