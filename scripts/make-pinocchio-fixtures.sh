@@ -12,6 +12,8 @@
 #     gravity.csv   tau1..taun  = g(q)
 #     coriolis.csv  c1_1..cn_n  (Pinocchio's computeCoriolisMatrix, row-major)
 #     energy.csv    kinetic,potential
+#     rnea_derivatives.csv  dtau_dq1_1..dtau_dqn_n, dtau_dv1_1..  (at q, qd, qdd; row-major)
+#     aba_derivatives.csv   dqdd_dq1_1.., dqdd_dv1_1.., minv1_1..  (at q, qd, tau; row-major)
 #     joints.txt    oracle.sh joints (Pinocchio's joint order, types, parents, limits)
 #     bodies.csv    Pinocchio's model after URDF parsing: per joint, the body inertia (mass, com,
 #                   tensor about the com, body frame) and the joint placement in the parent body
@@ -95,7 +97,7 @@ for robot in "${ROBOTS[@]}" "${SYNTHETIC[@]}"; do
   fi
   d="$TMP/$robot"
   mkdir -p "$d"
-  echo "$robot: states, joints, bodies, rnea, aba, crba, gravity, coriolis, energy" >&2
+  echo "$robot: states, joints, bodies, rnea, aba, crba, gravity, coriolis, energy, derivatives" >&2
   "$ORACLE" random-states --urdf "$urdf" --n "$N" --seed "$SEED" --out "$d/states.csv"
   "$ORACLE" joints --urdf "$urdf" > "$d/joints.txt"
   dump_bodies "$urdf" > "$d/bodies.csv"
@@ -112,6 +114,9 @@ for robot in "${ROBOTS[@]}" "${SYNTHETIC[@]}"; do
     "$ORACLE" frame --urdf "$urdf" --frame "$frame" --in "$TMP/$robot.frame-states.csv" --out "$d/frame/$frame.csv"
   done
   rm "$TMP/$robot.frame-states.csv"
+  for algo in rnea-derivatives aba-derivatives; do
+    "$ORACLE" "$algo" --urdf "$urdf" --in "$d/states.csv" --out "$d/${algo//-/_}.csv"
+  done
 done
 
 {
@@ -136,6 +141,9 @@ done
   echo "\$A/oracle.sh frames --urdf \$U > \$D/frames.csv"
   echo "head -n $((FRAME_STATES + 1)) \$D/states.csv > S.csv   # the first $FRAME_STATES states"
   echo "for f in FRAMES; do \$A/oracle.sh frame --urdf \$U --frame \$f --in S.csv --out \$D/frame/\$f.csv; done"
+  echo "for a in rnea-derivatives aba-derivatives; do"
+  echo "  \$A/oracle.sh \$a --urdf \$U --in \$D/states.csv --out \$D/\${a//-/_}.csv"
+  echo "done"
   echo '```'
   echo
   echo "and \`bodies.csv\` is printed by a short script run with the oracle's python (see"
@@ -150,6 +158,8 @@ done
   echo "| \`gravity.csv\` | \`tau1..taun\` = g(q) |"
   echo "| \`coriolis.csv\` | \`c1_1..cn_n\`, Pinocchio's Coriolis matrix C(q, qd), row-major (only C·qd is unique) |"
   echo "| \`energy.csv\` | \`kinetic,potential\` |"
+  echo "| \`rnea_derivatives.csv\` | \`dtau_dq1_1..dtau_dqn_n\`, \`dtau_dv1_1..dtau_dvn_n\`: Pinocchio's computeRNEADerivatives at (q, qd, qdd), row-major, entry i_j = ∂tau_i/∂x_j |"
+  echo "| \`aba_derivatives.csv\` | \`dqdd_dq1_1..\`, \`dqdd_dv1_1..\`, \`minv1_1..\`: computeABADerivatives at (q, qd, tau), row-major, entry i_j = ∂qdd_i/∂x_j; minv = M⁻¹ |"
   echo "| \`joints.txt\` | output of \`oracle.sh joints\`: Pinocchio's joint order, types, parents, limits |"
   echo "| \`frames.csv\` | \`name,parent_joint,type\`: every Pinocchio frame (\`universe\` first), its parent joint and type (BODY, JOINT, FIXED_JOINT) |"
   echo "| \`frame/F.csv\` | \`x,y,z, r1_1..r3_3, j1_1..j6_n, jd1_1..jd6_n\` on the first $FRAME_STATES states: world position and rotation (row-major) of frame F, its Jacobian (rows vx, vy, vz, wx, wy, wz; LOCAL_WORLD_ALIGNED) and J̇(q, qd), row-major |"

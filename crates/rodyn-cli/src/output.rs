@@ -241,6 +241,7 @@ pub fn print_quantity(w: &mut dyn Write, model: &Model, q: Quantity, out: &[f64]
         }
         // `rodyn kinematics` and `rodyn jacobian` print their own; this is the batch's columns.
         (Quantity::Frame(f), json) => crate::kinematics::print_values(w, &f.output_header(n), out, json),
+        (Quantity::Derivatives(d), _) => crate::derivatives::print(w, model, d, out, json),
     }
 }
 

@@ -30,6 +30,7 @@ from ._rodyn import (
     ModelWarning,
     __version__,
     aba,
+    aba_derivatives,
     coriolis_matrix,
     crba,
     forward_dynamics_cholesky,
@@ -48,6 +49,7 @@ from ._rodyn import (
     nonlinear_effects,
     potential_energy,
     rnea,
+    rnea_derivatives,
     set_num_threads,
 )
 
@@ -61,6 +63,7 @@ __all__ = [
     "ModelWarning",
     "__version__",
     "aba",
+    "aba_derivatives",
     "coriolis_matrix",
     "crba",
     "forward_dynamics",
@@ -82,5 +85,6 @@ __all__ = [
     "nonlinear_effects",
     "potential_energy",
     "rnea",
+    "rnea_derivatives",
     "set_num_threads",
 ]
