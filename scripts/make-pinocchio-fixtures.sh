@@ -15,6 +15,8 @@
 #     joints.txt    oracle.sh joints (Pinocchio's joint order, types, parents, limits)
 #     bodies.csv    Pinocchio's model after URDF parsing: per joint, the body inertia (mass, com,
 #                   tensor about the com, body frame) and the joint placement in the parent body
+#     regressor.csv y1_1..yn_10n = computeJointTorqueRegressor for the first 20 states (NREG)
+#     parameters.csv pi1..pi10n, the model's dynamic parameters (oracle.sh regressor's `# pi=` line)
 # and crates/rodyn/tests/fixtures/pinocchio/README.md (command, Pinocchio version).
 # The same is done for the synthetic test robots of crates/rodyn/tests/fixtures/pinocchio/urdf/
 # (tree_mix.urdf: features the bundled robots lack).
@@ -30,6 +32,7 @@ ROBOTS=(ur5_robot panda kinova finger_edu double_pendulum_continuous)   # models
 SYNTHETIC=(tree_mix)                                                     # $OUT/urdf/R.urdf
 N=200
 SEED=7
+NREG=20   # states of regressor.csv (n x 10n values each)
 
 if [ ! -f Cargo.toml ] || [ ! -d crates/rodyn ] || [ ! -d models/urdf ]; then
   echo "error: run this script from the workspace root (where Cargo.toml and models/urdf are)" >&2
@@ -93,6 +96,22 @@ for robot in "${ROBOTS[@]}" "${SYNTHETIC[@]}"; do
   done
 done
 
+# The joint-torque regressor (n x 10n per state: the first $NREG states only) and the model's
+# dynamic parameters pi, which `oracle.sh regressor` prints to stderr as `# pi=v1,v2,...`.
+for robot in "${ROBOTS[@]}" "${SYNTHETIC[@]}"; do
+  urdf="$(urdf_of "$robot")"
+  d="$TMP/$robot"
+  echo "$robot: regressor, parameters" >&2
+  head -n "$((NREG + 1))" "$d/states.csv" > "$TMP/regressor-states.csv"
+  "$ORACLE" regressor --urdf "$urdf" --in "$TMP/regressor-states.csv" --out "$d/regressor.csv" 2> "$TMP/regressor.err" \
+    || { cat "$TMP/regressor.err" >&2; exit 1; }
+  pi="$(sed -n 's/^# pi=//p' "$TMP/regressor.err")"
+  [ -n "$pi" ] || { echo "error: no '# pi=' line from oracle.sh regressor for $robot" >&2; exit 1; }
+  count="$(echo "$pi" | tr ',' '\n' | wc -l)"
+  { seq -s, -f 'pi%g' 1 "$count"; echo "$pi"; } > "$d/parameters.csv"
+done
+rm -f "$TMP/regressor-states.csv" "$TMP/regressor.err"
+
 {
   echo "# Pinocchio golden fixtures"
   echo
@@ -112,6 +131,8 @@ done
   echo "for a in rnea aba crba gravity coriolis energy; do"
   echo "  \$A/oracle.sh \$a --urdf \$U --in \$D/states.csv --out \$D/\$a.csv"
   echo "done"
+  echo "head -n $((NREG + 1)) \$D/states.csv > first.csv"
+  echo "\$A/oracle.sh regressor --urdf \$U --in first.csv --out \$D/regressor.csv   # stderr: # pi=..."
   echo '```'
   echo
   echo "and \`bodies.csv\` is printed by a short script run with the oracle's python (see"
@@ -127,6 +148,8 @@ done
   echo "| \`coriolis.csv\` | \`c1_1..cn_n\`, Pinocchio's Coriolis matrix C(q, qd), row-major (only C·qd is unique) |"
   echo "| \`energy.csv\` | \`kinetic,potential\` |"
   echo "| \`joints.txt\` | output of \`oracle.sh joints\`: Pinocchio's joint order, types, parents, limits |"
+  echo "| \`regressor.csv\` | \`y1_1..yn_10n\`, computeJointTorqueRegressor Y(q, qd, qdd), row-major n x 10n (body b's parameters at columns 10(b-1)+1..10b), first $NREG states of \`states.csv\` |"
+  echo "| \`parameters.csv\` | \`pi1..pi10n\`: the dynamic parameters [m, m cx, m cy, m cz, Ixx, Ixy, Iyy, Ixz, Iyz, Izz] of each body (body frame, tensor about its origin), tau = Y pi |"
   echo "| \`bodies.csv\` | \`joint, mass, cx..cz, ixx, iyy, izz, ixy, iyz, ixz, px..pz, r11..r33\`: per joint, Pinocchio's body inertia (com and tensor about the com, in the body frame) and the joint placement in the parent body frame |"
   echo
   echo "Values are printed with \`%.17g\` (exact f64 round trip). Robots and sizes:"

@@ -30,6 +30,9 @@ pub struct Data {
     pub coriolis: DMatrix<f64>,
     /// M(q)⁻¹: [`mass_matrix_inverse`](crate::algorithms::mass_matrix_inverse).
     pub minv: DMatrix<f64>,
+    /// Joint-torque regressor Y (nv × 10·nv, τ = Y π): [`regressor`](crate::algorithms::regressor),
+    /// [`pseudo_inertia_regressor`](crate::algorithms::pseudo_inertia_regressor) (Y_J).
+    pub regressor: DMatrix<f64>,
 
     pub(crate) nv: usize,
     /// The id and name of the model this workspace was made for.
@@ -88,6 +91,7 @@ impl Data {
             nle: DVector::zeros(n),
             coriolis: zero_matrix(n),
             minv: zero_matrix(n),
+            regressor: DMatrix::from_vec(n, 10 * n, vec![0.0; 10 * n * n]),
             nv: n,
             model_id: model.id(),
             model_name: model.name().to_string(),

@@ -6,7 +6,8 @@
 //!   [`spatial::SpatialInertia`]), in compact 3×3 form.
 //! * [`model`]: the immutable kinematic tree ([`Model`]) of revolute and prismatic joints, with
 //!   [`inertia`] (link mass properties, shapes, the parallel-axis theorem, pseudo-inertia); built
-//!   once per robot, including the canonical joint frames the algorithms run on.
+//!   once per robot, including the canonical joint frames the algorithms run on; [`parameters`]:
+//!   the inertial parameters π, the pseudo-inertia J and physical consistency (J ⪰ 0).
 //! * [`data`]: [`Data`], the reusable per-call buffers of the algorithms for one model.
 //! * [`algorithms`]: Featherstone's O(n) algorithms (RNEA, CRBA, ABA, Coriolis matrix, ...),
 //!   one file each; `jcalc.rs` is the joint calculation they share.
@@ -73,6 +74,7 @@ pub mod error;
 pub mod inertia;
 pub mod lagrange_euler;
 pub mod model;
+pub mod parameters;
 pub mod scalar;
 pub mod simulation;
 pub mod spatial;

@@ -311,6 +311,25 @@ impl Model {
         Ok(self)
     }
 
+    /// The same robot with other bodies (one per joint, in the body frames), validated as in
+    /// [`Model::new`] (their warnings are appended), under a new id. For
+    /// [`Model::with_parameters`](crate::parameters).
+    pub(crate) fn with_bodies(&self, bodies: Vec<Inertia>) -> Result<Model> {
+        debug_assert_eq!(bodies.len(), self.nv());
+        let mut warnings = self.warnings.clone();
+        for (b, j) in bodies.iter().zip(&self.joints) {
+            if let Some(w) = b.validate(&format!("{}: body of joint `{}`", self.name, j.name))? {
+                warnings.push(w);
+            }
+        }
+        let mut model = self.clone();
+        model.tree = CanonicalTree::new(&model.joints, &bodies);
+        model.bodies = bodies;
+        model.warnings = warnings;
+        model.id = NEXT_MODEL_ID.fetch_add(1, Ordering::Relaxed);
+        Ok(model)
+    }
+
     /// The id [`Data`](crate::Data) records to recognise its model.
     #[inline(always)]
     pub(crate) fn id(&self) -> u64 {

@@ -5,6 +5,7 @@ use rodyn::algorithms::{
     aba, coriolis_matrix, crba, forward_dynamics_cholesky, gravity, kinetic_energy, mass_matrix_inverse,
     nonlinear_effects, potential_energy, rnea, rnea_with_forces,
 };
+use rodyn::algorithms::{pseudo_inertia_regressor, regressor};
 use rodyn::spatial::Force;
 use rodyn::{Data, Inertia, Joint, JointType, Model, Transform};
 
@@ -66,6 +67,8 @@ fn algorithms_do_not_allocate() {
         sink += mass_matrix_inverse(&model, &mut data, &q)[(0, 0)];
         sink += kinetic_energy(&model, &mut data, &q, &qd);
         sink += potential_energy(&model, &mut data, &q);
+        sink += regressor(&model, &mut data, &q, &qd, &qdd)[(0, 0)];
+        sink += pseudo_inertia_regressor(&model, &mut data, &q, &qd, &qdd)[(0, 0)];
     }
     let after = allocations();
     assert!(sink.is_finite());

@@ -14,6 +14,7 @@
 //! | [`forward_dynamics_cholesky`] | the same by M's tree-sparse LTDL factorization | `data.qdd` |
 //! | [`mass_matrix_inverse`] | M(q)⁻¹ | `data.minv` |
 //! | [`kinetic_energy`], [`potential_energy`] | ½ q̇ᵀ M q̇, −Σ mᵢ gᵀ cᵢ | return value |
+//! | [`regressor`], [`pseudo_inertia_regressor`] | Y with τ = Y π ([`Model::parameters`](crate::Model::parameters)), Y_J with τ = Y_J vec(J) | `data.regressor` |
 //!
 //! **Inputs** q, q̇, q̈, τ are slices of length nv, in model joint order (rad or m, and their
 //! time derivatives; τ in N·m or N). The functions assume it (checked by `debug_assert!` only):
@@ -46,6 +47,7 @@ mod energy;
 mod gravity;
 mod jcalc;
 mod nle;
+mod regressor;
 mod rnea;
 mod sincos;
 
@@ -58,4 +60,5 @@ pub use crba::crba;
 pub use energy::{kinetic_energy, potential_energy};
 pub use gravity::gravity;
 pub use nle::nonlinear_effects;
+pub use regressor::{pseudo_inertia_regressor, regressor};
 pub use rnea::{rnea, rnea_with_forces};
