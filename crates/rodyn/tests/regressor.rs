@@ -212,3 +212,39 @@ fn a_sliding_mass_by_hand() {
     let want = [0.7 + 9.81, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
     assert!((0..10).all(|c| (y[(0, c)] - want[c]).abs() < 1e-14), "{y}");
 }
+
+/// π → J → vec(J) → π and π → Inertia → π on random bodies, and J(π) is ∫ r rᵀ dm of the
+/// body (inertia.rs's construction).
+#[test]
+fn conversions_round_trip_on_random_bodies() {
+    use rodyn::parameters::*;
+    let mut rng = StdRng::seed_from_u64(11);
+    for _ in 0..200 {
+        let b = random_inertia(&mut rng);
+        let pi = b.parameters();
+        let j = pseudo_inertia_from_parameters(&pi);
+        assert!((j - b.pseudo_inertia()).amax() < 1e-14);
+        let e = pseudo_inertia_entries(&j);
+        assert_eq!(pseudo_inertia_from_entries(&e), j);
+        let back = parameters_from_pseudo_inertia(&j);
+        assert!(pi.iter().zip(&back).all(|(x, y)| (x - y).abs() < 1e-14));
+        let body = Inertia::from_pseudo_inertia(&j, "b").unwrap();
+        assert!(body.mass == b.mass && (body.com - b.com).norm() < 1e-13 && (body.inertia - b.inertia).amax() < 1e-13);
+        assert!(consistency(&pi, "b").is_ok());
+    }
+}
+
+/// A body whose principal moments about the COM break the triangle inequality (I3 > I1 + I2)
+/// has a positive semi-definite I_c — Model::new loads it with a warning — but J is not ⪰ 0.
+#[test]
+fn consistency_rejects_a_triangle_inequality_violation() {
+    use rodyn::parameters::consistency;
+    let odd = Inertia::new(1.2, Vector3::new(0.0, 0.1, 0.0), Inertia::tensor(0.1, 0.1, 0.25, 0.0, 0.0, 0.0));
+    let joints = vec![Joint::revolute("elbow", None, Transform::identity(), Vector3::z())];
+    let model = Model::new("odd", joints, vec![odd], Vector3::zeros()).unwrap();
+    assert!(model.warnings()[0].contains("triangle inequality"));
+    let e = consistency(&model.parameters()[..10].try_into().unwrap(), "odd: body of joint `elbow`")
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("odd: body of joint `elbow`") && e.contains("triangle inequality"), "{e}");
+}
