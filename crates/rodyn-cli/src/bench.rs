@@ -35,11 +35,13 @@ pub enum Algorithm {
     /// Inverse dynamics, the lecture's Lagrange–Euler engine
     #[value(alias = "lagrange_euler")]
     LagrangeEuler,
+    /// Joint-torque regressor Y(q, q̇, q̈) (τ = Y π)
+    Regressor,
 }
 
 impl Algorithm {
     /// Every algorithm, in the order of the report.
-    pub const ALL: [Algorithm; 8] = [
+    pub const ALL: [Algorithm; 9] = [
         Algorithm::Rnea,
         Algorithm::Crba,
         Algorithm::Aba,
@@ -48,6 +50,7 @@ impl Algorithm {
         Algorithm::Coriolis,
         Algorithm::Cholesky,
         Algorithm::LagrangeEuler,
+        Algorithm::Regressor,
     ];
 
     /// The name in the report and the JSON key.
@@ -61,6 +64,7 @@ impl Algorithm {
             Algorithm::Coriolis => "coriolis",
             Algorithm::Cholesky => "cholesky",
             Algorithm::LagrangeEuler => "lagrange_euler",
+            Algorithm::Regressor => "regressor",
         }
     }
 }
@@ -250,6 +254,9 @@ pub fn run(w: &mut dyn Write, model: &Model, states: Option<&Path>, opts: &Optio
             }),
             Algorithm::Cholesky => t!(|q, qd, _, tau| {
                 black_box(alg::forward_dynamics_cholesky(model, d, q, qd, tau));
+            }),
+            Algorithm::Regressor => t!(|q, qd, qdd, _| {
+                black_box(alg::regressor(model, d, q, qd, qdd));
             }),
             Algorithm::LagrangeEuler => {
                 let led = led.as_mut().expect("built when Lagrange–Euler is timed");

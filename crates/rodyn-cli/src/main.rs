@@ -12,6 +12,7 @@ mod compute;
 mod equations;
 mod outfile;
 mod output;
+mod regressor;
 mod simulate;
 mod text;
 mod trajectory;
@@ -275,6 +276,8 @@ enum Command {
               value_parser = clap::value_parser!(u64).range(0..=1_000_000_000_000))]
         throughput: u64,
     },
+    /// Joint-torque regressor Y(q, q̇, q̈): τ = Y π, linear in the bodies' inertial parameters π
+    Regressor(regressor::RegressorArgs),
     /// Simulate the forward dynamics over time (passive or controlled) and write the run as CSV
     Simulate(simulate::SimulateArgs),
     /// A joint-space trajectory through way points, sampled as CSV (t, q, qd, qdd columns)
@@ -467,6 +470,7 @@ fn run(cli: Cli, w: &mut dyn Write) -> Result<()> {
             };
             bench::run(w, &model, states.as_deref(), &opts).with_context(|| format!("bench {}", m.model))?;
         }
+        Command::Regressor(a) => regressor::run(w, a)?,
         Command::Simulate(a) => simulate::run(a)?,
         Command::Trajectory(a) => trajectory::run(a)?,
     }

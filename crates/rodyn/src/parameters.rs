@@ -377,7 +377,10 @@ mod tests {
     fn from_parameters_rejects_what_no_body_has() {
         let mut pi = body().parameters();
         pi[3] = f64::NAN;
-        assert!(Inertia::from_parameters(&pi, "b").unwrap_err().to_string().contains("`mcz`"));
+        assert!(Inertia::from_parameters(&pi, "b")
+            .unwrap_err()
+            .to_string()
+            .contains("`mcz`"));
         let mut pi = body().parameters();
         pi[0] = -1.0;
         let e = Inertia::from_parameters(&pi, "link3").unwrap_err().to_string();
@@ -389,7 +392,10 @@ mod tests {
             .contains("massless"));
         // A massless spinning body (rotational inertia only) is representable.
         let spin = [0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 1.0];
-        assert_eq!(Inertia::from_parameters(&spin, "b").unwrap().inertia, Matrix3::identity());
+        assert_eq!(
+            Inertia::from_parameters(&spin, "b").unwrap().inertia,
+            Matrix3::identity()
+        );
     }
 
     #[test]
@@ -407,7 +413,11 @@ mod tests {
         assert_eq!(consistency(&[0.0; 10], "nothing").unwrap(), Consistency::Degenerate);
 
         // Principal moments 1, 1, 2.5 about the COM: I_c ⪰ 0 but the triangle inequality fails.
-        let tri = Inertia::new(2.0, Vector3::new(0.1, 0.0, 0.0), Inertia::tensor(1.0, 1.0, 2.5, 0.0, 0.0, 0.0));
+        let tri = Inertia::new(
+            2.0,
+            Vector3::new(0.1, 0.0, 0.0),
+            Inertia::tensor(1.0, 1.0, 2.5, 0.0, 0.0, 0.0),
+        );
         let e = consistency(&tri.parameters(), "robot: link 2").unwrap_err().to_string();
         assert!(
             e.contains("robot: link 2") && e.contains("pseudo-inertia") && e.contains("triangle inequality"),
@@ -415,7 +425,10 @@ mod tests {
         );
         let mut neg = body().parameters();
         neg[0] = -0.5;
-        assert!(consistency(&neg, "b").unwrap_err().to_string().contains("negative mass"));
+        assert!(consistency(&neg, "b")
+            .unwrap_err()
+            .to_string()
+            .contains("negative mass"));
         let npsd = Inertia::new(1.0, Vector3::zeros(), Inertia::tensor(1.0, 1.0, -0.1, 0.0, 0.0, 0.0));
         assert!(consistency(&npsd.parameters(), "b")
             .unwrap_err()
@@ -437,7 +450,12 @@ mod tests {
             assert_eq!(consistency(&b.parameters(), "b").is_ok(), ok, "I3 = {i3}");
         }
         let mut b = Inertia::zero();
-        for (m, p) in [(0.5, [0.1, 0.2, 0.3]), (1.0, [-0.3, 0.0, 0.1]), (2.0, [0.0, 0.4, -0.2]), (0.3, [0.2, 0.2, 0.2])] {
+        for (m, p) in [
+            (0.5, [0.1, 0.2, 0.3]),
+            (1.0, [-0.3, 0.0, 0.1]),
+            (2.0, [0.0, 0.4, -0.2]),
+            (0.3, [0.2, 0.2, 0.2]),
+        ] {
             b = b.combined(&Inertia::point(m, Vector3::from(p)));
         }
         assert_eq!(consistency(&b.parameters(), "b").unwrap(), Consistency::Proper);

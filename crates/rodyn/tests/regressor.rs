@@ -204,7 +204,11 @@ fn a_model_without_joints_has_an_empty_regressor() {
 #[test]
 fn a_sliding_mass_by_hand() {
     let joints = vec![Joint::prismatic("slide", None, Transform::identity(), Vector3::z())];
-    let body = Inertia::new(2.0, Vector3::new(0.1, 0.2, 0.3), Inertia::tensor(0.1, 0.2, 0.3, 0.0, 0.0, 0.0));
+    let body = Inertia::new(
+        2.0,
+        Vector3::new(0.1, 0.2, 0.3),
+        Inertia::tensor(0.1, 0.2, 0.3, 0.0, 0.0, 0.0),
+    );
     let model = Model::new("slide", joints, vec![body], Vector3::new(0.0, 0.0, -9.81)).unwrap();
     assert_eq!(model.joints()[0].kind, JointType::Prismatic);
     let mut data = Data::new(&model);
@@ -239,12 +243,22 @@ fn conversions_round_trip_on_random_bodies() {
 #[test]
 fn consistency_rejects_a_triangle_inequality_violation() {
     use rodyn::parameters::consistency;
-    let odd = Inertia::new(1.2, Vector3::new(0.0, 0.1, 0.0), Inertia::tensor(0.1, 0.1, 0.25, 0.0, 0.0, 0.0));
+    let odd = Inertia::new(
+        1.2,
+        Vector3::new(0.0, 0.1, 0.0),
+        Inertia::tensor(0.1, 0.1, 0.25, 0.0, 0.0, 0.0),
+    );
     let joints = vec![Joint::revolute("elbow", None, Transform::identity(), Vector3::z())];
     let model = Model::new("odd", joints, vec![odd], Vector3::zeros()).unwrap();
     assert!(model.warnings()[0].contains("triangle inequality"));
-    let e = consistency(&model.parameters()[..10].try_into().unwrap(), "odd: body of joint `elbow`")
-        .unwrap_err()
-        .to_string();
-    assert!(e.contains("odd: body of joint `elbow`") && e.contains("triangle inequality"), "{e}");
+    let e = consistency(
+        &model.parameters()[..10].try_into().unwrap(),
+        "odd: body of joint `elbow`",
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        e.contains("odd: body of joint `elbow`") && e.contains("triangle inequality"),
+        "{e}"
+    );
 }

@@ -73,7 +73,10 @@ fn regressor_matches_pinocchio_and_its_products_are_rnea() {
             assert!(e <= TOL, "{robot}: Y, state {k}: error {e:.3e}");
             let want_y = DMatrix::from_row_slice(n, 10 * n, want);
             let e = rel_err((&want_y * &pi).as_slice(), &tau[k]);
-            assert!(e <= TOL, "{robot}: Pinocchio's Y · rodyn's π vs rnea, state {k}: error {e:.3e}");
+            assert!(
+                e <= TOL,
+                "{robot}: Pinocchio's Y · rodyn's π vs rnea, state {k}: error {e:.3e}"
+            );
             let e = rel_err((&y * &pi).as_slice(), &tau[k]);
             assert!(e <= TOL, "{robot}: Y π vs rnea, state {k}: error {e:.3e}");
             let yj = pseudo_inertia_regressor(&model, &mut data, &q[k], &qd[k], &qdd[k]);
