@@ -40,6 +40,17 @@ from ._rodyn import (
     rnea,
     set_num_threads,
 )
+from ._rodyn import (  # the regressor and the inertial parameters
+    inertia_from_parameters,
+    parameters,
+    parameters_from_inertia,
+    parameters_from_pseudo_inertia,
+    physical_consistency,
+    pseudo_inertia,
+    pseudo_inertia_entries,
+    regressor,
+    with_parameters,
+)
 
 inverse_dynamics = rnea
 forward_dynamics = aba
@@ -68,4 +79,13 @@ __all__ = [
     "potential_energy",
     "rnea",
     "set_num_threads",
+    "inertia_from_parameters",
+    "parameters",
+    "parameters_from_inertia",
+    "parameters_from_pseudo_inertia",
+    "physical_consistency",
+    "pseudo_inertia",
+    "pseudo_inertia_entries",
+    "regressor",
+    "with_parameters",
 ]

@@ -150,3 +150,34 @@ def lagrange_euler_terms(
 inverse_dynamics = rnea
 forward_dynamics = aba
 mass_matrix = crba
+
+# The joint-torque regressor and the inertial parameters (rodyn::parameters). Per body, params
+# "pinocchio": [m, m cx, m cy, m cz, Ixx, Ixy, Iyy, Ixz, Iyz, Izz] (body frame, I about its
+# origin); "pseudo-inertia": [J44, J14, J24, J34, J11, J12, J22, J13, J23, J33] of J = ∫ r rᵀ dm.
+
+def regressor(model: Model, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike, *, params: str = "pinocchio") -> FloatArray:
+    """Y(q, qd, qdd) with tau = Y @ parameters(model, params=params). (n, 10n) or (N, n, 10n)."""
+
+def parameters(model: Model, *, params: str = "pinocchio") -> FloatArray:
+    """The inertial parameters of every body, concatenated in joint order, (10n,)."""
+
+def with_parameters(model: Model, pi: ArrayLike, *, params: str = "pinocchio") -> Model:
+    """The same robot with the bodies of ``pi`` (10n values). ValueError naming body and parameter."""
+
+def parameters_from_inertia(mass: float, com: ArrayLike, inertia: ArrayLike) -> FloatArray:
+    """π (10,) of mass (kg), com (3,) m and inertia (3, 3) kg·m² about the com."""
+
+def inertia_from_parameters(pi: ArrayLike) -> tuple[float, FloatArray, FloatArray]:
+    """(mass, com (3,), inertia (3, 3) about the com) of π. ValueError if no body has it."""
+
+def pseudo_inertia(pi: ArrayLike) -> FloatArray:
+    """The pseudo-inertia J = ∫ r rᵀ dm, (4, 4), of π."""
+
+def parameters_from_pseudo_inertia(J: ArrayLike) -> FloatArray:
+    """π (10,) of a pseudo-inertia J (4, 4)."""
+
+def pseudo_inertia_entries(J: ArrayLike) -> FloatArray:
+    """[J44, J14, J24, J34, J11, J12, J22, J13, J23, J33] of J (4, 4)."""
+
+def physical_consistency(pi: ArrayLike) -> str:
+    """"proper" (J ≻ 0) or "degenerate" (J ⪰ 0, singular); ValueError when J is not ⪰ 0."""
