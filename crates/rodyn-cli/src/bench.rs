@@ -47,11 +47,13 @@ pub enum Algorithm {
     /// Analytical derivatives of forward dynamics, ∂q̈/∂q, ∂q̈/∂q̇ and M⁻¹
     #[value(alias = "aba_derivatives")]
     AbaDerivatives,
+    /// Joint-torque regressor Y(q, q̇, q̈) (τ = Y π)
+    Regressor,
 }
 
 impl Algorithm {
     /// Every algorithm, in the order of the report.
-    pub const ALL: [Algorithm; 13] = [
+    pub const ALL: [Algorithm; 14] = [
         Algorithm::Rnea,
         Algorithm::Crba,
         Algorithm::Aba,
@@ -65,6 +67,7 @@ impl Algorithm {
         Algorithm::Minv,
         Algorithm::RneaDerivatives,
         Algorithm::AbaDerivatives,
+        Algorithm::Regressor,
     ];
 
     /// The name in the report and the JSON key.
@@ -83,6 +86,7 @@ impl Algorithm {
             Algorithm::Minv => "minv",
             Algorithm::RneaDerivatives => "rnea_derivatives",
             Algorithm::AbaDerivatives => "aba_derivatives",
+            Algorithm::Regressor => "regressor",
         }
     }
 }
@@ -275,6 +279,9 @@ pub fn run(w: &mut dyn Write, model: &Model, states: Option<&Path>, opts: &Optio
             }),
             Algorithm::Cholesky => t!(|q, qd, _, tau| {
                 black_box(alg::forward_dynamics_cholesky(model, d, q, qd, tau));
+            }),
+            Algorithm::Regressor => t!(|q, qd, qdd, _| {
+                black_box(alg::regressor(model, d, q, qd, qdd));
             }),
             Algorithm::LagrangeEuler => {
                 let led = led.as_mut().expect("built when Lagrange–Euler is timed");

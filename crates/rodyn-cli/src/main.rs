@@ -15,6 +15,7 @@ mod jacobian;
 mod kinematics;
 mod outfile;
 mod output;
+mod regressor;
 mod simulate;
 mod text;
 mod trajectory;
@@ -286,6 +287,8 @@ enum Command {
     Kinematics(kinematics::KinematicsArgs),
     /// The Jacobian J(q) of a frame, 6 × n (rows vx, vy, vz, wx, wy, wz), with --qd also dJ/dt
     Jacobian(jacobian::JacobianArgs),
+    /// Joint-torque regressor Y(q, q̇, q̈): τ = Y π, linear in the bodies' inertial parameters π
+    Regressor(regressor::RegressorArgs),
     /// Simulate the forward dynamics over time (passive or controlled) and write the run as CSV
     Simulate(simulate::SimulateArgs),
     /// A joint-space trajectory through way points, sampled as CSV (t, q, qd, qdd columns)
@@ -481,6 +484,7 @@ fn run(cli: Cli, w: &mut dyn Write) -> Result<()> {
         }
         Command::Kinematics(a) => kinematics::run(w, a)?,
         Command::Jacobian(a) => jacobian::run(w, a)?,
+        Command::Regressor(a) => regressor::run(w, a)?,
         Command::Simulate(a) => simulate::run(a)?,
         Command::Trajectory(a) => trajectory::run(a)?,
     }

@@ -15,6 +15,7 @@ mod fastcall;
 mod kinematics;
 mod lagrange;
 mod model;
+mod regressor;
 mod threads;
 
 use pyo3::prelude::*;
@@ -40,6 +41,7 @@ fn _rodyn(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(dynamics::potential_energy, m)?)?;
     m.add_function(wrap_pyfunction!(lagrange::lagrange_euler_terms, m)?)?;
     kinematics::register(m)?;
+    regressor::register(m)?;
     m.add_function(wrap_pyfunction!(threads::set_num_threads, m)?)?;
     m.add_function(wrap_pyfunction!(threads::get_num_threads, m)?)?;
     derivatives::register(m)?;

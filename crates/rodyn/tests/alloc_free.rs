@@ -10,6 +10,7 @@ use rodyn::kinematics::{
     forward_kinematics, frame_acceleration, frame_jacobian, frame_jacobian_dot, frame_velocity, wrench_at_frame,
     FrameConvention, KinematicsData,
 };
+use rodyn::algorithms::{pseudo_inertia_regressor, regressor};
 use rodyn::spatial::Force;
 use rodyn::{Data, Inertia, Joint, JointType, Model, Transform};
 
@@ -75,6 +76,8 @@ fn algorithms_do_not_allocate() {
         sink += rnea_derivatives_with_forces(&model, &mut data, &q, &qd, &qdd, &fext).1[(0, 0)];
         sink += aba_derivatives(&model, &mut data, &q, &qd, &qdd).0[(0, 0)];
         sink += aba_derivatives_with_forces(&model, &mut data, &q, &qd, &qdd, &fext).2[(0, 0)];
+        sink += regressor(&model, &mut data, &q, &qd, &qdd)[(0, 0)];
+        sink += pseudo_inertia_regressor(&model, &mut data, &q, &qd, &qdd)[(0, 0)];
     }
     let after = allocations();
     assert!(sink.is_finite());

@@ -52,6 +52,17 @@ from ._rodyn import (
     rnea_derivatives,
     set_num_threads,
 )
+from ._rodyn import (  # the regressor and the inertial parameters
+    inertia_from_parameters,
+    parameters,
+    parameters_from_inertia,
+    parameters_from_pseudo_inertia,
+    physical_consistency,
+    pseudo_inertia,
+    pseudo_inertia_entries,
+    regressor,
+    with_parameters,
+)
 
 inverse_dynamics = rnea
 forward_dynamics = aba
@@ -87,4 +98,13 @@ __all__ = [
     "rnea",
     "rnea_derivatives",
     "set_num_threads",
+    "inertia_from_parameters",
+    "parameters",
+    "parameters_from_inertia",
+    "parameters_from_pseudo_inertia",
+    "physical_consistency",
+    "pseudo_inertia",
+    "pseudo_inertia_entries",
+    "regressor",
+    "with_parameters",
 ]
