@@ -124,6 +124,10 @@ pub fn print_info(w: &mut dyn Write, model: &Model, json: bool) -> io::Result<()
                     "parent": j.parent.map(|p| joints[p].name.clone()),
                     "limits": j.limits.map(|(lo, hi)| vec![lo, hi]),
                     "mimic": j.mimic,
+                    "damping": j.damping,
+                    "friction": j.friction,
+                    "effort": j.effort,
+                    "velocity": j.velocity,
                     "mass": b.mass,
                     "com": b.com.as_slice(),
                 })
@@ -184,8 +188,37 @@ pub fn print_info(w: &mut dyn Write, model: &Model, json: bool) -> io::Result<()
             num(b.mass)
         )?;
     }
+    print_joint_dynamics(w, model, &names, nw)?;
     for note in model.notes() {
         writeln!(w, "note: {}", crate::text::clean_line(note))?;
+    }
+    Ok(())
+}
+
+/// The joints' damping, Coulomb friction, effort and velocity limits (what `simulate` uses).
+fn print_joint_dynamics(w: &mut dyn Write, model: &Model, names: &[String], nw: usize) -> io::Result<()> {
+    if model.nv() == 0 {
+        return Ok(());
+    }
+    writeln!(w)?;
+    writeln!(
+        w,
+        "  #  {:<nw$}  {:<16}  {:<12}  {:<12}  velocity limit",
+        "joint", "damping", "friction", "effort limit"
+    )?;
+    for (i, j) in model.joints().iter().enumerate() {
+        let force = unit(j.kind, "N·m", "N");
+        let limit = |v: Option<f64>, u: &str| v.map_or_else(|| "none".to_string(), |v| format!("{} {u}", short(v)));
+        writeln!(
+            w,
+            "  {:>2} {:<nw$}  {:<16}  {:<12}  {:<12}  {}",
+            i + 1,
+            names[i],
+            format!("{} {}", short(j.damping), unit(j.kind, "N·m·s/rad", "N·s/m")),
+            format!("{} {force}", short(j.friction)),
+            limit(j.effort, force),
+            limit(j.velocity, unit(j.kind, "rad/s", "m/s")),
+        )?;
     }
     Ok(())
 }

@@ -6,8 +6,8 @@ use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 use rodyn::simulation::{
-    sample_count, simulate, ComputedTorque, ConstantTorque, Controller, Integrator, Options, Passive, PdGravity,
-    Sampled,
+    sample_count, simulate, ComputedTorque, ConstantTorque, Controller, Integrator, Limits, Options, Passive,
+    PdGravity, Sampled, TorqueProfile,
 };
 use rodyn::Model;
 use std::io::IsTerminal;
@@ -25,6 +25,24 @@ pub enum IntegratorName {
     Rk4,
     /// Adaptive Dormand–Prince 5(4) (--rtol, --atol), samples every --dt by dense output
     Rk45,
+}
+
+#[derive(Copy, Clone, ValueEnum, PartialEq, Eq, Debug)]
+pub enum FrictionSource {
+    /// The model's joint damping and Coulomb friction (URDF <dynamics damping friction>, DH damping/friction)
+    Model,
+    /// No joint friction from the model (--damping / --coulomb still apply)
+    None,
+}
+
+#[derive(Copy, Clone, ValueEnum, PartialEq, Eq, Debug)]
+pub enum LimitsMode {
+    /// Position limits play no part
+    Ignore,
+    /// Stop with an error naming the time, the joint and the limit it reached
+    Stop,
+    /// A stiff one-sided spring-damper at each limit (critically damped, time constant max(5 ms, 2 dt))
+    Clamp,
 }
 
 #[derive(Args)]
@@ -54,21 +72,30 @@ pub struct SimulateArgs {
     /// Absolute tolerance of rk45 (rad, m, rad/s, m/s)
     #[arg(long, default_value_t = 1e-8, allow_hyphen_values = true)]
     atol: f64,
-    /// Controller: `none` (passive), `constant:TAU1,..,TAUN`, `pd:KP,KD,Q1*,..,QN*` (PD with
-    /// gravity compensation to the set point q*; the same gains on every joint), or
-    /// `computed-torque:TRAJ.csv` (tracks a CSV with t, q1.., qd1.., qdd1.. columns, as
-    /// `rodyn trajectory` writes; Kp = 100 1/s², Kd = 20 1/s)
+    /// Controller: `none` (passive), `constant:TAU1,..,TAUN`, `torque:PROFILE.csv` (columns t,
+    /// tau1..taun; linear between samples, held before the first and after the last),
+    /// `pd:KP,KD,Q1*,..,QN*` (PD with gravity compensation to the set point q*; the same gains on
+    /// every joint), or `computed-torque:TRAJ.csv` (tracks a CSV with t, q1.., qd1.., qdd1..
+    /// columns, as `rodyn trajectory` writes; Kp = 100 1/s², Kd = 20 1/s)
     #[arg(long, default_value = "none", allow_hyphen_values = true)]
     control: String,
-    /// Viscous joint damping per joint, N·m·s/rad or N·s/m (≥ 0)
+    /// Joint friction from the model (its damping and Coulomb friction per joint) or none
+    #[arg(long, value_enum, default_value = "model")]
+    friction: FrictionSource,
+    /// Viscous joint damping per joint, N·m·s/rad or N·s/m (≥ 0); replaces the model's
     #[arg(long, value_name = "B1,..,BN", allow_hyphen_values = true, value_parser = crate::parse_vector)]
     damping: Option<crate::Values>,
-    /// Coulomb joint friction per joint, N·m or N (≥ 0)
+    /// Coulomb joint friction per joint, N·m or N (≥ 0); replaces the model's
     #[arg(long, value_name = "C1,..,CN", allow_hyphen_values = true, value_parser = crate::parse_vector)]
     coulomb: Option<crate::Values>,
-    /// Saturate the controller's torques at these effort limits per joint, N·m or N (≥ 0)
-    #[arg(long, value_name = "E1,..,EN", allow_hyphen_values = true, value_parser = crate::parse_vector)]
-    saturate: Option<crate::Values>,
+    /// Saturate the controller's torques at the model's effort limits (URDF <limit effort>, DH
+    /// effort; a joint without one is not saturated), or at the limits given, N·m or N (≥ 0)
+    #[arg(long, value_name = "E1,..,EN", num_args = 0..=1, default_missing_value = "model")]
+    saturate: Option<String>,
+    /// Joint position limits: ignore them, stop at the first one reached, or clamp with a stiff
+    /// spring-damper
+    #[arg(long, value_enum, default_value = "ignore")]
+    limits: LimitsMode,
     /// Output CSV (default: stdout); a regular file is written whole or not at all
     #[arg(long, short, value_name = "RUN.csv")]
     output: Option<PathBuf>,
@@ -174,6 +201,69 @@ pub fn read_trajectory(path: &Path, n: usize) -> Result<Sampled> {
     Sampled::new(n, times, rows).with_context(|| format!("{shown}"))
 }
 
+/// Reads a torque profile CSV: the columns t and tau1..taun (exactly these; extra columns are
+/// refused so that a misnamed one is not silently ignored).
+pub fn read_torque_profile(path: &Path, model: &Model) -> Result<TorqueProfile> {
+    let n = model.nv();
+    let shown = path.display();
+    let mut reader = csv::ReaderBuilder::new()
+        .trim(csv::Trim::All)
+        .from_path(path)
+        .with_context(|| format!("{shown}: cannot read the torque profile"))?;
+    let headers = reader
+        .headers()
+        .with_context(|| format!("{shown}: cannot read the header line"))?
+        .clone();
+    let expected: Vec<String> = std::iter::once("t".to_string())
+        .chain((1..=n).map(|i| format!("tau{i}")))
+        .collect();
+    let got: Vec<&str> = headers.iter().collect();
+    if got != expected {
+        let shown_got: Vec<String> = got.iter().map(|h| crate::text::clean(h)).collect();
+        bail!(
+            "{shown}: the header must be `{}` (time in s, then one torque per joint, N·m or N), got `{}`",
+            expected.join(","),
+            shown_got.join(",")
+        );
+    }
+    let (mut times, mut torques) = (Vec::new(), Vec::new());
+    for (k, rec) in reader.records().enumerate() {
+        let line = k + 2;
+        let rec = rec.with_context(|| format!("{shown}: line {line}"))?;
+        if rec.len() != n + 1 {
+            bail!("{shown}: line {line}: expected {} values, got {}", n + 1, rec.len());
+        }
+        for (c, s) in rec.iter().enumerate() {
+            let x: f64 = s.parse().map_err(|_| {
+                anyhow::anyhow!(
+                    "{shown}: line {line}, column `{}`: `{}` is not a number",
+                    &expected[c],
+                    crate::text::clean(s)
+                )
+            })?;
+            if !x.is_finite() {
+                bail!("{shown}: line {line}, column `{}`: {x} is not finite", &expected[c]);
+            }
+            if c == 0 {
+                if let Some(&prev) = times.last() {
+                    if x <= prev {
+                        bail!(
+                            "{shown}: line {line}: t = {x} s is not after the previous line's {prev} s (times must increase)"
+                        );
+                    }
+                }
+                times.push(x);
+            } else {
+                torques.push(x);
+            }
+        }
+    }
+    if times.is_empty() {
+        bail!("{shown}: no samples after the header");
+    }
+    TorqueProfile::new(model, times, torques).with_context(|| format!("{shown}"))
+}
+
 fn vector(model: &Model, what: &str, v: Option<Vec<f64>>) -> Result<Vec<f64>> {
     let v = v.unwrap_or_else(|| vec![0.0; model.nv()]);
     model.check_vector(what, &v)?;
@@ -214,27 +304,60 @@ pub fn run(a: SimulateArgs) -> Result<()> {
             }
         }
     };
+    let from_model = match a.friction {
+        FrictionSource::Model => Options::from_model(&model),
+        FrictionSource::None => Options::default(),
+    };
+    let effort_limits = match a.saturate.as_deref() {
+        None => None,
+        Some("model") => Some(Options::model_effort_limits(&model).with_context(|| {
+            format!(
+                "--saturate: the model `{}` gives no effort limits; give them: --saturate E1,..,E{n}",
+                crate::text::clean(model.name())
+            )
+        })?),
+        Some(v) => Some(crate::parse_numbers(v).map_err(|e| anyhow::anyhow!("--saturate: {e}"))?),
+    };
     let options = Options {
-        damping: a.damping.map(|v| v.0).unwrap_or_default(),
-        coulomb: a.coulomb.map(|v| v.0).unwrap_or_default(),
-        effort_limits: a.saturate.map(|v| v.0),
+        damping: a.damping.map(|v| v.0).unwrap_or(from_model.damping),
+        coulomb: a.coulomb.map(|v| v.0).unwrap_or(from_model.coulomb),
+        effort_limits,
+        limits: match a.limits {
+            LimitsMode::Ignore => Limits::Ignore,
+            LimitsMode::Stop => Limits::Stop,
+            LimitsMode::Clamp => Limits::Clamp,
+        },
         every: usize::try_from(a.every).context("--every: too large")?,
     };
     for (flag, v) in [("--damping", &options.damping), ("--coulomb", &options.coulomb)] {
         if !v.is_empty() {
             model.check_vector(flag, v)?;
+            if let Some((i, x)) = v.iter().enumerate().find(|(_, x)| **x < 0.0) {
+                bail!("{flag}: value {} must be ≥ 0, got {x}", i + 1);
+            }
         }
     }
     if let Some(e) = &options.effort_limits {
-        model.check_vector("--saturate", e)?;
+        if e.len() != n {
+            bail!("--saturate: expected {n} values (one per joint), got {}", e.len());
+        }
+        if let Some((i, x)) = e.iter().enumerate().find(|(_, x)| x.is_nan() || **x < 0.0) {
+            bail!("--saturate: value {} must be ≥ 0, got {x}", i + 1);
+        }
     }
     let (kind, spec) = a.control.split_once(':').unwrap_or((a.control.as_str(), ""));
-    let mut traj_path = None;
+    let mut input_path = None;
     let mut controller: Box<dyn Controller + '_> = match kind {
         "none" if spec.is_empty() => Box::new(Passive),
         "constant" => {
             let tau = crate::parse_numbers(spec).map_err(|e| anyhow::anyhow!("--control constant: {e}"))?;
             Box::new(ConstantTorque::new(&model, tau)?)
+        }
+        "torque" if !spec.is_empty() => {
+            let path = PathBuf::from(spec);
+            let profile = read_torque_profile(&path, &model)?;
+            input_path = Some(path);
+            Box::new(profile)
         }
         "pd" => {
             let v = crate::parse_numbers(spec).map_err(|e| anyhow::anyhow!("--control pd: {e}"))?;
@@ -250,16 +373,16 @@ pub fn run(a: SimulateArgs) -> Result<()> {
         "computed-torque" if !spec.is_empty() => {
             let path = PathBuf::from(spec);
             let reference = read_trajectory(&path, n)?;
-            traj_path = Some(path);
+            input_path = Some(path);
             Box::new(ComputedTorque::new(&model, reference, vec![CT_KP; n], vec![CT_KD; n])?)
         }
         _ => bail!(
-            "--control `{}`: expected none, constant:TAU1,..,TAUN, pd:KP,KD,Q1*,..,QN* or computed-torque:TRAJ.csv",
+            "--control `{}`: expected none, constant:TAU1,..,TAUN, torque:PROFILE.csv, pd:KP,KD,Q1*,..,QN* or computed-torque:TRAJ.csv",
             crate::text::clean(&a.control)
         ),
     };
-    // Refuse to overwrite the trajectory file (or a model file) with the run.
-    let input = traj_path.unwrap_or_else(|| PathBuf::from(&a.model));
+    // Refuse to overwrite the trajectory or profile file (or a model file) with the run.
+    let input = input_path.unwrap_or_else(|| PathBuf::from(&a.model));
     let mut sink = Sink::new(a.output.as_deref(), &input)?;
     let total = sample_count(a.duration, a.dt);
     let bar = if std::io::stderr().is_terminal() && a.output.is_some() && total >= 10_000 {

@@ -246,6 +246,21 @@ fn models_and_info() {
     assert!(text.contains("continuous") && text.contains("dof      6"), "{text}");
     let text = ok(&["info", "panda"]);
     assert!(text.contains("independent joint"), "mimic note missing: {text}");
+    // Joint dynamics as in panda.urdf: <dynamics damping="0.003"> and <limit effort="87.0" velocity="2.175">.
+    assert_eq!(info["joints"][0]["damping"], 0.003);
+    assert_eq!(info["joints"][0]["friction"], 0.0);
+    assert_eq!(info["joints"][0]["effort"], 87.0);
+    assert_eq!(info["joints"][0]["velocity"], 2.175);
+    let row = text
+        .lines()
+        .find(|l| l.contains("panda_joint1 ") && l.contains("N·m·s/rad"))
+        .unwrap();
+    assert!(
+        row.contains("0.003 N·m·s/rad") && row.contains("87 N·m") && row.contains("2.175 rad/s"),
+        "{row}"
+    );
+    let two_link = json(&["info", "two-link", "--json"]);
+    assert_eq!(two_link["joints"][0]["effort"], serde_json::Value::Null);
 }
 
 // ---------------------------------------------------------------- batches

@@ -16,6 +16,10 @@
 //! # or: shape = { kind = "cylinder", radius = 0.05, length = 1.0, axis = "-x" }
 //! qlim = [-3.14, 3.14]             # optional
 //! name = "shoulder"                # optional joint name (default joint1, joint2, ...)
+//! damping = 0.1                    # optional viscous damping, N m s/rad (N s/m prismatic), default 0
+//! friction = 0.5                   # optional Coulomb friction, N m (N), default 0
+//! effort = 40.0                    # optional effort limit, N m (N)
+//! velocity = 3.0                   # optional velocity limit, rad/s (m/s); recorded, not enforced
 //! ```
 //!
 //! Standard: A_i = Rz(θ) Tz(d) Tx(a) Rx(α), joint i moves about/along z_{i−1}.
@@ -60,6 +64,19 @@ struct DhLink {
     inertia: Option<Tensor>,
     shape: Option<ShapeSpec>,
     qlim: Option<[f64; 2]>,
+    damping: Option<f64>,
+    friction: Option<f64>,
+    effort: Option<f64>,
+    velocity: Option<f64>,
+}
+
+/// The joint-dynamics values of a row (see [`Joint::damping`] and the fields after it), checked.
+#[derive(Clone, Copy, Default)]
+struct RowDynamics {
+    damping: f64,
+    friction: f64,
+    effort: Option<f64>,
+    velocity: Option<f64>,
 }
 
 /// `joint = "revolute"` or `"prismatic"`: the joints a DH row can describe.
@@ -236,9 +253,11 @@ pub fn load_dh_str(text: &str, location: &str, default_name: &str) -> Result<Mod
         ));
     }
     let mut rows: Vec<DhRow> = Vec::with_capacity(file.links.len());
+    let mut dynamics: Vec<RowDynamics> = Vec::with_capacity(file.links.len());
     let mut names: HashMap<String, usize> = HashMap::with_capacity(file.links.len());
     for (i, l) in file.links.into_iter().enumerate() {
         let loc = format!("{location}: links[{i}]");
+        dynamics.push(checked_dynamics(&l, &loc)?);
         let row = checked_row(l, i, &loc)?;
         if let Some(first) = names.insert(row.name.clone(), i) {
             return Err(Error::invalid(
@@ -254,7 +273,19 @@ pub fn load_dh_str(text: &str, location: &str, default_name: &str) -> Result<Mod
     }
     let name = file.name.unwrap_or_else(|| default_name.to_string());
     let gravity = Vector3::from(file.gravity.unwrap_or([0.0, 0.0, -9.81]));
-    build_at(&name, location, file.convention, &rows, gravity)
+    build_at(&name, location, file.convention, &rows, &dynamics, gravity)
+}
+
+/// A row's `damping`, `friction`, `effort` and `velocity`, each finite and ≥ 0.
+fn checked_dynamics(l: &DhLink, loc: &str) -> Result<RowDynamics> {
+    use crate::model::checked_nonneg;
+    let optional = |field: &str, v: Option<f64>| v.map(|v| checked_nonneg(loc, field, v)).transpose();
+    Ok(RowDynamics {
+        damping: checked_nonneg(loc, "damping", l.damping.unwrap_or(0.0))?,
+        friction: checked_nonneg(loc, "friction", l.friction.unwrap_or(0.0))?,
+        effort: optional("effort", l.effort)?,
+        velocity: optional("velocity", l.velocity)?,
+    })
 }
 
 /// The TOML text deserialised; errors name the entry (`links[2].shape`), the line and column,
@@ -368,15 +399,17 @@ fn source_excerpt(text: &str, offset: usize) -> String {
 
 /// Builds the model of a DH table (checked by [`Model::new`]; messages name the model).
 pub fn build_dh_model(name: &str, convention: Convention, rows: &[DhRow], gravity: Vector3<f64>) -> Result<Model> {
-    build_at(name, name, convention, rows, gravity)
+    build_at(name, name, convention, rows, &[], gravity)
 }
 
-/// [`build_dh_model`] with messages naming `location` (the file).
+/// [`build_dh_model`] with messages naming `location` (the file), and the joint dynamics of
+/// each row (none: all zero).
 fn build_at(
     name: &str,
     location: &str,
     convention: Convention,
     rows: &[DhRow],
+    dynamics: &[RowDynamics],
     gravity: Vector3<f64>,
 ) -> Result<Model> {
     let mut joints = Vec::with_capacity(rows.len());
@@ -403,8 +436,58 @@ fn build_at(
         if let Some((lower, upper)) = r.limits {
             joint = joint.with_limits(lower, upper);
         }
+        let d = dynamics.get(i).copied().unwrap_or_default();
+        joint = joint.with_dynamics(d.damping, d.friction);
+        joint.effort = d.effort;
+        joint.velocity = d.velocity;
         joints.push(joint);
         bodies.push(body);
     }
     Model::with_findings_at(name.to_string(), location, joints, bodies, gravity, Findings::default())
+}
+
+#[cfg(test)]
+mod joint_dynamics_tests {
+    use super::*;
+
+    const LINK: &str = r#"
+[[links]]
+joint = "revolute"
+a = 1.0
+alpha = 0.0
+d = 0.0
+theta = 0.0
+mass = 1.0
+"#;
+
+    #[test]
+    fn damping_friction_effort_velocity_are_read_and_checked() {
+        let row = format!("convention = \"standard\"\n{LINK}");
+        let text = format!("{row}damping = 0.25\nfriction = 1.5\neffort = 40\nvelocity = 3.0\n{LINK}");
+        let m = load_dh_str(&text, "arm.toml", "arm").unwrap();
+        let (a, b) = (&m.joints()[0], &m.joints()[1]);
+        assert_eq!(
+            (a.damping, a.friction, a.effort, a.velocity),
+            (0.25, 1.5, Some(40.0), Some(3.0))
+        );
+        assert_eq!((b.damping, b.friction, b.effort, b.velocity), (0.0, 0.0, None, None));
+        for (line, field, value) in [
+            ("damping = -0.5", "damping", "-0.5"),
+            ("friction = nan", "friction", "NaN"),
+            ("effort = inf", "effort", "inf"),
+            ("velocity = -1", "velocity", "-1"),
+        ] {
+            let e = load_dh_str(&format!("{row}{line}\n"), "arm.toml", "arm")
+                .unwrap_err()
+                .to_string();
+            assert_eq!(
+                e,
+                format!("arm.toml: links[0]: field `{field}`: must be finite and ≥ 0, got {value}")
+            );
+        }
+        let e = load_dh_str(&format!("{row}damping = \"lots\"\n"), "arm.toml", "arm")
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("arm.toml: links[0].damping: "), "{e}");
+    }
 }

@@ -66,6 +66,19 @@ pub struct Joint {
     pub continuous: bool,
     /// The joint this one mimics in the URDF; rodyn (like Pinocchio) treats it as independent.
     pub mimic: Option<String>,
+    /// Viscous damping b (N·m·s/rad revolute, N·s/m prismatic; finite, ≥ 0; default 0): the
+    /// simulation applies τ_b = −b q̇ (URDF `<dynamics damping>`, DH `damping`).
+    pub damping: f64,
+    /// Coulomb friction c (N·m or N; finite, ≥ 0; default 0): the simulation applies
+    /// τ_c = −c sign(q̇) (URDF `<dynamics friction>`, DH `friction`).
+    pub friction: f64,
+    /// Effort limit e (N·m or N; finite, ≥ 0), when the model gives one (URDF `<limit effort>`,
+    /// DH `effort`): the largest |τ| the actuator delivers; the simulation saturates τ at ±e on
+    /// request.
+    pub effort: Option<f64>,
+    /// Velocity limit (rad/s or m/s; finite, ≥ 0), when the model gives one (URDF
+    /// `<limit velocity>`); recorded and shown, not enforced.
+    pub velocity: Option<f64>,
 }
 
 impl Joint {
@@ -102,7 +115,31 @@ impl Joint {
             limits: None,
             continuous: false,
             mimic: None,
+            damping: 0.0,
+            friction: 0.0,
+            effort: None,
+            velocity: None,
         }
+    }
+
+    /// The same joint with viscous damping b (N·m·s/rad or N·s/m) and Coulomb friction c (N·m
+    /// or N), both finite and ≥ 0 (checked by [`Model::new`]).
+    pub fn with_dynamics(mut self, damping: f64, friction: f64) -> Joint {
+        self.damping = damping;
+        self.friction = friction;
+        self
+    }
+
+    /// The same joint with an effort limit (N·m or N, finite, ≥ 0; checked by [`Model::new`]).
+    pub fn with_effort(mut self, effort: f64) -> Joint {
+        self.effort = Some(effort);
+        self
+    }
+
+    /// The same joint with a velocity limit (rad/s or m/s, finite, ≥ 0; checked by [`Model::new`]).
+    pub fn with_velocity(mut self, velocity: f64) -> Joint {
+        self.velocity = Some(velocity);
+        self
     }
 
     /// The same joint with position limits `lower ≤ q ≤ upper` (rad or m).
@@ -230,6 +267,7 @@ impl Model {
             if let Some((lo, hi)) = j.limits {
                 checked_limits(&loc, "limits", lo, hi)?;
             }
+            check_joint_dynamics(&loc, j)?;
             children[j.parent.unwrap_or(n)].push(i);
         }
         for (b, j) in bodies.iter().zip(&joints) {
@@ -350,6 +388,32 @@ impl Model {
         }
         out
     }
+}
+
+/// Checks a joint's damping, friction, effort and velocity limits: each finite and ≥ 0.
+fn check_joint_dynamics(location: &str, j: &Joint) -> Result<()> {
+    let optional = [("effort", j.effort), ("velocity", j.velocity)];
+    for (field, v) in [("damping", Some(j.damping)), ("friction", Some(j.friction))]
+        .into_iter()
+        .chain(optional)
+    {
+        if let Some(v) = v {
+            checked_nonneg(location, field, v)?;
+        }
+    }
+    Ok(())
+}
+
+/// Checks a joint-dynamics value (damping, friction, effort or velocity limit): finite and ≥ 0.
+pub(crate) fn checked_nonneg(location: &str, field: &str, value: f64) -> Result<f64> {
+    if !(value.is_finite() && value >= 0.0) {
+        return Err(Error::invalid(
+            location,
+            field,
+            format!("must be finite and ≥ 0, got {value}"),
+        ));
+    }
+    Ok(value)
 }
 
 // The checks of a model's numbers, one function each; `Model::new` and every loader call them
@@ -484,6 +548,19 @@ mod check_tests {
         let limited = joint(Vector3::z()).with_limits(1.0, -1.0);
         let e = Model::new("m", vec![limited], vec![Inertia::zero()], Vector3::zeros()).unwrap_err();
         assert!(e.to_string().contains("field `limits`: lower 1"), "{e}");
+        for (joint, field) in [
+            (joint(Vector3::z()).with_dynamics(-0.1, 0.0), "damping"),
+            (joint(Vector3::z()).with_dynamics(0.0, f64::NAN), "friction"),
+            (joint(Vector3::z()).with_effort(f64::INFINITY), "effort"),
+            (joint(Vector3::z()).with_velocity(-1.0), "velocity"),
+        ] {
+            let e = Model::new("m", vec![joint], vec![Inertia::zero()], Vector3::zeros()).unwrap_err();
+            let e = e.to_string();
+            assert!(
+                e.starts_with(&format!("m: joint `j`: field `{field}`: must be finite and ≥ 0")),
+                "{e}"
+            );
+        }
         let e = Model::new("m", vec![], vec![], Vector3::new(f64::NAN, 0.0, 0.0)).unwrap_err();
         assert!(e.to_string().contains("gravity"), "{e}");
         let e = Model::new("m", vec![], vec![], Vector3::zeros())
@@ -512,7 +589,16 @@ mod tests {
                 limits: Some((-1.0, 2.0)),
                 continuous: false,
                 mimic: None,
+                damping: 0.0,
+                friction: 0.0,
+                effort: None,
+                velocity: None,
             }
+        );
+        let d = j.clone().with_dynamics(0.5, 1.5).with_effort(20.0).with_velocity(3.0);
+        assert_eq!(
+            (d.damping, d.friction, d.effort, d.velocity),
+            (0.5, 1.5, Some(20.0), Some(3.0))
         );
         let c = j.clone().with_continuous().with_mimic("b");
         assert!(c.continuous && c.limits.is_none());

@@ -20,6 +20,10 @@
 //!   unbounded from URDF 1.2 on; `lower = upper` is a locked range); continuous joints have
 //!   none (a `<limit>` on them is ignored). A revolute or prismatic joint without `<limit>`
 //!   loads without limits, with a warning.
+//! * **Joint dynamics**: `<dynamics damping friction>` (viscous N·m·s/rad or N·s/m, Coulomb N·m
+//!   or N; absent: 0) and `<limit effort velocity>` (N·m or N, rad/s or m/s) of revolute,
+//!   continuous and prismatic joints go to [`Joint::damping`], [`Joint::friction`],
+//!   [`Joint::effort`] and [`Joint::velocity`]; each must be finite and ≥ 0.
 //! * **`<mimic>`** is ignored, as Pinocchio does by default: the joint is an independent degree
 //!   of freedom; [`Joint::mimic`] records the mimicked joint and the model gets a note.
 //! * **Inertia**: `<inertial>` with its `<origin>` (the tensor is about the centre of mass,
@@ -315,6 +319,7 @@ fn moving_joint(
             }
         }
     }
+    joint = joint_dynamics(j, joint, loc)?;
     if let Some(m) = &j.mimic {
         let mut how = Vec::new();
         if let Some(k) = m.multiplier {
@@ -336,6 +341,19 @@ fn moving_joint(
         ));
         joint = joint.with_mimic(&m.joint);
     }
+    Ok(joint)
+}
+
+/// `<dynamics damping friction>` and `<limit effort velocity>`, each checked finite and ≥ 0.
+fn joint_dynamics(j: &xml::Joint, mut joint: Joint, loc: &str) -> Result<Joint> {
+    use crate::model::checked_nonneg;
+    joint.damping = checked_nonneg(loc, "dynamics damping", j.damping.unwrap_or(0.0))?;
+    joint.friction = checked_nonneg(loc, "dynamics friction", j.friction.unwrap_or(0.0))?;
+    joint.effort = j.effort.map(|e| checked_nonneg(loc, "limit effort", e)).transpose()?;
+    joint.velocity = j
+        .velocity
+        .map(|v| checked_nonneg(loc, "limit velocity", v))
+        .transpose()?;
     Ok(joint)
 }
 
@@ -765,6 +783,93 @@ mod tests {
             m.warnings().iter().any(|w| w.contains("`t`") && w.contains("<limit>")),
             "{:?}",
             m.warnings()
+        );
+    }
+
+    #[test]
+    fn joint_dynamics_and_effort_velocity_limits() {
+        let xml = robot(&[
+            link("base"),
+            link("a"),
+            link("b"),
+            link("c"),
+            joint("r", "revolute", "base", "a").replace(
+                r#"effort="1" velocity="1"/>"#,
+                r#"effort="87.5" velocity="2.175"/><dynamics damping="0.25" friction="1.5"/>"#,
+            ),
+            joint("s", "continuous", "base", "b").replace("<axis", r#"<dynamics damping="0.1"/><axis"#),
+            r#"<joint name="t" type="prismatic"><parent link="base"/><child link="c"/>
+               <limit lower="0" upper="1"/><dynamics friction="3"/></joint>"#
+                .to_string(),
+        ]);
+        let m = load_urdf_str(&xml, "inline").unwrap();
+        assert_eq!(names(&m), ["r", "s", "t"]);
+        let d: Vec<_> = m
+            .joints()
+            .iter()
+            .map(|j| (j.damping, j.friction, j.effort, j.velocity))
+            .collect();
+        assert_eq!(
+            d,
+            [
+                (0.25, 1.5, Some(87.5), Some(2.175)),
+                // A continuous joint keeps its effort and velocity limits (not its bounds).
+                (0.1, 0.0, Some(1.0), Some(1.0)),
+                (0.0, 3.0, None, None),
+            ]
+        );
+        // The bundled UR5 and Panda carry theirs.
+        let ur5 = crate::urdf::load_urdf_str(include_str!("../models/urdf/ur5_robot.urdf"), "ur5_robot.urdf").unwrap();
+        assert!(ur5.joints().iter().all(|j| j.effort.is_some() && j.damping == 0.0));
+        assert_eq!(ur5.joints()[0].effort, Some(150.0));
+        assert_eq!(ur5.joints()[0].velocity, Some(3.15));
+        for (attr, field, value) in [
+            (r#"<dynamics damping="-0.5"/>"#, "dynamics damping", "-0.5"),
+            (r#"<dynamics friction="nan"/>"#, "dynamics friction", "NaN"),
+            (r#"<dynamics damping="inf"/>"#, "dynamics damping", "inf"),
+        ] {
+            let bad = robot(&[
+                link("base"),
+                link("a"),
+                joint("jd", "revolute", "base", "a").replace("<axis", &format!("{attr}<axis")),
+            ]);
+            let e = load_urdf_str(&bad, "bad.urdf").unwrap_err().to_string();
+            assert!(
+                e.starts_with(&format!(
+                    "bad.urdf: joint `jd`: field `{field}`: must be finite and ≥ 0, got {value}"
+                )),
+                "{e}"
+            );
+        }
+        for (from, to, field) in [
+            (
+                r#"effort="1""#,
+                r#"effort="-1""#,
+                "field `limit effort`: must be finite and ≥ 0, got -1",
+            ),
+            (
+                r#"velocity="1""#,
+                r#"velocity="inf""#,
+                "field `limit velocity`: must be finite and ≥ 0, got inf",
+            ),
+        ] {
+            let bad = robot(&[
+                link("base"),
+                link("a"),
+                joint("jl", "revolute", "base", "a").replace(from, to),
+            ]);
+            let e = load_urdf_str(&bad, "bad.urdf").unwrap_err().to_string();
+            assert!(e.starts_with("bad.urdf: joint `jl`: ") && e.contains(field), "{e}");
+        }
+        let bad = robot(&[
+            link("base"),
+            link("a"),
+            joint("jn", "revolute", "base", "a").replace("<axis", r#"<dynamics damping="much"/><axis"#),
+        ]);
+        let e = load_urdf_str(&bad, "bad.urdf").unwrap_err().to_string();
+        assert!(
+            e.contains("joint `jn`") && e.contains("<dynamics> damping=\"much\": not a number"),
+            "{e}"
         );
     }
 

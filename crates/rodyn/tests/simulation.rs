@@ -4,12 +4,16 @@
 
 #![allow(clippy::needless_range_loop)]
 
-use rodyn::algorithms::{aba, gravity};
+use nalgebra::Vector3;
+use rodyn::algorithms::{aba, gravity, mass_matrix_inverse};
 use rodyn::bundled::load_model;
+use rodyn::inertia::Inertia;
+use rodyn::model::Joint;
 use rodyn::simulation::{
-    simulate, ComputedTorque, ConstantTorque, Controller, Integrator, Options, Passive, PdGravity, Profile, Reference,
-    Sampled, SimulationError, Summary, Trajectory,
+    simulate, ComputedTorque, ConstantTorque, Controller, Integrator, Limits, Options, Passive, PdGravity, Profile,
+    Reference, Sampled, SimulationError, Summary, TorqueProfile, Trajectory, LIMIT_TIME_CONSTANT,
 };
+use rodyn::spatial::Transform;
 use rodyn::{Data, Model};
 
 #[path = "support/counting_alloc.rs"]
@@ -294,7 +298,7 @@ fn friction_and_saturation_enter_as_the_aba_says() {
         damping: b.to_vec(),
         coulomb: c.to_vec(),
         effort_limits: Some(limits),
-        every: 1,
+        ..Options::default()
     };
     let mut ctl = ConstantTorque::new(&model, cmd).unwrap();
     let r = run(&model, &q0, &qd0, &mut ctl, Integrator::Rk4, 0.0, 1e-3, &o).unwrap();
@@ -496,7 +500,7 @@ fn no_allocation_per_step() {
         damping: vec![0.1; 6],
         coulomb: vec![0.1; 6],
         effort_limits: Some(vec![100.0; 6]),
-        every: 1,
+        ..Options::default()
     };
     let (_, traj) = ur5_trajectory(Profile::Quintic);
     for integrator in [Integrator::SemiImplicitEuler, Integrator::Rk4, RK45_10] {
@@ -527,5 +531,463 @@ fn no_allocation_per_step() {
             integrator.name()
         );
         assert_eq!(short, long, "{}", integrator.name());
+        // The limit spring (M⁻¹ while a joint is beyond a limit: from 0.46 s on) and a torque
+        // profile allocate nothing per step either.
+        let pendulum = pendulum();
+        let clamp = Options {
+            limits: Limits::Clamp,
+            ..Options::default()
+        };
+        let count = |duration: f64| {
+            let mut profile = TorqueProfile::new(&pendulum, vec![0.0, 0.1, 0.2], vec![0.0, 0.1, 0.0]).unwrap();
+            let before = allocations();
+            simulate(
+                &pendulum,
+                &[2.0],
+                &[0.0],
+                &mut profile,
+                integrator,
+                duration,
+                1e-3,
+                &clamp,
+                |_| Ok(()),
+            )
+            .unwrap();
+            allocations() - before
+        };
+        assert_eq!(count(0.3), count(1.0), "{}", integrator.name());
+    }
+}
+
+// ------------------------------------------------------------------ joint dynamics of the model
+
+/// A two-joint arm whose joints carry damping, friction and (one of them) an effort limit.
+fn damped_arm() -> Model {
+    let text = r#"
+convention = "standard"
+gravity = [0.0, -9.81, 0.0]
+[[links]]
+joint = "revolute"
+a = 1.0
+alpha = 0.0
+d = 0.0
+theta = 0.0
+mass = 2.0
+shape = { kind = "rod", length = 1.0, axis = "-x" }
+damping = 0.4
+friction = 0.3
+effort = 5.0
+[[links]]
+joint = "revolute"
+a = 0.7
+alpha = 0.0
+d = 0.0
+theta = 0.0
+mass = 1.2
+shape = { kind = "rod", length = 0.7, axis = "-x" }
+damping = 0.2
+"#;
+    rodyn::dh::load_dh_str(text, "damped.toml", "damped").unwrap()
+}
+
+#[test]
+fn the_models_joint_dynamics_enter_as_the_aba_says() {
+    let model = damped_arm();
+    let o = Options::from_model(&model);
+    assert_eq!(o.damping, [0.4, 0.2]);
+    assert_eq!(o.coulomb, [0.3, 0.0]);
+    assert_eq!(Options::model_effort_limits(&model), Some(vec![5.0, f64::INFINITY]));
+    assert_eq!(Options::model_effort_limits(&load_model("two-link").unwrap()), None);
+    // No friction anywhere: nothing to apply.
+    let plain = Options::from_model(&load_model("ur5").unwrap());
+    assert!(plain.damping.is_empty() && plain.coulomb.is_empty());
+    let o = Options {
+        effort_limits: Options::model_effort_limits(&model),
+        ..o
+    };
+    let (q0, qd0) = ([0.3, -0.5], [1.5, -2.0]);
+    let mut ctl = ConstantTorque::new(&model, vec![-20.0, 3.0]).unwrap();
+    let r = run(&model, &q0, &qd0, &mut ctl, Integrator::Rk4, 0.0, 1e-3, &o).unwrap();
+    assert_eq!(r.tau[0], [-5.0, 3.0]);
+    let total = [-5.0 - 0.4 * 1.5 - 0.3, 3.0 - 0.2 * -2.0];
+    let expect = aba(&model, &mut Data::new(&model), &q0, &qd0, &total).clone();
+    for i in 0..2 {
+        assert!((r.qdd[0][i] - expect[i]).abs() < 1e-12, "{i}");
+    }
+    // Passive from rest: the model's damping makes the energy fall monotonically.
+    let r = run(&model, &q0, &[0.0; 2], &mut Passive, Integrator::Rk4, 5.0, 1e-3, &o).unwrap();
+    let rises = r.energy.windows(2).filter(|w| w[1] > w[0] + 1e-12).count();
+    assert_eq!(rises, 0);
+    assert!(r.energy[0] - r.energy.last().unwrap() > 1.0);
+}
+
+// ------------------------------------------------------------------ position limits
+
+/// A pendulum: one revolute joint about z, 1 kg at 1 m on the x axis (M = 1 kg·m²), gravity
+/// −y (g(q) = 9.81 cos q N·m), limits [−1, 2.5] rad.
+fn pendulum() -> Model {
+    let joint = Joint::revolute("swing", None, Transform::identity(), Vector3::z()).with_limits(-1.0, 2.5);
+    let body = Inertia::new(1.0, Vector3::new(1.0, 0.0, 0.0), nalgebra::Matrix3::zeros());
+    Model::new("pendulum", vec![joint], vec![body], Vector3::new(0.0, -9.81, 0.0)).unwrap()
+}
+
+/// The time the pendulum, released at rest at q0 = 2, reaches q = 2.5, from an RK4 run at
+/// 10 µs without limits, by linear interpolation between the samples.
+fn pendulum_crossing() -> f64 {
+    let model = pendulum();
+    let r = run(
+        &model,
+        &[2.0],
+        &[0.0],
+        &mut Passive,
+        Integrator::Rk4,
+        0.6,
+        1e-5,
+        &Options::default(),
+    )
+    .unwrap();
+    let k = r.q.iter().position(|q| q[0] > 2.5).expect("it reaches the limit");
+    let (a, b) = (r.q[k - 1][0], r.q[k][0]);
+    r.t[k - 1] + (r.t[k] - r.t[k - 1]) * (2.5 - a) / (b - a)
+}
+
+#[test]
+fn limits_stop_names_the_time_joint_and_limit() {
+    let model = pendulum();
+    let reference = pendulum_crossing();
+    let stop = Options {
+        limits: Limits::Stop,
+        ..Options::default()
+    };
+    for (integrator, tol) in [
+        (Integrator::Rk4, 1e-6),
+        (RK45_10, 1e-6),
+        (Integrator::SemiImplicitEuler, 5e-3),
+    ] {
+        let mut last_t = 0.0;
+        let e = simulate(
+            &model,
+            &[2.0],
+            &[0.0],
+            &mut Passive,
+            integrator,
+            2.0,
+            1e-3,
+            &stop,
+            |s| {
+                assert!(s.q[0] <= 2.5, "a sample beyond the limit: {}", s.q[0]);
+                last_t = s.t;
+                Ok(())
+            },
+        )
+        .unwrap_err();
+        let msg = e.to_string();
+        println!("{}: {msg} (reference crossing {reference:.9} s)", integrator.name());
+        match e {
+            SimulationError::LimitReached {
+                time,
+                joint,
+                side,
+                limit,
+                ..
+            } => {
+                assert!((time - reference).abs() < tol, "{time} vs {reference}");
+                assert!(last_t <= time && time - last_t < 1e-3 + 1e-12, "{last_t} {time}");
+                assert_eq!((joint, side, limit), (1, "upper", 2.5));
+                assert!(
+                    msg.contains("joint 1 (`swing`) reached its upper limit 2.5 rad"),
+                    "{msg}"
+                );
+            }
+            other => panic!("{other}"),
+        }
+    }
+    // A start beyond a limit is refused; with Ignore the same run goes on through the limit.
+    let e = simulate(
+        &model,
+        &[2.6],
+        &[0.0],
+        &mut Passive,
+        Integrator::Rk4,
+        1.0,
+        1e-3,
+        &stop,
+        |_| Ok(()),
+    )
+    .unwrap_err();
+    assert!(
+        e.to_string().contains("q0: value 1 (2.6, joint `swing`) is outside"),
+        "{e}"
+    );
+    let r = run(
+        &model,
+        &[2.0],
+        &[0.0],
+        &mut Passive,
+        Integrator::Rk4,
+        1.0,
+        1e-3,
+        &Options::default(),
+    )
+    .unwrap();
+    assert!(r.q.iter().any(|q| q[0] > 2.5));
+}
+
+#[test]
+fn limits_clamp_is_the_documented_spring_damper() {
+    let model = pendulum();
+    let clamp = Options {
+        limits: Limits::Clamp,
+        ..Options::default()
+    };
+    // Speed at the limit from energy conservation (released at rest at q = 2).
+    let v = (2.0 * 9.81 * (2.0f64.sin() - 2.5f64.sin())).sqrt();
+    let omega = 1.0 / LIMIT_TIME_CONSTANT;
+    // Critically damped from e = 0, ė = v: e(t) = v t e^{−ωt}, largest v/(e ω) at t = 1/ω;
+    // at rest, e = −g(q)/(M ω²) with g = 9.81 cos q.
+    // With the outward gravity acceleration a = −9.81 cos(2.5) held constant during the contact:
+    // e(t) = v t e^{−ωt} + a/ω² (1 − (1 + ωt) e^{−ωt}), at rest a/ω².
+    let a = -9.81 * 2.5f64.cos();
+    let e_of =
+        |t: f64| v * t * (-omega * t).exp() + a / (omega * omega) * (1.0 - (1.0 + omega * t) * (-omega * t).exp());
+    let peak = (0..10_000).map(|k| e_of(k as f64 * 1e-6)).fold(0.0, f64::max);
+    let rest = a / (omega * omega);
+    for integrator in [Integrator::SemiImplicitEuler, Integrator::Rk4, RK45_10] {
+        let r = run(&model, &[2.0], &[0.0], &mut Passive, integrator, 3.0, 1e-4, &clamp).unwrap();
+        let deepest = r.q.iter().map(|q| q[0] - 2.5).fold(0.0, f64::max);
+        let last = r.q.last().unwrap()[0] - 2.5;
+        let qd_last = r.qd.last().unwrap()[0];
+        println!(
+            "{}: clamp at 2.5 rad: deepest {deepest:.4e} rad (critically damped spring {peak:.4e}), at rest {last:.4e} rad \
+             (closed form {rest:.4e}), q̇ {qd_last:.1e}",
+            integrator.name()
+        );
+        let tol = if integrator == RK45_10 { 2e-3 } else { 3e-2 };
+        assert!((deepest - peak).abs() < tol * peak, "{deepest} {peak}");
+        assert!((last - rest).abs() < 1e-3 * rest, "{last} {rest}");
+        assert!(qd_last.abs() < 1e-6);
+        // The damper takes energy out: the pendulum never comes back to its start.
+        assert!(r.q.iter().skip(r.t.len() / 2).all(|q| q[0] > 2.4));
+        // Before the contact (at 0.46 s), energy is conserved; after it, lower.
+        assert!((r.energy[4000] - r.energy[0]).abs() < 1e-3 * v * v);
+        assert!(r.energy.last().unwrap() < &(r.energy[0] - 0.2 * v * v));
+    }
+    // At a coarse step the time constant is 2 steps: still stable and at rest at the limit.
+    let r = run(
+        &model,
+        &[2.0],
+        &[0.0],
+        &mut Passive,
+        Integrator::SemiImplicitEuler,
+        5.0,
+        0.01,
+        &clamp,
+    )
+    .unwrap();
+    let last = r.q.last().unwrap()[0] - 2.5;
+    let rest = -9.81 * (2.5 + last).cos() * 0.02 * 0.02; // the spring balances gravity where it rests
+    println!("semi-implicit Euler at 10 ms: at rest {last:.4e} rad (closed form {rest:.4e})");
+    assert!((last - rest).abs() < 1e-3 * rest, "{last} {rest}");
+}
+
+#[test]
+fn limits_clamp_uses_the_effective_inertia_on_a_chain() {
+    // The two-link elbow (without gravity) pressed against a limit at +1 rad by a constant 3 N·m:
+    // at rest the spring balances it, e = τ (M⁻¹)₂₂ / ω² — checked at the end state.
+    let mut model_limits = load_model("two-link").unwrap().joints().to_vec();
+    model_limits[1] = model_limits[1].clone().with_limits(-1.0, 1.0);
+    let base = load_model("two-link").unwrap();
+    let model = Model::new(
+        "two-link-limited",
+        model_limits,
+        base.bodies().to_vec(),
+        Vector3::zeros(),
+    )
+    .unwrap();
+    let clamp = Options {
+        limits: Limits::Clamp,
+        damping: vec![5.0, 0.0],
+        ..Options::default()
+    };
+    let mut ctl = ConstantTorque::new(&model, vec![0.0, 3.0]).unwrap();
+    let r = run(
+        &model,
+        &[0.0, 0.5],
+        &[0.0; 2],
+        &mut ctl,
+        Integrator::Rk4,
+        20.0,
+        1e-3,
+        &clamp,
+    )
+    .unwrap();
+    let q = r.q.last().unwrap().clone();
+    assert!(r.qd.last().unwrap().iter().all(|v| v.abs() < 1e-9), "{:?}", r.qd.last());
+    let minv22 = mass_matrix_inverse(&model, &mut Data::new(&model), &q)[(1, 1)];
+    let omega = 1.0 / LIMIT_TIME_CONSTANT;
+    let e = 3.0 * minv22 / (omega * omega);
+    println!(
+        "two-link elbow against its limit: e = {:.6e} rad, expected {e:.6e}",
+        q[1] - 1.0
+    );
+    assert!(((q[1] - 1.0) - e).abs() < 1e-6 * e, "{} {e}", q[1] - 1.0);
+}
+
+// ------------------------------------------------------------------ torque profile
+
+#[test]
+fn torque_profile_interpolates_linearly_and_holds_its_ends() {
+    let model = load_model("two-link").unwrap();
+    let mut p = TorqueProfile::new(&model, vec![0.5, 1.0, 2.0], vec![1.0, -2.0, 3.0, 0.0, -1.0, 4.0]).unwrap();
+    let mut tau = [0.0; 2];
+    for (t, want) in [
+        (0.0, [1.0, -2.0]),
+        (0.5, [1.0, -2.0]),
+        (0.75, [2.0, -1.0]),
+        (1.0, [3.0, 0.0]),
+        (1.5, [1.0, 2.0]),
+        (2.0, [-1.0, 4.0]),
+        (7.0, [-1.0, 4.0]),
+    ] {
+        p.torque(t, &[0.0; 2], &[0.0; 2], &mut tau);
+        assert!(
+            (tau[0] - want[0]).abs() < 1e-15 && (tau[1] - want[1]).abs() < 1e-15,
+            "{t}: {tau:?}"
+        );
+    }
+    // A one-sample profile is a constant torque: the same run, bit for bit.
+    let mut one = TorqueProfile::new(&model, vec![0.0], vec![2.0, -1.0]).unwrap();
+    let mut constant = ConstantTorque::new(&model, vec![2.0, -1.0]).unwrap();
+    let o = Options::default();
+    let a = run(
+        &model,
+        &[0.3, -0.5],
+        &[0.0; 2],
+        &mut one,
+        Integrator::Rk4,
+        0.5,
+        1e-3,
+        &o,
+    )
+    .unwrap();
+    let b = run(
+        &model,
+        &[0.3, -0.5],
+        &[0.0; 2],
+        &mut constant,
+        Integrator::Rk4,
+        0.5,
+        1e-3,
+        &o,
+    )
+    .unwrap();
+    assert_eq!(a.q, b.q);
+    // A ramp τ = t (for t ≤ 1 s) on the elbow: the samples' τ follow it.
+    let mut ramp = TorqueProfile::new(&model, vec![0.0, 1.0], vec![0.0, 0.0, 0.0, 1.0]).unwrap();
+    let r = run(
+        &model,
+        &[0.3, -0.5],
+        &[0.0; 2],
+        &mut ramp,
+        Integrator::Rk4,
+        1.5,
+        1e-3,
+        &o,
+    )
+    .unwrap();
+    for (k, t) in r.t.iter().enumerate() {
+        assert!((r.tau[k][1] - t.min(1.0)).abs() < 1e-12 && r.tau[k][0] == 0.0);
+    }
+    for (times, torques, needle) in [
+        (vec![], vec![], "needs at least one sample"),
+        (vec![0.0, 1.0], vec![0.0; 3], "expected 4 torques"),
+        (vec![0.0, 0.0], vec![0.0; 4], "strictly increasing: sample 2"),
+        (vec![0.0, f64::NAN], vec![0.0; 4], "time of sample 2 is not finite"),
+        (
+            vec![0.0, 1.0],
+            vec![0.0, 0.0, f64::INFINITY, 0.0],
+            "sample 2: torque 1 is not finite",
+        ),
+    ] {
+        let e = TorqueProfile::new(&model, times, torques).unwrap_err().to_string();
+        assert!(e.contains(needle), "{e}");
+    }
+}
+
+// ------------------------------------------------------------------ energy growth
+
+/// A damper too stiff for the step: explicit integration of q̇' = −(b/m) q̇ is unstable for
+/// h b/m > 2 (Euler) or > 2.785 (RK4), so the energy grows though damping only takes it out.
+#[test]
+fn energy_growth_stops_the_run_before_anything_overflows() {
+    let model = load_model("ur5").unwrap();
+    let q0 = [0.2, -1.0, 1.2, -0.4, 0.8, 0.3];
+    let m6 = 1.0 / mass_matrix_inverse(&model, &mut Data::new(&model), &q0)[(5, 5)];
+    let h = 1e-3;
+    for (integrator, hb) in [(Integrator::SemiImplicitEuler, 3.0), (Integrator::Rk4, 3.5)] {
+        let mut damping = vec![0.0; 6];
+        damping[5] = hb * m6 / h;
+        let o = Options {
+            damping,
+            ..Options::default()
+        };
+        let mut seen = 0;
+        let e = simulate(&model, &q0, &[0.0; 6], &mut Passive, integrator, 10.0, h, &o, |s| {
+            assert!(s.q.iter().chain(s.qd).chain(s.qdd).all(|x| x.is_finite()));
+            seen += 1;
+            Ok(())
+        })
+        .unwrap_err();
+        let msg = e.to_string();
+        println!("{} with b6 = {:.4} N·m·s/rad: {msg}", integrator.name(), hb * m6 / h);
+        match e {
+            SimulationError::EnergyGrowth {
+                time,
+                joint,
+                excess,
+                budget,
+                ..
+            } => {
+                assert_eq!(joint, 6);
+                assert!(time < 0.2, "{time}");
+                assert!(excess > 10.0 * budget);
+                assert!(
+                    msg.contains("wrist_3_joint") && msg.contains("blew up at t = "),
+                    "{msg}"
+                );
+            }
+            other => panic!("{other}"),
+        }
+        assert!(seen > 3);
+    }
+}
+
+/// Runs that are merely coarse, stiff or driven do not trip the criterion: the budget counts the
+/// work put in.
+#[test]
+fn normal_runs_never_trip_the_energy_criterion() {
+    let (model, traj) = ur5_trajectory(Profile::Quintic);
+    let q0 = [0.2, -1.0, 1.2, -0.4, 0.8, 0.3];
+    let o = Options::default();
+    for (integrator, h) in [
+        (Integrator::SemiImplicitEuler, 5e-3),
+        (Integrator::Rk4, 2e-2),
+        (Integrator::Rk45 { rtol: 1e-6, atol: 1e-6 }, 5e-2),
+    ] {
+        run(&model, &q0, &[0.0; 6], &mut Passive, integrator, 10.0, h, &o).unwrap();
+        let mut ct = ComputedTorque::new(&model, traj.clone(), vec![100.0; 6], vec![20.0; 6]).unwrap();
+        run(&model, &q0, &[0.0; 6], &mut ct, integrator, 3.0, h.min(5e-3), &o).unwrap();
+        // From rest without gravity, all the energy is the work of τ.
+        let free = model.clone().with_gravity(Vector3::zeros()).unwrap();
+        let mut push = ConstantTorque::new(&free, vec![5.0, -3.0, 2.0, 0.5, 0.2, 0.1]).unwrap();
+        run(&free, &[0.0; 6], &[0.0; 6], &mut push, integrator, 2.0, h, &o).unwrap();
+        let mut still = Passive;
+        run(&free, &q0, &[0.0; 6], &mut still, integrator, 1.0, h, &o).unwrap();
+        let clamp = Options {
+            limits: Limits::Clamp,
+            ..Options::default()
+        };
+        let mut pd = PdGravity::new(&model, vec![400.0; 6], vec![1.0; 6], vec![4.0; 6]).unwrap();
+        run(&model, &q0, &[0.0; 6], &mut pd, integrator, 3.0, h.min(1e-3), &clamp).unwrap();
     }
 }

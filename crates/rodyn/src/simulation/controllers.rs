@@ -44,6 +44,86 @@ impl Controller for ConstantTorque {
     }
 }
 
+/// A torque profile τ(t): samples (t_k, τ_k) with t strictly increasing, τ linear between
+/// them, held at τ_0 before the first sample and at the last sample's τ after it.
+#[derive(Clone, Debug)]
+pub struct TorqueProfile {
+    n: usize,
+    times: Vec<f64>,
+    /// Row k: the n torques at `times[k]` (N·m or N).
+    torques: Vec<f64>,
+}
+
+impl TorqueProfile {
+    /// `times` (s; finite, strictly increasing, at least one) and, row after row, the n torques
+    /// of each time (finite).
+    pub fn new(model: &Model, times: Vec<f64>, torques: Vec<f64>) -> Result<TorqueProfile> {
+        let n = model.nv();
+        let what = "torque profile";
+        if times.is_empty() {
+            return Err(Error::input(what, "needs at least one sample, got none"));
+        }
+        if torques.len() != n * times.len() {
+            return Err(Error::input(
+                what,
+                format!(
+                    "expected {} torques ({n} per sample, {} samples), got {}",
+                    n * times.len(),
+                    times.len(),
+                    torques.len()
+                ),
+            ));
+        }
+        if let Some((k, t)) = times.iter().enumerate().find(|(_, t)| !t.is_finite()) {
+            return Err(Error::input(
+                what,
+                format!("time of sample {} is not finite: {t}", k + 1),
+            ));
+        }
+        if let Some(k) = (1..times.len()).find(|&k| times[k] <= times[k - 1]) {
+            return Err(Error::input(
+                what,
+                format!(
+                    "times must be strictly increasing: sample {} (t = {} s) is not after sample {} (t = {} s)",
+                    k + 1,
+                    times[k],
+                    k,
+                    times[k - 1]
+                ),
+            ));
+        }
+        if let Some(j) = torques.iter().position(|x| !x.is_finite()) {
+            return Err(Error::input(
+                what,
+                format!(
+                    "sample {}: torque {} is not finite: {}",
+                    j / n.max(1) + 1,
+                    j % n.max(1) + 1,
+                    torques[j]
+                ),
+            ));
+        }
+        Ok(TorqueProfile { n, times, torques })
+    }
+}
+
+impl Controller for TorqueProfile {
+    fn torque(&mut self, t: f64, _q: &[f64], _qd: &[f64], tau: &mut [f64]) {
+        let (n, last) = (self.n, self.times.len() - 1);
+        let row = |k: usize| &self.torques[n * k..n * (k + 1)];
+        if t <= self.times[0] || t >= self.times[last] {
+            tau.copy_from_slice(row(if t <= self.times[0] { 0 } else { last }));
+            return;
+        }
+        let k = self.times.partition_point(|&x| x <= t) - 1;
+        let u = (t - self.times[k]) / (self.times[k + 1] - self.times[k]);
+        let (a, b) = (row(k), row(k + 1));
+        for i in 0..n {
+            tau[i] = a[i] + u * (b[i] - a[i]);
+        }
+    }
+}
+
 fn check_gains(model: &Model, what: &str, v: &[f64]) -> Result<()> {
     model.check_vector(what, v)?;
     if let Some((i, x)) = v.iter().enumerate().find(|(_, x)| **x < 0.0) {

@@ -113,6 +113,12 @@ impl DpWork {
         }
     }
 
+    /// Component i of the dense output at θ ∈ [0, 1] of the prepared step.
+    pub fn dense_component(&self, i: usize, theta: f64) -> f64 {
+        let (t1, r) = (1.0 - theta, &self.rcont);
+        r[0][i] + theta * (r[1][i] + t1 * (r[2][i] + theta * (r[3][i] + t1 * r[4][i])))
+    }
+
     /// The dense output at θ ∈ [0, 1] of the prepared step, into `out`.
     pub fn dense(&self, theta: f64, out: &mut [f64]) {
         let t1 = 1.0 - theta;

@@ -1,19 +1,24 @@
 //! Time simulation of the forward dynamics: [`simulate`] integrates
-//! M(q) q̈ + C(q, q̇) q̇ + g(q) = τ − b ∘ q̇ − c ∘ sign(q̇) (q̈ by the ABA) from an initial state,
-//! with τ from a [`Controller`], and streams every sample (t, q, q̇, q̈, τ, K, P) to an observer.
+//! M(q) q̈ + C(q, q̇) q̇ + g(q) = τ − b ∘ q̇ − c ∘ sign(q̇) + τ_limits (q̈ by the ABA) from an
+//! initial state, with τ from a [`Controller`], and streams every sample (t, q, q̇, q̈, τ, K, P)
+//! to an observer.
 //!
 //! * Integrators ([`Integrator`]): semi-implicit (symplectic) Euler and classic RK4 with the
 //!   fixed step h; Dormand–Prince 5(4) with error control (rtol, atol), free steps, and its
 //!   dense output at the sample times k·h.
-//! * Controllers ([`controllers`]): [`Passive`], [`ConstantTorque`], [`PdGravity`] (PD with
-//!   gravity compensation to a set point), [`ComputedTorque`] tracking a [`Reference`]
-//!   ([`Trajectory`] through way points, [`Sampled`] interpolated samples), or your own.
-//! * [`Options`]: joint viscous damping b and Coulomb friction c (per joint), effort-limit
-//!   saturation of τ, and keeping one sample in K.
+//! * Controllers ([`controllers`]): [`Passive`], [`ConstantTorque`], [`TorqueProfile`] (τ(t)
+//!   interpolated between samples), [`PdGravity`] (PD with gravity compensation to a set point),
+//!   [`ComputedTorque`] tracking a [`Reference`] ([`Trajectory`] through way points, [`Sampled`]
+//!   interpolated samples), or your own.
+//! * [`Options`]: joint viscous damping b and Coulomb friction c (per joint; the model's with
+//!   [`Options::from_model`]), effort-limit saturation of τ, joint position limits ([`Limits`]:
+//!   ignore, stop, or a stiff spring-damper), and keeping one sample in K.
 //!
 //! One [`Data`] serves the whole run: nothing is allocated per step (the observer aside).
-//! A run whose state, q̈, τ or energies stop being finite ends with
-//! [`SimulationError::Diverged`] naming the time and the joint; no non-finite sample is emitted.
+//! No non-finite sample is ever emitted. A run whose state, q̈, τ or energies stop being finite
+//! ends with [`SimulationError::Diverged`] naming the time and the joint; one whose energy grows
+//! without bound before that ends with [`SimulationError::EnergyGrowth`] (the criterion is
+//! there).
 //!
 //! (The adaptive integrator is rodyn's own: the Rust ODE crates looked at — `ode_solvers`,
 //! `russell_ode`, `diffsol` — either store the whole solution, take the right-hand side by
@@ -23,12 +28,12 @@ pub mod controllers;
 mod integrators;
 pub mod trajectory;
 
-pub use controllers::{ComputedTorque, ConstantTorque, Controller, Passive, PdGravity};
+pub use controllers::{ComputedTorque, ConstantTorque, Controller, Passive, PdGravity, TorqueProfile};
 pub use trajectory::{Profile, Reference, Sampled, Trajectory};
 
-use crate::algorithms::{aba, kinetic_energy, potential_energy};
+use crate::algorithms::{aba, kinetic_energy, mass_matrix_inverse, potential_energy};
 use crate::data::Data;
-use crate::model::Model;
+use crate::model::{JointType, Model};
 use integrators::{combine, DpWork};
 
 /// The time-stepping scheme.
@@ -59,7 +64,39 @@ impl Integrator {
     }
 }
 
-/// Simulation options. The default: no friction, no saturation, every sample.
+/// What the simulation does at the joints' position limits ([`Joint::limits`](crate::model::Joint::limits)).
+#[derive(Copy, Clone, Debug, Default, PartialEq, Eq)]
+pub enum Limits {
+    /// Position limits play no part.
+    #[default]
+    Ignore,
+    /// The run ends with [`SimulationError::LimitReached`] when a joint passes a limit, naming
+    /// the time of the crossing (interpolated within the step), the joint and the limit; every
+    /// sample emitted lies within the limits. A start outside the limits is an input error.
+    Stop,
+    /// A stiff one-sided spring-damper holds each joint at its limits. Beyond a limit, with the
+    /// penetration e = q − q_max (or q − q_min) and the joint's effective inertia
+    /// m_i = 1 / (M(q)⁻¹)_ii, the joint gets τ_lim = −m_i (ω² e + 2 ω ė), only ever pushing
+    /// back: critically damped (ζ = 1) with ω = 1/T, T = max([`LIMIT_TIME_CONSTANT`], 2·step)
+    /// (MuJoCo's default soft-constraint shape with a 5 ms time constant; the floor of 2 steps
+    /// keeps the fixed-step integrators stable). A joint driven into its limit by a steady
+    /// acceleration a settles a·T² beyond it (1.25 mrad at 50 rad/s² with T = 5 ms). Not
+    /// included in the samples' τ.
+    Clamp,
+}
+
+/// The time constant T (s) of the [`Limits::Clamp`] spring-damper (at least 2 steps).
+pub const LIMIT_TIME_CONSTANT: f64 = 0.005;
+
+/// The energy-growth criterion of [`SimulationError::EnergyGrowth`]: the run stops when the total
+/// energy exceeds the initial energy plus the work put in by more than this many times the run's
+/// energy budget.
+pub const ENERGY_GROWTH_FACTOR: f64 = 10.0;
+
+/// The smallest energy budget (J) of the energy-growth criterion, for runs that hold still.
+pub const ENERGY_FLOOR: f64 = 1e-9;
+
+/// Simulation options. The default: no friction, no saturation, limits ignored, every sample.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Options {
     /// Viscous damping b per joint (N·m·s/rad or N·s/m, ≥ 0); empty for none.
@@ -69,8 +106,10 @@ pub struct Options {
     /// integrator's steps tiny: prefer a fixed step with it); empty for none.
     pub coulomb: Vec<f64>,
     /// Effort limits e per joint (N·m or N, ≥ 0, may be +∞): τ is clamped to [−e, e]; `None`
-    /// for no saturation.
+    /// for no saturation. The model's: [`Options::model_effort_limits`].
     pub effort_limits: Option<Vec<f64>>,
+    /// Joint position limits: ignored, stop the run, or a spring-damper.
+    pub limits: Limits,
     /// Keep one sample in `every` (≥ 1): samples k = 0, K, 2K, ...
     pub every: usize,
 }
@@ -81,8 +120,35 @@ impl Default for Options {
             damping: Vec::new(),
             coulomb: Vec::new(),
             effort_limits: None,
+            limits: Limits::Ignore,
             every: 1,
         }
+    }
+}
+
+impl Options {
+    /// The model's joint friction: viscous damping [`Joint::damping`](crate::model::Joint::damping)
+    /// and Coulomb friction [`Joint::friction`](crate::model::Joint::friction) of every joint
+    /// (left empty when all are zero); the rest as [`Options::default`].
+    pub fn from_model(model: &Model) -> Options {
+        let damping: Vec<f64> = model.joints().iter().map(|j| j.damping).collect();
+        let coulomb: Vec<f64> = model.joints().iter().map(|j| j.friction).collect();
+        let some = |v: Vec<f64>| if v.iter().any(|x| *x != 0.0) { v } else { Vec::new() };
+        Options {
+            damping: some(damping),
+            coulomb: some(coulomb),
+            ..Options::default()
+        }
+    }
+
+    /// The model's effort limits ([`Joint::effort`](crate::model::Joint::effort)), +∞ for a joint
+    /// without one; `None` when no joint has one.
+    pub fn model_effort_limits(model: &Model) -> Option<Vec<f64>> {
+        let joints = model.joints();
+        joints
+            .iter()
+            .any(|j| j.effort.is_some())
+            .then(|| joints.iter().map(|j| j.effort.unwrap_or(f64::INFINITY)).collect())
     }
 }
 
@@ -118,7 +184,7 @@ pub enum SimulationError {
     #[error(transparent)]
     Input(#[from] crate::Error),
     /// The run blew up: a quantity of a joint stopped being finite.
-    #[error("the simulation diverged at t = {time} s: {quantity} of joint {joint} (`{name}`) is {value}")]
+    #[error("the simulation diverged at t = {} s: {quantity} of joint {joint} (`{name}`) is {value}", secs(*time))]
     Diverged {
         /// Time (s) of the first non-finite value.
         time: f64,
@@ -131,8 +197,50 @@ pub enum SimulationError {
         /// The value.
         value: f64,
     },
+    /// The energy grew without bound: K + P − (E₀ + W_in) > [`ENERGY_GROWTH_FACTOR`] · B, where
+    /// E₀ is the initial energy, W_in = ∫ Σᵢ max(0, q̇ᵢ (τᵢ + τ_lim,ᵢ)) dt the work put in by the
+    /// actuators and the limit springs (damping and friction only take energy out), and the
+    /// budget B = K₀ + max |P − P₀| + W_in + [`ENERGY_FLOOR`]. A physical run has
+    /// K + P ≤ E₀ + W_in, so only a numerical instability (a step too large for the stiffness,
+    /// damping or speed) trips it; checked at every emitted sample.
+    #[error(
+        "the simulation blew up at t = {} s: the total energy K + P exceeds the initial energy plus the work put in \
+         by {excess:.6e} J, more than {ENERGY_GROWTH_FACTOR}× the run's energy budget of {budget:.6e} J; the fastest joint \
+         is {joint} (`{name}`) at q̇ = {qd:e} (try a smaller step or another integrator)",
+        secs(*time)
+    )]
+    EnergyGrowth {
+        /// Time (s) of the sample.
+        time: f64,
+        /// The fastest joint (largest |q̇|), 1-based.
+        joint: usize,
+        /// Its name.
+        name: String,
+        /// Its velocity (rad/s or m/s).
+        qd: f64,
+        /// K + P − (E₀ + W_in), J.
+        excess: f64,
+        /// The budget B, J.
+        budget: f64,
+    },
+    /// With [`Limits::Stop`]: a joint passed one of its position limits.
+    #[error("the simulation stopped at t = {} s: joint {joint} (`{name}`) reached its {side} limit {limit} {unit}", secs(*time))]
+    LimitReached {
+        /// Time (s) of the crossing, interpolated within the step.
+        time: f64,
+        /// Joint number, 1-based.
+        joint: usize,
+        /// Joint name.
+        name: String,
+        /// `lower` or `upper`.
+        side: &'static str,
+        /// The limit (rad or m).
+        limit: f64,
+        /// `rad` or `m`.
+        unit: &'static str,
+    },
     /// The adaptive integrator needed a step too small to represent.
-    #[error("rk45: the step size fell to {step} s at t = {time} s (stiff or singular dynamics; loosen rtol/atol or use a fixed-step integrator)")]
+    #[error("rk45: the step size fell to {step} s at t = {} s (stiff or singular dynamics; loosen rtol/atol or use a fixed-step integrator)", secs(*time))]
     StepSizeUnderflow {
         /// Time (s).
         time: f64,
@@ -142,6 +250,11 @@ pub enum SimulationError {
     /// The observer stopped the run.
     #[error("{0}")]
     Observer(ObserverError),
+}
+
+/// A time for a message: rounded to 12 significant digits (k·h shows as 2.4, not 2.4000000000000004).
+fn secs(t: f64) -> String {
+    format!("{t:.11e}").parse::<f64>().unwrap_or(t).to_string()
 }
 
 /// Counts of a finished run.
@@ -185,17 +298,37 @@ fn check_nonneg(model: &Model, what: &str, v: &[f64], allow_inf: bool) -> Result
     Ok(())
 }
 
-/// The right-hand side: controller, saturation, friction, ABA.
+/// The right-hand side: controller, saturation, friction, limits, ABA; and the energy monitor.
 struct System<'a, C: Controller + ?Sized> {
     model: &'a Model,
     data: Data,
     controller: &'a mut C,
     options: &'a Options,
+    /// Position limits per joint (±∞ where none).
+    lower: Vec<f64>,
+    upper: Vec<f64>,
+    /// ω and 2ζω of the [`Limits::Clamp`] spring-damper (1/s), ζ = 1.
+    clamp: (f64, f64),
     /// Actuator τ of the last evaluation.
     tau: Vec<f64>,
-    /// τ − friction of the last evaluation.
+    /// τ − friction + τ_lim of the last evaluation.
     total: Vec<f64>,
+    /// Σᵢ max(0, q̇ᵢ (τᵢ + τ_lim,ᵢ)) of the last evaluation (W).
+    power: f64,
     evaluations: u64,
+    energy: EnergyMonitor,
+}
+
+/// The state of the energy-growth criterion ([`SimulationError::EnergyGrowth`]).
+#[derive(Default)]
+struct EnergyMonitor {
+    /// K₀, P₀ (J), set by the first sample.
+    k0: f64,
+    p0: f64,
+    /// max |P − P₀| over the samples (J).
+    dp: f64,
+    /// W_in (J) up to the current time, by the trapezoidal rule over the steps.
+    work_in: f64,
 }
 
 impl<C: Controller + ?Sized> System<'_, C> {
@@ -210,7 +343,15 @@ impl<C: Controller + ?Sized> System<'_, C> {
                 *ti = ti.clamp(-ei, *ei);
             }
         }
+        self.evaluations += 1;
+        if let Some(i) = self.tau.iter().position(|v| !v.is_finite()) {
+            return Err(self.diverged(t, i, "tau", self.tau[i]));
+        }
         self.total.copy_from_slice(&self.tau);
+        if self.options.limits == Limits::Clamp {
+            self.add_limit_torques(q, qd);
+        }
+        self.power = (0..n).map(|i| (qd[i] * self.total[i]).max(0.0)).sum();
         for (i, b) in self.options.damping.iter().enumerate() {
             self.total[i] -= b * qd[i];
         }
@@ -219,16 +360,83 @@ impl<C: Controller + ?Sized> System<'_, C> {
                 self.total[i] -= c * qd[i].signum();
             }
         }
-        self.evaluations += 1;
-        if let Some(i) = self.tau.iter().position(|v| !v.is_finite()) {
-            return Err(self.diverged(t, i, "tau", self.tau[i]));
-        }
         let qdd = aba(self.model, &mut self.data, q, qd, &self.total);
         dx[..n].copy_from_slice(qd);
         dx[n..].copy_from_slice(qdd.as_slice());
         match dx[n..].iter().position(|v| !v.is_finite()) {
             Some(i) => Err(self.diverged(t, i, "qdd", dx[n + i])),
             None => Ok(()),
+        }
+    }
+
+    /// Adds the [`Limits::Clamp`] spring-damper torques to `self.total`: for each joint beyond
+    /// a limit, τ_lim = −m_i (ω² e + 2ω ė), m_i = 1/(M⁻¹)_ii, pushing back only.
+    fn add_limit_torques(&mut self, q: &[f64], qd: &[f64]) {
+        let outside = |i: usize| q[i] > self.upper[i] || q[i] < self.lower[i];
+        if !(0..q.len()).any(outside) {
+            return;
+        }
+        let (omega, two_zeta_omega) = self.clamp;
+        let minv = mass_matrix_inverse(self.model, &mut self.data, q);
+        for i in 0..q.len() {
+            let (push, e) = if q[i] > self.upper[i] {
+                (-1.0, q[i] - self.upper[i])
+            } else if q[i] < self.lower[i] {
+                (1.0, q[i] - self.lower[i])
+            } else {
+                continue;
+            };
+            let tau = -(omega * omega * e + two_zeta_omega * qd[i]) / minv[(i, i)];
+            // Only ever pushing back into the range: no pull at a joint leaving the limit.
+            self.total[i] += if push * tau > 0.0 { tau } else { 0.0 };
+        }
+    }
+
+    /// With [`Limits::Stop`]: the first joint of x = (q, q̇) outside its limits, with the side
+    /// and the limit.
+    fn beyond_limit(&self, x: &[f64]) -> Option<(usize, &'static str, f64)> {
+        (0..self.tau.len()).find_map(|i| {
+            if x[i] > self.upper[i] {
+                Some((i, "upper", self.upper[i]))
+            } else if x[i] < self.lower[i] {
+                Some((i, "lower", self.lower[i]))
+            } else {
+                None
+            }
+        })
+    }
+
+    /// The [`SimulationError::LimitReached`] of joint i at the crossing time found by bisection
+    /// of q_i(t) on [t0, t1] (q_i(t0) within the limit, q_i(t1) beyond), q_i from `at`.
+    fn limit_reached(
+        &self,
+        (i, side, limit): (usize, &'static str, f64),
+        (t0, t1): (f64, f64),
+        at: impl Fn(f64) -> f64,
+    ) -> SimulationError {
+        let beyond = |q: f64| if side == "upper" { q > limit } else { q < limit };
+        let (mut a, mut b) = (t0, t1);
+        if !beyond(at(a)) {
+            for _ in 0..60 {
+                let m = 0.5 * (a + b);
+                if beyond(at(m)) {
+                    b = m;
+                } else {
+                    a = m;
+                }
+            }
+        }
+        let j = &self.model.joints()[i];
+        SimulationError::LimitReached {
+            time: b,
+            joint: i + 1,
+            name: j.name.clone(),
+            side,
+            limit,
+            unit: match j.kind {
+                JointType::Revolute => "rad",
+                JointType::Prismatic => "m",
+            },
         }
     }
 
@@ -275,6 +483,25 @@ impl<C: Controller + ?Sized> System<'_, C> {
         if !potential.is_finite() {
             let far = (0..n).max_by(|&a, &b| q[a].abs().total_cmp(&q[b].abs())).unwrap_or(0);
             return Err(self.diverged(t, far, "potential energy (its largest |q|)", potential));
+        }
+        // The energy-growth criterion.
+        let m = &mut self.energy;
+        if index == 0 {
+            (m.k0, m.p0) = (kinetic, potential);
+        }
+        m.dp = m.dp.max((potential - m.p0).abs());
+        let excess = (kinetic + potential) - (m.k0 + m.p0 + m.work_in);
+        let budget = m.k0 + m.dp + m.work_in + ENERGY_FLOOR;
+        if excess > ENERGY_GROWTH_FACTOR * budget {
+            let i = fastest();
+            return Err(SimulationError::EnergyGrowth {
+                time: t,
+                joint: i + 1,
+                name: self.model.joints()[i].name.clone(),
+                qd: qd[i],
+                excess,
+                budget,
+            });
         }
         let sample = Sample {
             index,
@@ -342,6 +569,32 @@ where
     if options.every == 0 {
         return Err(input("every", "must be ≥ 1, got 0".into()));
     }
+    let lower: Vec<f64> = model
+        .joints()
+        .iter()
+        .map(|j| j.limits.map_or(f64::NEG_INFINITY, |l| l.0))
+        .collect();
+    let upper: Vec<f64> = model
+        .joints()
+        .iter()
+        .map(|j| j.limits.map_or(f64::INFINITY, |l| l.1))
+        .collect();
+    if options.limits == Limits::Stop {
+        if let Some(i) = (0..n).find(|&i| !(lower[i]..=upper[i]).contains(&q0[i])) {
+            return Err(input(
+                "q0",
+                format!(
+                    "value {} ({}, joint `{}`) is outside the joint's limits [{}, {}] (limits: stop)",
+                    i + 1,
+                    q0[i],
+                    model.joints()[i].name,
+                    lower[i],
+                    upper[i]
+                ),
+            ));
+        }
+    }
+    let omega = 1.0 / LIMIT_TIME_CONSTANT.max(2.0 * step);
     if let Integrator::Rk45 { rtol, atol } = integrator {
         for (what, v) in [("rtol", rtol), ("atol", atol)] {
             if !(v.is_finite() && v > 0.0) {
@@ -356,9 +609,14 @@ where
         data: Data::new(model),
         controller,
         options,
+        lower,
+        upper,
+        clamp: (omega, 2.0 * omega),
         tau: vec![0.0; n],
         total: vec![0.0; n],
+        power: 0.0,
         evaluations: 0,
+        energy: EnergyMonitor::default(),
     };
     let mut x: Vec<f64> = q0.iter().chain(qd0).copied().collect();
     let mut summary = Summary::default();
@@ -367,11 +625,17 @@ where
             let len = 2 * n;
             let mut k: [Vec<f64>; 4] = std::array::from_fn(|_| vec![0.0; len]);
             let mut tmp = vec![0.0; len];
+            let mut prev = vec![0.0; len];
             let h = step;
+            let mut power = 0.0;
             for s in 0..=count {
                 let t = s as f64 * h;
                 let [k1, k2, k3, k4] = &mut k;
                 sys.deriv(t, &x, k1)?;
+                if s > 0 {
+                    sys.energy.work_in += 0.5 * h * (power + sys.power);
+                }
+                power = sys.power;
                 if s % every == 0 {
                     sys.emit(s, t, &x, k1, &mut observer)?;
                     summary.samples += 1;
@@ -379,7 +643,9 @@ where
                 if s == count {
                     break;
                 }
+                prev.copy_from_slice(&x); // the state at t, for a limit crossing
                 if integrator == Integrator::SemiImplicitEuler {
+                    // Symplectic Euler: q̇ₖ₊₁ = q̇ₖ + h q̈(qₖ, q̇ₖ), then qₖ₊₁ = qₖ + h q̇ₖ₊₁.
                     let (q, qd) = x.split_at_mut(n);
                     for i in 0..n {
                         qd[i] += h * k1[n + i];
@@ -398,6 +664,13 @@ where
                 }
                 summary.steps += 1;
                 sys.check_state((s + 1) as f64 * h, &x)?;
+                if sys.options.limits == Limits::Stop {
+                    if let Some(hit) = sys.beyond_limit(&x) {
+                        // Linear in q between the two steps.
+                        let (a, b) = (prev[hit.0], x[hit.0]);
+                        return Err(sys.limit_reached(hit, (t, t + h), |u| a + (b - a) * (u - t) / h));
+                    }
+                }
             }
         }
         Integrator::Rk45 { rtol, atol } => {
@@ -444,6 +717,7 @@ where
     let t_end = count as f64 * step;
     let mut t = 0.0;
     sys.deriv(0.0, x, &mut w.k[0])?;
+    let mut power = sys.power;
     sys.emit(0, 0.0, x, &w.k[0], observer)?;
     summary.samples += 1;
     if count == 0 {
@@ -514,6 +788,7 @@ where
             );
             sys.deriv(t + h, &w.y1, k7)?;
         }
+        let power_end = sys.power;
         let err = w.error_norm(x, h, rtol, atol);
         if !err.is_finite() || err > 1.0 {
             // Reject: shrink (by at most 10, at least 5 when not finite).
@@ -527,9 +802,12 @@ where
             summary.rejected += 1;
             continue;
         }
-        // Accept.
+        // Accept. The samples inside the step count the work of the whole step (an upper bound).
         w.prepare_dense(x, h);
+        sys.energy.work_in += 0.5 * h * (power + power_end);
+        power = power_end;
         let t_new = if h == t_end - t { t_end } else { t + h };
+        let stop = sys.options.limits == Limits::Stop;
         while next <= count {
             let ts = next as f64 * step;
             if ts > t_new {
@@ -537,13 +815,19 @@ where
             }
             w.dense(((ts - t) / h).clamp(0.0, 1.0), &mut xs);
             sys.check_state(ts, &xs)?;
+            if let Some(hit) = stop.then(|| sys.beyond_limit(&xs)).flatten() {
+                return Err(sys.limit_reached(hit, (t, ts), |u| w.dense_component(hit.0, (u - t) / h)));
+            }
             sys.deriv(ts, &xs, &mut dxs)?;
             sys.emit(next, ts, &xs, &dxs, observer)?;
             summary.samples += 1;
             next += every;
         }
+        sys.check_state(t_new, &w.y1)?;
+        if let Some(hit) = stop.then(|| sys.beyond_limit(&w.y1)).flatten() {
+            return Err(sys.limit_reached(hit, (t, t_new), |u| w.dense_component(hit.0, (u - t) / h)));
+        }
         x.copy_from_slice(&w.y1);
-        sys.check_state(t_new, x)?;
         w.k.swap(0, 6); // FSAL
         t = t_new;
         summary.steps += 1;

@@ -1,6 +1,6 @@
 //! Reading a URDF document: one streaming pass over the XML (quick-xml) that keeps the elements
 //! rodyn uses — `<robot>`, `<link>` with its `<inertial>`, `<joint>` with `<origin>`, `<parent>`,
-//! `<child>`, `<axis>`, `<limit>`, `<mimic>` — and skips every other element (visual, collision,
+//! `<child>`, `<axis>`, `<limit>`, `<dynamics>`, `<mimic>` — and skips every other element (visual, collision,
 //! material, gazebo, transmission, ...) at the cost of scanning its bytes. Nothing is recursive, the
 //! nesting depth is capped, and the values are read exactly: a vector attribute must hold its count
 //! of numbers, each one parsable, or the document is refused with the element and attribute named.
@@ -98,6 +98,14 @@ pub struct Joint {
     pub axis: [f64; 3],
     /// `<limit lower upper>`, rad or m.
     pub limit: Option<(f64, f64)>,
+    /// `<limit effort>`, N·m or N, if given.
+    pub effort: Option<f64>,
+    /// `<limit velocity>`, rad/s or m/s, if given.
+    pub velocity: Option<f64>,
+    /// `<dynamics damping>`, N·m·s/rad or N·s/m, if given.
+    pub damping: Option<f64>,
+    /// `<dynamics friction>` (Coulomb), N·m or N, if given.
+    pub friction: Option<f64>,
     /// `<mimic>`, if any.
     pub mimic: Option<Mimic>,
 }
@@ -131,8 +139,17 @@ struct JointParts {
     parent: Option<String>,
     child: Option<String>,
     axis: Option<[f64; 3]>,
-    limit: Option<(f64, f64)>,
+    limit: Option<Limit>,
+    /// `<dynamics>`: (damping, friction), each if given.
+    dynamics: Option<(Option<f64>, Option<f64>)>,
     mimic: Option<Mimic>,
+}
+
+/// A `<limit>` as read: the bounds (rad or m), effort and velocity, each if given.
+struct Limit {
+    bounds: (f64, f64),
+    effort: Option<f64>,
+    velocity: Option<f64>,
 }
 
 /// An open element.
@@ -348,6 +365,11 @@ impl Document {
                         set(&mut j.axis, xyz, &what)?
                     }
                     b"limit" => set(&mut j.limit, limit(e, reader, self.version)?, &what)?,
+                    b"dynamics" => {
+                        let a = Attrs::read(e, reader, &what)?;
+                        let value = |name: &str| a.get(name).map(|v| number(&what, name, v)).transpose();
+                        set(&mut j.dynamics, (value("damping")?, value("friction")?), &what)?
+                    }
                     b"mimic" => {
                         let a = Attrs::read(e, reader, &what)?;
                         let mimic = Mimic {
@@ -389,6 +411,7 @@ impl Document {
                 let missing = |what: &str| format!("joint `{}`: no <{what} link=...>", shorten(&j.name));
                 let parent = j.parent.ok_or_else(|| missing("parent"))?;
                 let child = j.child.ok_or_else(|| missing("child"))?;
+                let (damping, friction) = j.dynamics.unwrap_or_default();
                 self.robot.joints.push(Joint {
                     name: j.name,
                     kind: j.kind,
@@ -396,7 +419,11 @@ impl Document {
                     parent,
                     child,
                     axis: j.axis.unwrap_or([1.0, 0.0, 0.0]),
-                    limit: j.limit,
+                    limit: j.limit.as_ref().map(|l| l.bounds),
+                    effort: j.limit.as_ref().and_then(|l| l.effort),
+                    velocity: j.limit.as_ref().and_then(|l| l.velocity),
+                    damping,
+                    friction,
                     mimic: j.mimic,
                 });
             }
@@ -430,6 +457,7 @@ fn joint_start(e: &BytesStart, reader: &Reader<&[u8]>) -> Step<JointParts> {
         child: None,
         axis: None,
         limit: None,
+        dynamics: None,
         mimic: None,
     })
 }
@@ -459,23 +487,22 @@ fn origin(e: &BytesStart, reader: &Reader<&[u8]>, version: Version, robot: &mut 
     Ok(o)
 }
 
-/// A `<limit lower upper>` (rad or m). Missing bounds are 0 before URDF 1.2 and unbounded from
-/// 1.2 on. `effort` and `velocity` are not used but must be numbers when given.
-fn limit(e: &BytesStart, reader: &Reader<&[u8]>, version: Version) -> Step<(f64, f64)> {
+/// A `<limit lower upper effort velocity>` (rad or m, N·m or N, rad/s or m/s). Missing bounds
+/// are 0 before URDF 1.2 and unbounded from 1.2 on; effort and velocity are optional here.
+fn limit(e: &BytesStart, reader: &Reader<&[u8]>, version: Version) -> Step<Limit> {
     let a = Attrs::read(e, reader, "<limit>")?;
     let (lo, hi) = if version >= Version(1, 2) {
         (f64::NEG_INFINITY, f64::INFINITY)
     } else {
         (0.0, 0.0)
     };
-    for name in ["effort", "velocity"] {
-        if let Some(v) = a.get(name) {
-            number("<limit>", name, v)?;
-        }
-    }
-    let lower = a.get("lower").map(|v| number("<limit>", "lower", v)).transpose()?;
-    let upper = a.get("upper").map(|v| number("<limit>", "upper", v)).transpose()?;
-    Ok((lower.unwrap_or(lo), upper.unwrap_or(hi)))
+    let value = |name: &str| a.get(name).map(|v| number("<limit>", name, v)).transpose();
+    let (lower, upper) = (value("lower")?, value("upper")?);
+    Ok(Limit {
+        bounds: (lower.unwrap_or(lo), upper.unwrap_or(hi)),
+        effort: value("effort")?,
+        velocity: value("velocity")?,
+    })
 }
 
 fn parse_version(v: &str) -> Step<Version> {
