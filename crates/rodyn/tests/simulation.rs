@@ -115,11 +115,57 @@ fn passive_energy_drift_per_integrator() {
                 Integrator::Rk4 => assert!(total < 1e-6, "{total}"),
                 Integrator::Rk45 { .. } => assert!(total < 1e-8, "{total}"),
                 Integrator::SemiImplicitEuler => {
+                    // Not symplectic for a configuration-dependent M(q): an O(h) error that
+                    // drifts downwards (numerical dissipation, ~0.4 %/s of K max here); the
+                    // energy never rises more than its O(h) oscillation above E0.
                     assert!(total < 0.15, "{total}");
+                    let scale = r.kinetic.iter().fold(r.energy[0].abs(), |a, &k| a.max(k));
+                    let rise = r.energy.iter().map(|e| e - r.energy[0]).fold(0.0, f64::max) / scale;
+                    println!("  largest rise above E0 {rise:.3e}");
+                    assert!(rise < 0.02, "{rise}");
                 }
             }
         }
     }
+}
+
+/// With a constant mass matrix (a pendulum) semi-implicit Euler is symplectic: its energy error
+/// stays bounded and does not grow — the envelope (max − min of E) of the last 10 s of 100 s
+/// equals the first 10 s's, and the mean does not move. (On the arms, by contrast, the mean falls
+/// by several envelopes in 10 s: see `passive_energy_drift_per_integrator`.)
+#[test]
+fn semi_implicit_euler_is_symplectic_for_a_constant_mass_matrix() {
+    let model = pendulum();
+    let o = Options::default();
+    let r = run(
+        &model,
+        &[2.0],
+        &[0.0],
+        &mut Passive,
+        Integrator::SemiImplicitEuler,
+        100.0,
+        1e-3,
+        &o,
+    )
+    .unwrap();
+    let scale = r.kinetic.iter().fold(0.0, |a: f64, &k| a.max(k));
+    let window = |range: std::ops::Range<usize>| {
+        let e = &r.energy[range];
+        let (lo, hi) = e.iter().fold((f64::MAX, f64::MIN), |(a, b), &x| (a.min(x), b.max(x)));
+        let mean = e.iter().sum::<f64>() / e.len() as f64;
+        ((hi - lo) / scale, (mean - r.energy[0]) / scale)
+    };
+    let (first, last) = (window(0..10_001), window(90_000..100_001));
+    println!(
+        "pendulum, semi-implicit Euler 1 ms: energy envelope first 10 s {:.4e}, last 10 s {:.4e}; mean drift {:.2e} / {:.2e}",
+        first.0, last.0, first.1, last.1
+    );
+    assert!(
+        first.0 > 1e-4 && (last.0 / first.0 - 1.0).abs() < 1e-2,
+        "{first:?} {last:?}"
+    );
+    // The mean moves by less than 5 % of the envelope (a window is not a whole number of periods).
+    assert!((last.1 - first.1).abs() < 0.05 * first.0, "{first:?} {last:?}");
 }
 
 /// Semi-implicit Euler in the velocity form is symplectic only for a constant mass matrix: on

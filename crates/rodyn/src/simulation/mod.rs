@@ -39,7 +39,11 @@ use integrators::{combine, DpWork};
 /// The time-stepping scheme.
 #[derive(Copy, Clone, Debug, PartialEq)]
 pub enum Integrator {
-    /// Semi-implicit (symplectic) Euler: q̇ₖ₊₁ = q̇ₖ + h q̈ₖ, qₖ₊₁ = qₖ + h q̇ₖ₊₁. One ABA per step.
+    /// Semi-implicit (symplectic) Euler: q̇ₖ₊₁ = q̇ₖ + h q̈(qₖ, q̇ₖ), qₖ₊₁ = qₖ + h q̇ₖ₊₁. One ABA
+    /// per step. Symplectic for a constant mass matrix (its energy error then stays bounded); for
+    /// a configuration-dependent M(q) this velocity form is not, and the energy error, first
+    /// order in h, drifts (on the passive two-link and UR5 at 1 ms: downwards, ~0.4 % of the
+    /// largest K per second). Prefer RK4 or RK45 where energy matters.
     SemiImplicitEuler,
     /// Classic 4th-order Runge–Kutta. Four ABAs per step.
     Rk4,
