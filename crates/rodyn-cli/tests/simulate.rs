@@ -423,3 +423,307 @@ fn bad_input_is_refused_without_an_output_file() {
         &["way point 2", "`a` is not a number"],
     );
 }
+
+/// A URDF pendulum whose joint carries `<dynamics>` and `<limit effort velocity>`.
+const DAMPED_URDF: &str = r#"<?xml version="1.0"?>
+<robot name="damped">
+  <link name="base"/>
+  <link name="arm"><inertial><origin xyz="1 0 0"/><mass value="1"/>
+    <inertia ixx="0" iyy="0" izz="0" ixy="0" iyz="0" ixz="0"/></inertial></link>
+  <joint name="swing" type="revolute"><parent link="base"/><child link="arm"/><axis xyz="0 1 0"/>
+    <limit lower="-1" upper="1.2" effort="2.5" velocity="4"/><dynamics damping="0.8" friction="0.3"/></joint>
+</robot>"#;
+
+#[test]
+fn the_models_friction_effort_and_limits_through_the_binary() {
+    let dir = tempfile::tempdir().unwrap();
+    let urdf = dir.path().join("damped.urdf");
+    std::fs::write(&urdf, DAMPED_URDF).unwrap();
+    let u = urdf.to_str().unwrap();
+    let out = dir.path().join("run.csv");
+    let o = out.to_str().unwrap();
+    let info = ok(&["info", u]);
+    assert!(
+        info.contains("0.8 N·m·s/rad") && info.contains("0.3 N·m") && info.contains("2.5 N·m"),
+        "{info}"
+    );
+    // The first row's q̈ is `forward` with τ − b q̇ − c sign(q̇) (model friction by default),
+    // with τ = 0 − 0.8·2 − 0.3 = −1.9; `--friction none` ignores it; `--damping` replaces it.
+    let first_qdd = |extra: &[&str]| -> f64 {
+        let mut args = vec![
+            "simulate",
+            u,
+            "--duration",
+            "0",
+            "--dt",
+            "0.001",
+            "--q0",
+            "0.2",
+            "--qd0",
+            "2",
+            "-o",
+            o,
+        ];
+        args.extend(extra);
+        ok(&args);
+        read_csv(&out).1[0][3]
+    };
+    let forward = |tau: &str| -> f64 {
+        let f = ok(&["forward", u, "--q", "0.2", "--qd", "2", "--tau", tau, "--json"]);
+        let v: serde_json::Value = serde_json::from_str(&f).unwrap();
+        v["qdd"][0].as_f64().unwrap()
+    };
+    assert!((first_qdd(&[]) - forward("-1.9")).abs() < 1e-12);
+    assert!((first_qdd(&["--friction", "none"]) - forward("0")).abs() < 1e-12);
+    assert!((first_qdd(&["--damping", "0.1"]) - forward("-0.5")).abs() < 1e-12);
+    assert!((first_qdd(&["--friction", "none", "--coulomb", "1"]) - forward("-1")).abs() < 1e-12);
+    // --saturate alone: the model's effort limit 2.5 N·m.
+    ok(&[
+        "simulate",
+        u,
+        "--duration",
+        "0.01",
+        "--dt",
+        "0.001",
+        "--control",
+        "constant:10",
+        "--saturate",
+        "-o",
+        o,
+    ]);
+    let (head, rows) = read_csv(&out);
+    assert!(rows.iter().all(|r| r[col(&head, "tau1")] == 2.5));
+    // --limits stop: the pendulum falls (gravity −z, the arm along x about y) towards +1.2 rad.
+    let o2 = dir.path().join("stopped.csv");
+    let args = [
+        "simulate",
+        u,
+        "--duration",
+        "3",
+        "--dt",
+        "0.001",
+        "--limits",
+        "stop",
+        "--friction",
+        "none",
+        "-o",
+    ];
+    let mut with_out = args.to_vec();
+    with_out.push(o2.to_str().unwrap());
+    fails(
+        &with_out,
+        &["stopped at t = 0.", "joint 1 (`swing`) reached its upper limit 1.2 rad"],
+    );
+    assert!(!o2.exists());
+    // --limits clamp: it comes to rest just beyond the limit.
+    ok(&[
+        "simulate",
+        u,
+        "--duration",
+        "5",
+        "--dt",
+        "0.001",
+        "--limits",
+        "clamp",
+        "-o",
+        o,
+    ]);
+    let (_, rows) = read_csv(&out);
+    let last = rows.last().unwrap();
+    assert!(last[1] > 1.2 && last[1] < 1.21 && last[2].abs() < 1e-6, "{last:?}");
+    // Ignored limits: it swings through.
+    ok(&[
+        "simulate",
+        u,
+        "--duration",
+        "3",
+        "--dt",
+        "0.001",
+        "--friction",
+        "none",
+        "-o",
+        o,
+    ]);
+    assert!(read_csv(&out).1.iter().any(|r| r[1] > 1.3));
+    fails(
+        &["simulate", "two-link", "--duration", "1", "--dt", "0.001", "--saturate"],
+        &["--saturate", "gives no effort limits", "E1,..,E2"],
+    );
+    fails(
+        &["simulate", u, "--duration", "1", "--dt", "0.001", "--limits", "bounce"],
+        &["bounce"],
+    );
+    fails(
+        &["simulate", u, "--duration", "1", "--dt", "0.001", "--damping", "-1"],
+        &["--damping", "≥ 0", "-1"],
+    );
+    fails(
+        &["simulate", u, "--duration", "1", "--dt", "0.001", "--saturate", "1,2"],
+        &["--saturate", "expected 1"],
+    );
+    fails(
+        &[
+            "simulate",
+            u,
+            "--duration",
+            "1",
+            "--dt",
+            "0.001",
+            "--q0",
+            "1.5",
+            "--limits",
+            "stop",
+        ],
+        &["q0", "outside", "swing"],
+    );
+}
+
+#[test]
+fn torque_profile_through_the_binary() {
+    let dir = tempfile::tempdir().unwrap();
+    let profile = dir.path().join("profile.csv");
+    let p = profile.to_str().unwrap();
+    let out = dir.path().join("run.csv");
+    let o = out.to_str().unwrap();
+    std::fs::write(&profile, "t,tau1,tau2\n0.1,0,1\n0.3,2,-1\n").unwrap();
+    ok(&[
+        "simulate",
+        "two-link",
+        "--duration",
+        "0.5",
+        "--dt",
+        "0.01",
+        "--control",
+        &format!("torque:{p}"),
+        "-o",
+        o,
+    ]);
+    let (head, rows) = read_csv(&out);
+    let (t1, t2) = (col(&head, "tau1"), col(&head, "tau2"));
+    for r in &rows {
+        let t = r[0];
+        let u = ((t - 0.1) / 0.2).clamp(0.0, 1.0);
+        assert!(
+            (r[t1] - 2.0 * u).abs() < 1e-12 && (r[t2] - (1.0 - 2.0 * u)).abs() < 1e-12,
+            "{r:?}"
+        );
+    }
+    // The profile file is not an output.
+    fails(
+        &[
+            "simulate",
+            "two-link",
+            "--duration",
+            "0.5",
+            "--dt",
+            "0.01",
+            "--control",
+            &format!("torque:{p}"),
+            "-o",
+            p,
+        ],
+        &[],
+    );
+    assert_eq!(
+        std::fs::read_to_string(&profile).unwrap(),
+        "t,tau1,tau2\n0.1,0,1\n0.3,2,-1\n"
+    );
+    for (text, needles) in [
+        ("t,tau1\n0,1\n", &["header must be `t,tau1,tau2`", "got `t,tau1`"][..]),
+        ("t,tau2,tau1\n0,1,2\n", &["header must be", "got `t,tau2,tau1`"]),
+        ("t,tau1,tau2,tau3\n0,1,2,3\n", &["header must be"]),
+        (
+            "t,tau1,tau2\n0,1,2\n0,3,4\n",
+            &["line 3", "not after", "times must increase"],
+        ),
+        (
+            "t,tau1,tau2\n0,1,2\n0.5,nan,4\n",
+            &["line 3", "`tau1`", "NaN is not finite"],
+        ),
+        ("t,tau1,tau2\n0,1,x\n", &["line 2", "`tau2`", "`x` is not a number"]),
+        ("t,tau1,tau2\n0,1\n", &["line 2"]),
+        ("t,tau1,tau2\n", &["no samples"]),
+    ] {
+        std::fs::write(&profile, text).unwrap();
+        fails(
+            &[
+                "simulate",
+                "two-link",
+                "--duration",
+                "0.5",
+                "--dt",
+                "0.01",
+                "--control",
+                &format!("torque:{p}"),
+                "-o",
+                o,
+            ],
+            needles,
+        );
+    }
+    fails(
+        &[
+            "simulate",
+            "two-link",
+            "--duration",
+            "0.5",
+            "--dt",
+            "0.01",
+            "--control",
+            "torque:",
+        ],
+        &["torque:PROFILE.csv"],
+    );
+    fails(
+        &[
+            "simulate",
+            "two-link",
+            "--duration",
+            "0.5",
+            "--dt",
+            "0.01",
+            "--control",
+            "torque:/nonexistent/p.csv",
+        ],
+        &["/nonexistent/p.csv"],
+    );
+}
+
+#[test]
+fn a_blow_up_stops_with_the_time_and_joint_and_no_nan_row() {
+    // Semi-implicit Euler at 20 ms is unstable on the two-link arm: its energy grows tenfold
+    // before anything overflows. To stdout: the rows written before the error are all finite.
+    let o = rodyn(&[
+        "simulate",
+        "two-link",
+        "--duration",
+        "100",
+        "--dt",
+        "0.02",
+        "--q0",
+        "0.3,-0.5",
+        "--integrator",
+        "semi-implicit-euler",
+    ]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("blew up at t = ") && err.contains("fastest joint is"),
+        "{err}"
+    );
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.lines().count() > 100);
+    assert!(!text.to_lowercase().contains("nan") && !text.contains("inf"));
+    // RK4 at the same step is fine.
+    let o = rodyn(&[
+        "simulate",
+        "two-link",
+        "--duration",
+        "100",
+        "--dt",
+        "0.02",
+        "--q0",
+        "0.3,-0.5",
+    ]);
+    assert!(o.status.success());
+}
