@@ -65,18 +65,7 @@ pub fn run(a: TrajectoryArgs) -> Result<()> {
         ProfileName::Trapezoidal => Profile::Trapezoidal,
     };
     let traj = Trajectory::new(n, profile, via, times).map_err(|e| anyhow::anyhow!("--{e}"))?;
-    let span = traj.end() - traj.start();
-    let count = (span * a.rate * (1.0 + 1e-12)).floor();
-    if count > 1e9 {
-        bail!("--rate: {} Hz over {span} s is {count:e} samples (at most 1e9)", a.rate);
-    }
-    let count = count as u64;
-    let mut times: Vec<f64> = (0..=count).map(|k| traj.start() + k as f64 / a.rate).collect();
-    if traj.end() - times[times.len() - 1] > 1e-9 * span.max(1.0) {
-        times.push(traj.end());
-    } else {
-        *times.last_mut().expect("one sample") = traj.end();
-    }
+    let times = traj.sample_times(a.rate).map_err(|e| anyhow::anyhow!("--{e}"))?;
     let mut sink = Sink::new(a.output.as_deref(), Path::new(&a.model))?;
     let result = (|| -> Result<()> {
         let mut head = vec!["t".to_string()];

@@ -13,6 +13,7 @@ mod errors;
 mod fastcall;
 mod lagrange;
 mod model;
+mod simulation;
 mod threads;
 
 use pyo3::prelude::*;
@@ -38,6 +39,7 @@ fn _rodyn(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(dynamics::potential_energy, m)?)?;
     m.add_function(wrap_pyfunction!(lagrange::lagrange_euler_terms, m)?)?;
     m.add_function(wrap_pyfunction!(threads::set_num_threads, m)?)?;
+    simulation::register(m)?;
     m.add_function(wrap_pyfunction!(threads::get_num_threads, m)?)?;
     fastcall::install(m)?;
     Ok(())

@@ -19,10 +19,14 @@ Names follow Pinocchio where they mean the same; the aliases ``inverse_dynamics`
 ``forward_dynamics`` (= ``aba``) and ``mass_matrix`` (= ``crba``) read like the maths.
 """
 
+from collections import namedtuple as _namedtuple
+
+from . import _rodyn
 from ._rodyn import (
     LagrangeEulerTerms,
     Model,
     ModelWarning,
+    SimulationError,
     __version__,
     aba,
     coriolis_matrix,
@@ -45,10 +49,39 @@ inverse_dynamics = rnea
 forward_dynamics = aba
 mass_matrix = crba
 
+#: A run of :func:`simulate`: t (N,) s; q, qd, qdd, tau (N, n); kinetic, potential (N,) J.
+SimulationResult = _namedtuple("SimulationResult", "t q qd qdd tau kinetic potential")
+#: A sampled trajectory of :func:`trajectory`: t (N,) s; q, qd, qdd (N, n).
+TrajectorySamples = _namedtuple("TrajectorySamples", "t q qd qdd")
+SimulationResult.__doc__ = (
+    "A run of rodyn.simulate: t (N,) in s; q, qd, qdd (N, n) in rad or m (per s, per s²); tau (N, n) in "
+    "N·m or N (the controller's, after saturation); kinetic, potential (N,) in J."
+)
+TrajectorySamples.__doc__ = "A sampled trajectory of rodyn.trajectory: t (N,) in s; q, qd, qdd (N, n)."
+
+
+def simulate(model, q0, qd0, duration, dt, integrator="rk4", controller=None, **options):
+    return SimulationResult(*_rodyn.simulate(model, q0, qd0, duration, dt, integrator, controller, **options))
+
+
+def trajectory(via, times=None, *, profile="quintic", rate):
+    return TrajectorySamples(*_rodyn.trajectory(via, times, profile=profile, rate=rate))
+
+
+simulate.__doc__ = _rodyn.simulate.__doc__.replace(
+    "Returns ``(t, q, qd, qdd, tau, kinetic, potential)``", "Returns a ``SimulationResult`` ``(t, q, qd, qdd, tau, kinetic, potential)``"
+)
+trajectory.__doc__ = _rodyn.trajectory.__doc__.replace(
+    "Returns ``(t, q, qd, qdd)``", "Returns a ``TrajectorySamples`` ``(t, q, qd, qdd)``"
+)
+
 __all__ = [
     "LagrangeEulerTerms",
     "Model",
     "ModelWarning",
+    "SimulationError",
+    "SimulationResult",
+    "TrajectorySamples",
     "__version__",
     "aba",
     "coriolis_matrix",
@@ -68,4 +101,6 @@ __all__ = [
     "potential_energy",
     "rnea",
     "set_num_threads",
+    "simulate",
+    "trajectory",
 ]

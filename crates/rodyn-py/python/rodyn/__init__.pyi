@@ -1,7 +1,7 @@
 """Type stubs of rodyn (the native module rodyn._rodyn, re-exported by rodyn/__init__.py)."""
 
 import os
-from typing import Optional, Union, overload
+from typing import Callable, NamedTuple, Optional, Union, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -146,6 +146,62 @@ def lagrange_euler_terms(
     model: Model, q: ArrayLike, qd: ArrayLike, qdd: Optional[ArrayLike] = None, *, h_icd: bool = False
 ) -> LagrangeEulerTerms:
     """The lecture's Lagrange–Euler terms D, h, C, tau, K, P (and h_icd on request)."""
+
+class SimulationError(RuntimeError):
+    """A run that stopped before its end: diverged or blew up (energy growth), a position limit
+    reached with limits="stop", or the adaptive step underflowed; the message names time and joint."""
+
+class SimulationResult(NamedTuple):
+    """A run of simulate: t (N,) s; q, qd, qdd, tau (N, n); kinetic, potential (N,) J."""
+
+    t: FloatArray
+    q: FloatArray
+    qd: FloatArray
+    qdd: FloatArray
+    tau: FloatArray
+    kinetic: FloatArray
+    potential: FloatArray
+
+class TrajectorySamples(NamedTuple):
+    """A sampled trajectory of trajectory: t (N,) s; q, qd, qdd (N, n)."""
+
+    t: FloatArray
+    q: FloatArray
+    qd: FloatArray
+    qdd: FloatArray
+
+#: None / "passive", ("constant", tau), ("torque", t, tau), ("pd", kp, kd, q_target),
+#: ("computed-torque", t, q, qd, qdd[, kp, kd]), or a callable controller(t, q, qd) -> tau.
+ControllerSpec = Union[None, str, tuple, Callable[[float, FloatArray, FloatArray], ArrayLike]]
+
+def simulate(
+    model: Model,
+    q0: ArrayLike,
+    qd0: Optional[ArrayLike],
+    duration: float,
+    dt: float,
+    integrator: str = "rk4",
+    controller: ControllerSpec = None,
+    *,
+    rtol: float = 1e-8,
+    atol: float = 1e-8,
+    friction: str = "model",
+    damping: Optional[ArrayLike] = None,
+    coulomb: Optional[ArrayLike] = None,
+    saturate: Union[None, bool, ArrayLike] = None,
+    limits: str = "ignore",
+    every: int = 1,
+) -> SimulationResult:
+    """Forward-dynamics run from (q0, qd0) for duration s, sampled every dt s (integrator
+    "semi-implicit-euler", "rk4" or "rk45"). friction "model"/"none", damping/coulomb (n,) override;
+    saturate True (model's effort limits) or (n,); limits "ignore"/"stop"/"clamp". Raises
+    SimulationError when the run diverges, blows up or (limits="stop") reaches a limit."""
+
+def trajectory(
+    via: ArrayLike, times: Optional[ArrayLike] = None, *, profile: str = "quintic", rate: float
+) -> TrajectorySamples:
+    """Way points via (K, n) reached at times (K,) (default 0, 1, ...), profile "cubic", "quintic" or
+    "trapezoidal", sampled at rate Hz (the last time always a sample)."""
 
 inverse_dynamics = rnea
 forward_dynamics = aba

@@ -121,6 +121,29 @@ impl Trajectory {
     pub fn end(&self) -> f64 {
         *self.times.last().expect("at least two times")
     }
+
+    /// The sample times at `rate` (Hz, finite, > 0): start + k/rate while within the span, and
+    /// the end time always last (at most 10⁹ samples).
+    pub fn sample_times(&self, rate: f64) -> Result<Vec<f64>> {
+        if !(rate.is_finite() && rate > 0.0) {
+            return Err(Error::input("rate", format!("must be finite and > 0 Hz, got {rate}")));
+        }
+        let span = self.end() - self.start();
+        let count = (span * rate * (1.0 + 1e-12)).floor();
+        if count > 1e9 {
+            return Err(Error::input(
+                "rate",
+                format!("{rate} Hz over {span} s is {count:e} samples (at most 1e9)"),
+            ));
+        }
+        let mut times: Vec<f64> = (0..=count as u64).map(|k| self.start() + k as f64 / rate).collect();
+        if self.end() - times[times.len() - 1] > 1e-9 * span.max(1.0) {
+            times.push(self.end());
+        } else {
+            *times.last_mut().expect("one sample") = self.end();
+        }
+        Ok(times)
+    }
 }
 
 impl Reference for Trajectory {
