@@ -188,31 +188,47 @@ fn semi_implicit_euler_energy_error_is_first_order() {
     }
 }
 
+/// The 1 ms runs against an independent high-accuracy integration of the same ABA: RK4 at
+/// 0.1 ms (the reference), and RK45 at rtol 1e-12 against it, over 1 s.
 #[test]
-fn rk4_agrees_with_tight_rk45_over_one_second() {
+fn rk4_and_rk45_agree_with_a_fine_reference_over_one_second() {
     for (model, q0) in robots() {
         let qd0: Vec<f64> = (0..model.nv()).map(|i| 0.3 - 0.1 * i as f64).collect();
         let o = Options::default();
-        let a = run(&model, &q0, &qd0, &mut Passive, Integrator::Rk4, 1.0, 1e-3, &o).unwrap();
-        let b = run(&model, &q0, &qd0, &mut Passive, RK45_12, 1.0, 1e-3, &o).unwrap();
-        assert_eq!(a.t, b.t);
-        let mut worst = (0.0f64, 0.0f64);
-        for k in 0..a.t.len() {
-            for i in 0..model.nv() {
-                worst.0 = worst.0.max((a.q[k][i] - b.q[k][i]).abs());
-                worst.1 = worst.1.max((a.qd[k][i] - b.qd[k][i]).abs());
+        let fine = Options { every: 10, ..o.clone() };
+        let reference = run(&model, &q0, &qd0, &mut Passive, Integrator::Rk4, 1.0, 1e-4, &fine).unwrap();
+        let worst = |r: &Run| {
+            assert_eq!(r.t.len(), reference.t.len());
+            let mut w = (0.0f64, 0.0f64);
+            for k in 0..r.t.len() {
+                assert!((r.t[k] - reference.t[k]).abs() < 1e-12);
+                for i in 0..model.nv() {
+                    w.0 = w.0.max((r.q[k][i] - reference.q[k][i]).abs());
+                    w.1 = w.1.max((r.qd[k][i] - reference.qd[k][i]).abs());
+                }
+            }
+            w
+        };
+        for integrator in [Integrator::Rk4, RK45_10, RK45_12] {
+            let r = run(&model, &q0, &qd0, &mut Passive, integrator, 1.0, 1e-3, &o).unwrap();
+            let (dq, dqd) = worst(&r);
+            let tol = match integrator {
+                Integrator::Rk45 { rtol, .. } => rtol,
+                _ => 1e-3,
+            };
+            println!(
+                "{}: {} (1 ms samples{}) vs RK4 at 0.1 ms, 1 s: max |Δq| {dq:.3e} rad, max |Δq̇| {dqd:.3e} rad/s ({} steps)",
+                model.name(),
+                integrator.name(),
+                if let Integrator::Rk45 { .. } = integrator { format!(", rtol {tol:e}") } else { String::new() },
+                r.summary.steps
+            );
+            assert!(dq < 1e-6 && dqd < 1e-6, "{dq} {dqd}");
+            if integrator == RK45_12 {
+                // The dense output is not the step: RK45 takes fewer steps than samples here.
+                assert!(r.summary.steps < 1000, "{}", r.summary.steps);
             }
         }
-        println!(
-            "{}: RK4 (1 ms) vs RK45 (rtol 1e-12), 1 s: max |Δq| {:.3e} rad, max |Δq̇| {:.3e} rad/s ({} RK45 steps)",
-            model.name(),
-            worst.0,
-            worst.1,
-            b.summary.steps
-        );
-        assert!(worst.0 < 1e-6 && worst.1 < 1e-6, "{worst:?}");
-        // The dense output is not the step: RK45 takes fewer steps than samples here.
-        assert!(b.summary.steps < 1000, "{}", b.summary.steps);
     }
 }
 
