@@ -16,6 +16,7 @@ mod kinematics;
 mod lagrange;
 mod model;
 mod regressor;
+mod simulation;
 mod threads;
 
 use pyo3::prelude::*;
@@ -43,6 +44,7 @@ fn _rodyn(m: &Bound<'_, PyModule>) -> PyResult<()> {
     kinematics::register(m)?;
     regressor::register(m)?;
     m.add_function(wrap_pyfunction!(threads::set_num_threads, m)?)?;
+    simulation::register(m)?;
     m.add_function(wrap_pyfunction!(threads::get_num_threads, m)?)?;
     derivatives::register(m)?;
     fastcall::install(m)?;
