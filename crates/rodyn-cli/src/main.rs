@@ -12,9 +12,11 @@ mod compute;
 mod equations;
 mod outfile;
 mod output;
+mod plot;
 mod simulate;
 mod text;
 mod trajectory;
+mod view;
 
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand, ValueEnum};
@@ -279,6 +281,11 @@ enum Command {
     Simulate(simulate::SimulateArgs),
     /// A joint-space trajectory through way points, sampled as CSV (t, q, qd, qdd columns)
     Trajectory(trajectory::TrajectoryArgs),
+    /// Plot a CSV rodyn wrote (q, q̇, q̈, τ per joint against time, energies, tracking error) as PNG or SVG
+    Plot(plot::PlotArgs),
+    /// Write one self-contained HTML page (works offline) that shows the robot in 3D at a pose
+    /// or replays a run
+    View(view::ViewArgs),
 }
 
 /// A comma-separated list of joint values.
@@ -469,6 +476,8 @@ fn run(cli: Cli, w: &mut dyn Write) -> Result<()> {
         }
         Command::Simulate(a) => simulate::run(a)?,
         Command::Trajectory(a) => trajectory::run(a)?,
+        Command::Plot(a) => plot::run(a)?,
+        Command::View(a) => view::run(a)?,
     }
     Ok(())
 }

@@ -75,6 +75,12 @@ pub struct SimulateArgs {
     /// Keep one sample in K (≥ 1)
     #[arg(long, value_name = "K", default_value_t = 1)]
     every: u64,
+    /// Also draw the run (q, q̇, q̈, τ, energies; tracking error under computed-torque), PNG or SVG
+    #[arg(long, value_name = "RUN.png|RUN.svg")]
+    plot: Option<PathBuf>,
+    /// Also write a self-contained HTML page that replays the run in 3D (works offline)
+    #[arg(long, value_name = "RUN.html")]
+    html: Option<PathBuf>,
 }
 
 /// The CSV header of a run of n joints.
@@ -230,6 +236,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
     }
     let (kind, spec) = a.control.split_once(':').unwrap_or((a.control.as_str(), ""));
     let mut traj_path = None;
+    let mut tracked = None;
     let mut controller: Box<dyn Controller + '_> = match kind {
         "none" if spec.is_empty() => Box::new(Passive),
         "constant" => {
@@ -250,6 +257,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
         "computed-torque" if !spec.is_empty() => {
             let path = PathBuf::from(spec);
             let reference = read_trajectory(&path, n)?;
+            tracked = Some(reference.clone());
             traj_path = Some(path);
             Box::new(ComputedTorque::new(&model, reference, vec![CT_KP; n], vec![CT_KD; n])?)
         }
@@ -261,6 +269,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
     // Refuse to overwrite the trajectory file (or a model file) with the run.
     let input = traj_path.unwrap_or_else(|| PathBuf::from(&a.model));
     let mut sink = Sink::new(a.output.as_deref(), &input)?;
+    let mut extras = crate::plot::RunOutputs::new(a.plot, a.html, a.output.as_deref(), &input)?;
     let total = sample_count(a.duration, a.dt);
     let bar = if std::io::stderr().is_terminal() && a.output.is_some() && total >= 10_000 {
         let bar = ProgressBar::new(total);
@@ -302,6 +311,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
                     line.push_str(buf.format(x));
                 }
                 line.push('\n');
+                extras.keep(s.t, &[s.q, s.qd, s.qdd, s.tau], [s.kinetic, s.potential]);
                 if s.index % 1024 == 0 {
                     bar.set_position(s.index);
                 }
@@ -313,7 +323,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
             },
         );
         match r {
-            Ok(_) => Ok(()),
+            Ok(_) => extras.render(&model, tracked.as_ref()),
             Err(rodyn::simulation::SimulationError::Observer(_)) if write_err.is_some() => {
                 Err(write_err.take().expect("checked"))
             }
@@ -322,7 +332,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
     })();
     bar.finish_and_clear();
     match result {
-        Ok(()) => sink.finish(),
+        Ok(()) => sink.finish().and_then(|()| extras.write()),
         Err(e) => {
             sink.abandon();
             Err(e)

@@ -1,0 +1,261 @@
+//! `rodyn view MODEL --q ..` and `rodyn simulate … --html`: one self-contained HTML page that
+//! draws the robot in 3D and works offline.
+//!
+//! The page inlines three.js with its OrbitControls (`assets/three`, MIT licence, bundled by
+//! `assets/three/build.sh`), the viewer's script and style (`assets/viewer`) and the data as JSON.
+//! The poses come from forward kinematics here, in Rust, per sample: for each joint the origin
+//! and the axis of its joint frame and the origin of the body it moves, in the base frame (m).
+//! The page draws links as cylinders from each body's origin to the joint frames of its
+//! children, each joint as a drum (revolute) or a block (prismatic) with an arrow along its axis,
+//! the base and the world axes (x red, y green, z blue), and the plots of the run beside it.
+//!
+//! Large runs are decimated for the page: at most [`MAX_FRAMES`] samples, every k-th with
+//! k = ⌈(N − 1) / (MAX_FRAMES − 1)⌉ and always the last one; the page plays them at their own
+//! times (t, s), so the speed is right whatever k is. Coordinates are rounded to 10 µm, joint
+//! values to 1e-5 rad or m.
+
+use crate::plot::{Panel, Table};
+use anyhow::{bail, Result};
+use clap::Args;
+use rodyn::{JointType, Model};
+use serde_json::{json, Value};
+use std::path::{Path, PathBuf};
+
+/// three.js and its OrbitControls, bundled (see `assets/three/build.sh`).
+const THREE: &str = include_str!("../assets/three/three.bundle.min.js");
+/// The page around the data: `/*STYLE*/`, `/*THREE*/`, `/*DATA*/` and `/*VIEWER*/` are replaced.
+const TEMPLATE: &str = include_str!("../assets/viewer/viewer.html");
+const STYLE: &str = include_str!("../assets/viewer/viewer.css");
+const VIEWER: &str = include_str!("../assets/viewer/viewer.js");
+
+/// At most this many samples go into a page.
+pub const MAX_FRAMES: usize = 1500;
+
+#[derive(Args)]
+pub struct ViewArgs {
+    #[arg(help = crate::MODEL_HELP)]
+    model: String,
+    /// Joint positions, rad or m (default: zeros)
+    #[arg(long, value_name = "Q1,..,QN", allow_hyphen_values = true, value_parser = crate::parse_vector)]
+    q: Option<crate::Values>,
+    /// Replay a CSV with t and q1..qn columns (from `rodyn simulate` or `rodyn trajectory`)
+    /// instead of showing one pose
+    #[arg(long, value_name = "RUN.csv", conflicts_with = "q")]
+    run: Option<PathBuf>,
+    /// The page; a regular file is written whole or not at all
+    #[arg(long, short, value_name = "VIEW.html", default_value = "view.html")]
+    output: PathBuf,
+}
+
+/// The indices of the samples a page of `len` samples keeps (see the module documentation).
+pub fn decimation(len: usize) -> Vec<usize> {
+    if len <= MAX_FRAMES {
+        return (0..len).collect();
+    }
+    let k = (len - 1).div_ceil(MAX_FRAMES - 1);
+    let mut keep: Vec<usize> = (0..len).step_by(k).collect();
+    if keep.last() != Some(&(len - 1)) {
+        keep.push(len - 1);
+    }
+    keep
+}
+
+fn round(x: f64, scale: f64) -> f64 {
+    (x * scale).round() / scale
+}
+
+/// The poses of one sample: per joint 9 numbers, the joint frame's origin (m), its unit axis and
+/// the moved body's origin (m), all in the base frame.
+fn poses(model: &Model, q: &[f64], out: &mut Vec<f64>) {
+    let bodies = model.forward_kinematics(q);
+    for (i, j) in model.joints().iter().enumerate() {
+        let joint_frame = match j.parent {
+            Some(p) => bodies[p].compose(&j.placement),
+            None => j.placement,
+        };
+        let axis = joint_frame.rot * j.axis;
+        out.extend(joint_frame.trans.iter().map(|&x| round(x, 1e5)));
+        out.extend(axis.iter().map(|&x| round(x, 1e4)));
+        out.extend(bodies[i].trans.iter().map(|&x| round(x, 1e5)));
+    }
+}
+
+/// The page for the samples (`times`, s, and the rows of `q`, n values each) of `model`, with
+/// the plots of `panels` (one value per sample in each series) beside the robot. One sample:
+/// a still pose without playback controls.
+pub fn page(model: &Model, title: &str, times: &[f64], q: &[f64], panels: &[Panel]) -> Result<String> {
+    let n = model.nv();
+    if times.is_empty() {
+        bail!("nothing to show: no samples");
+    }
+    if q.len() != n * times.len() {
+        bail!(
+            "expected {} joint values ({} samples of {n}), got {}",
+            n * times.len(),
+            times.len(),
+            q.len()
+        );
+    }
+    let keep = decimation(times.len());
+    let mut frames = Vec::with_capacity(keep.len() * 9 * n);
+    let mut extent: f64 = 0.0;
+    for &k in &keep {
+        let start = frames.len();
+        poses(model, &q[k * n..(k + 1) * n], &mut frames);
+        for c in frames[start..].chunks(3).enumerate().filter(|(m, _)| m % 3 != 1) {
+            extent = extent.max((c.1[0] * c.1[0] + c.1[1] * c.1[1] + c.1[2] * c.1[2]).sqrt());
+        }
+    }
+    if frames.iter().any(|x| !x.is_finite()) {
+        bail!("the forward kinematics gave a non-finite pose");
+    }
+    let joints: Vec<Value> = model
+        .joints()
+        .iter()
+        .map(|j| {
+            json!({
+                "name": j.name,
+                "kind": match j.kind { JointType::Revolute => "revolute", JointType::Prismatic => "prismatic" },
+                "parent": j.parent.map_or(-1, |p| p as i64),
+            })
+        })
+        .collect();
+    let plots: Vec<Value> = panels
+        .iter()
+        .map(|p| {
+            json!({
+                "title": p.title,
+                "series": p.series.iter().map(|s| json!({
+                    "label": s.label,
+                    "colour": s.colour,
+                    "values": keep.iter().map(|&k| round(s.values[k], 1e6)).collect::<Vec<f64>>(),
+                })).collect::<Vec<Value>>(),
+            })
+        })
+        .collect();
+    let data = json!({
+        "title": title,
+        "model": model.name(),
+        "joints": joints,
+        "t": keep.iter().map(|&k| times[k]).collect::<Vec<f64>>(),
+        "q": keep.iter().flat_map(|&k| q[k * n..(k + 1) * n].iter().map(|&x| round(x, 1e5))).collect::<Vec<f64>>(),
+        "frames": frames,
+        "extent": extent.max(0.05),
+        "samples": times.len(),
+        "plots": plots,
+    });
+    // JSON inside <script>: `<` only occurs in strings, where \u003c means the same.
+    let data = serde_json::to_string(&data)?.replace('<', "\\u003c");
+    let mut html = String::with_capacity(THREE.len() + data.len() + TEMPLATE.len() + VIEWER.len() + STYLE.len());
+    let mut rest = TEMPLATE;
+    for (marker, content) in [
+        ("/*TITLE*/", html_escape(title).as_str()),
+        ("/*STYLE*/", STYLE),
+        ("/*THREE*/", THREE),
+        ("/*DATA*/", data.as_str()),
+        ("/*VIEWER*/", VIEWER),
+    ] {
+        let (before, after) = rest
+            .split_once(marker)
+            .expect("the template has every marker once, in order");
+        html.push_str(before);
+        html.push_str(content);
+        rest = after;
+    }
+    html.push_str(rest);
+    Ok(html)
+}
+
+fn html_escape(s: &str) -> String {
+    s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
+}
+
+/// The t and q1..qn columns of a CSV as (times, rows of q).
+fn read_run(path: &Path, n: usize) -> Result<(Vec<f64>, Vec<f64>, Table)> {
+    let table = Table::read(path)?;
+    let column = |name: &str| table.names.iter().position(|c| c == name);
+    let shown = path.display();
+    let Some(t) = column("t") else {
+        bail!("{shown}: no `t` column (time, s)");
+    };
+    let cols: Vec<usize> = (1..=n)
+        .map(|i| {
+            column(&format!("q{i}"))
+                .ok_or_else(|| anyhow::anyhow!("{shown}: no column q{i} (the model has {n} joints)"))
+        })
+        .collect::<Result<_>>()?;
+    let times = table.columns[t].clone();
+    if let Some(k) = (1..times.len()).find(|&k| times[k] < times[k - 1]) {
+        bail!(
+            "{shown}: line {}: t = {} s is before the previous line's {} s",
+            k + 2,
+            times[k],
+            times[k - 1]
+        );
+    }
+    let q = (0..times.len())
+        .flat_map(|k| cols.iter().map(move |&c| (c, k)))
+        .map(|(c, k)| table.columns[c][k])
+        .collect();
+    Ok((times, q, table))
+}
+
+/// Runs `rodyn view`.
+pub fn run(a: ViewArgs) -> Result<()> {
+    let model = crate::load(&crate::ModelArgs {
+        model: a.model.clone(),
+        gravity: None,
+        json: false,
+    })?;
+    let n = model.nv();
+    let name = crate::text::clean(model.name());
+    let (times, q, panels, input) = match &a.run {
+        Some(path) => {
+            let (times, q, table) = read_run(path, n)?;
+            let file = path
+                .file_name()
+                .map(|f| f.to_string_lossy().into_owned())
+                .unwrap_or_default();
+            let ctx = crate::plot::Setting {
+                title: format!("{name} — {file}"),
+                model: Some(&model),
+                reference: None,
+            };
+            let fig = crate::plot::figure(&table, &ctx)?;
+            (times, q, fig.panels, path.clone())
+        }
+        None => {
+            let q = a.q.map(|v| v.0).unwrap_or_else(|| vec![0.0; n]);
+            model.check_vector("--q", &q)?;
+            (vec![0.0], q, Vec::new(), PathBuf::from(&a.model))
+        }
+    };
+    let title = match &a.run {
+        Some(path) => format!(
+            "{name} — {}",
+            path.file_name()
+                .map(|f| f.to_string_lossy().into_owned())
+                .unwrap_or_default()
+        ),
+        None => format!("{name} — pose"),
+    };
+    let html = page(&model, &crate::text::clean(&title), &times, &q, &panels)?;
+    crate::plot::write_bytes(html.as_bytes(), &a.output, &input)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn decimation_keeps_the_ends_and_at_most_max_frames() {
+        assert_eq!(decimation(3), vec![0, 1, 2]);
+        for len in [MAX_FRAMES, MAX_FRAMES + 1, 10_001, 1_000_000, 7 * MAX_FRAMES + 3] {
+            let keep = decimation(len);
+            assert!(keep.len() <= MAX_FRAMES, "{len}: {}", keep.len());
+            assert_eq!(keep[0], 0);
+            assert_eq!(*keep.last().unwrap(), len - 1);
+            assert!(keep.windows(2).all(|w| w[0] < w[1]));
+        }
+    }
+}
