@@ -4,7 +4,8 @@
 // Data (the JSON of #rodyn-data): joints [{name, kind, parent}], t [F], q [F·n],
 // frames [F·n·9] (per joint: joint-frame origin, unit axis, body origin), extent (m),
 // plots [{title, series: [{label, colour, values [F]}]}].
-// The URL fragment `#t=SECONDS` opens the page paused at that time (the browser test uses it).
+// The URL fragment `#t=SECONDS` opens the page paused at that time, `#frame=K` moves the time
+// slider to frame K (the browser test uses both).
 // body[data-ready] turns "1" after the first frame is drawn; body[data-frame] is the frame shown.
 (function () {
   'use strict';
@@ -285,6 +286,12 @@
     show(Number(slider.value));
   });
   setPlaying(playing);
+  // `#frame=K` moves the time slider to frame K, through its own input handler (paused).
+  const frameHash = /(?:^#|&)frame=([0-9]+)/.exec(window.location.hash);
+  if (frameHash) {
+    slider.value = String(Math.min(Number(frameHash[1]), F - 1));
+    slider.dispatchEvent(new Event('input'));
+  }
 
   function resize() {
     const w = Math.max(container.clientWidth, 1);
