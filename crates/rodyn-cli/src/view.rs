@@ -5,9 +5,12 @@
 //! `assets/three/build.sh`), the viewer's script and style (`assets/viewer`) and the data as JSON.
 //! The poses come from forward kinematics here, in Rust, per sample: for each joint the origin
 //! and the axis of its joint frame and the origin of the body it moves, in the base frame (m).
+//! Then, for each frame of the model ([`Model::frames`]: URDF links welded by fixed joints, DH
+//! link frames and tool) away from its body's origin, the frame's origin.
 //! The page draws links as cylinders from each body's origin to the joint frames of its
-//! children, each joint as a drum (revolute) or a block (prismatic) with an arrow along its axis,
-//! the base and the world axes (x red, y green, z blue), and the plots of the run beside it.
+//! children and to those frames (so the last link reaches the DH tip or the URDF flange), each
+//! joint as a drum (revolute) or a block (prismatic) with an arrow along its axis, the base and
+//! the world axes (x red, y green, z blue), and the plots of the run beside it.
 //!
 //! Large runs are decimated for the page: at most [`MAX_FRAMES`] samples, every k-th with
 //! k = ⌈(N − 1) / (MAX_FRAMES − 1)⌉ and always the last one; the page plays them at their own
@@ -17,7 +20,7 @@
 use crate::plot::{Panel, Table};
 use anyhow::{bail, Result};
 use clap::Args;
-use rodyn::{JointType, Model};
+use rodyn::{Frame, JointType, Model, Transform};
 use serde_json::{json, Value};
 use std::path::{Path, PathBuf};
 
@@ -64,9 +67,28 @@ fn round(x: f64, scale: f64) -> f64 {
     (x * scale).round() / scale
 }
 
+/// The frames drawn as link ends: those whose origin is away from their body's origin (one per
+/// distinct point of a body).
+fn attachments(model: &Model) -> Vec<&Frame> {
+    let mut seen: Vec<(Option<usize>, [i64; 3])> = Vec::new();
+    model
+        .frames()
+        .iter()
+        .filter(|f| {
+            let key = (f.parent, f.placement.trans.map(|x| (x * 1e6).round() as i64).into());
+            if f.placement.trans.norm() < 1e-6 || seen.contains(&key) {
+                return false;
+            }
+            seen.push(key);
+            true
+        })
+        .collect()
+}
+
 /// The poses of one sample: per joint 9 numbers, the joint frame's origin (m), its unit axis and
-/// the moved body's origin (m), all in the base frame.
-fn poses(model: &Model, q: &[f64], out: &mut Vec<f64>) {
+/// the moved body's origin (m), then the origin of each frame of `attached` (m), all in the base
+/// frame.
+fn poses(model: &Model, attached: &[&Frame], q: &[f64], out: &mut Vec<f64>) {
     let bodies = model.forward_kinematics(q);
     for (i, j) in model.joints().iter().enumerate() {
         let joint_frame = match j.parent {
@@ -77,6 +99,13 @@ fn poses(model: &Model, q: &[f64], out: &mut Vec<f64>) {
         out.extend(joint_frame.trans.iter().map(|&x| round(x, 1e5)));
         out.extend(axis.iter().map(|&x| round(x, 1e4)));
         out.extend(bodies[i].trans.iter().map(|&x| round(x, 1e5)));
+    }
+    for f in attached {
+        let pose: Transform = match f.parent {
+            Some(b) => bodies[b].compose(&f.placement),
+            None => f.placement,
+        };
+        out.extend(pose.trans.iter().map(|&x| round(x, 1e5)));
     }
 }
 
@@ -97,13 +126,17 @@ pub fn page(model: &Model, title: &str, times: &[f64], q: &[f64], panels: &[Pane
         );
     }
     let keep = decimation(times.len());
-    let mut frames = Vec::with_capacity(keep.len() * 9 * n);
+    let attached = attachments(model);
+    let mut frames = Vec::with_capacity(keep.len() * (9 * n + 3 * attached.len()));
     let mut extent: f64 = 0.0;
     for &k in &keep {
         let start = frames.len();
-        poses(model, &q[k * n..(k + 1) * n], &mut frames);
-        for c in frames[start..].chunks(3).enumerate().filter(|(m, _)| m % 3 != 1) {
-            extent = extent.max((c.1[0] * c.1[0] + c.1[1] * c.1[1] + c.1[2] * c.1[2]).sqrt());
+        poses(model, &attached, &q[k * n..(k + 1) * n], &mut frames);
+        // Points (not the axes) of this sample: joint chunks 0 and 2 of 3, then every attachment.
+        for (m, c) in frames[start..].chunks(3).enumerate() {
+            if m >= 3 * n || m % 3 != 1 {
+                extent = extent.max((c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt());
+            }
         }
     }
     if frames.iter().any(|x| !x.is_finite()) {
@@ -137,6 +170,11 @@ pub fn page(model: &Model, title: &str, times: &[f64], q: &[f64], panels: &[Pane
         "title": title,
         "model": model.name(),
         "joints": joints,
+        "attachments": attached.iter().map(|f| json!({
+            "name": f.name,
+            "kind": f.kind.name(),
+            "body": f.parent.map_or(-1, |p| p as i64),
+        })).collect::<Vec<Value>>(),
         "t": keep.iter().map(|&k| times[k]).collect::<Vec<f64>>(),
         "q": keep.iter().flat_map(|&k| q[k * n..(k + 1) * n].iter().map(|&x| round(x, 1e5))).collect::<Vec<f64>>(),
         "frames": frames,

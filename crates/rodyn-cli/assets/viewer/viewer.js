@@ -1,8 +1,9 @@
 // The rodyn viewer: draws the poses rodyn computed (forward kinematics per sample, base frame, m)
 // with three.js, plays them at their times, and plots the run's series beside the robot.
 //
-// Data (the JSON of #rodyn-data): joints [{name, kind, parent}], t [F], q [F·n],
-// frames [F·n·9] (per joint: joint-frame origin, unit axis, body origin), extent (m),
+// Data (the JSON of #rodyn-data): joints [{name, kind, parent}], attachments [{name, kind, body}],
+// t [F], q [F·n], frames [F·(9n + 3m)] (per joint: joint-frame origin, unit axis, body origin;
+// then the origin of each of the m attachments), extent (m),
 // plots [{title, series: [{label, colour, values [F]}]}].
 // The URL fragment `#t=SECONDS` opens the page paused at that time, `#frame=K` moves the time
 // slider to frame K (the browser test uses both).
@@ -11,7 +12,9 @@
   'use strict';
   const data = JSON.parse(document.getElementById('rodyn-data').textContent);
   const n = data.joints.length;
+  const m = data.attachments.length;
   const F = data.t.length;
+  const stride = 9 * n + 3 * m;
   const COLOURS = ['#1f77b4', '#ff7f0e', '#2ca02c', '#d62728', '#9467bd', '#8c564b', '#e377c2', '#7f7f7f',
     '#bcbd22', '#17becf'];
   const colour = (i) => COLOURS[i % COLOURS.length];
@@ -42,6 +45,7 @@
   const divisions = Math.min(40, 2 * Math.ceil((1.2 * L) / cell));
   const grid = new THREE.GridHelper(divisions * cell, divisions, 0xb8c0cc, 0xdde2e8);
   grid.rotation.x = Math.PI / 2;
+  grid.position.z = -2.5 * r; // just below the base, so that arms moving in z = 0 are not cut by it
   scene.add(grid);
 
   const unitCylinder = new THREE.CylinderGeometry(1, 1, 1, 28);
@@ -74,13 +78,15 @@
 
   // The base: a disc under the origin.
   const base = new THREE.Mesh(unitCylinder, material(0x55606e));
-  base.scale.set(5 * r, 1.2 * r, 5 * r);
+  base.scale.set(5 * r, 2.5 * r, 5 * r);
   base.quaternion.setFromUnitVectors(Y, new THREE.Vector3(0, 0, 1));
-  base.position.set(0, 0, -0.6 * r);
+  base.position.set(0, 0, -1.25 * r);
   scene.add(base);
 
   const hasChildren = new Array(n).fill(false);
   data.joints.forEach((j) => { if (j.parent >= 0) hasChildren[j.parent] = true; });
+  const hasAttachments = new Array(n).fill(false);
+  data.attachments.forEach((f) => { if (f.body >= 0) hasAttachments[f.body] = true; });
   const parts = data.joints.map((j, i) => {
     const link = new THREE.Mesh(unitCylinder, linkMaterial);
     const slide = new THREE.Mesh(unitCylinder, material(colour(i)));
@@ -90,10 +96,20 @@
     if (j.kind === 'prismatic') marker.scale.set(3.2 * r, 3.2 * r, 3.2 * r);
     else marker.scale.set(1.9 * r, 4.2 * r, 1.9 * r);
     const axisArrow = arrow(colour(i), 0.17 * L, 0.3 * r);
-    const tip = hasChildren[i] ? null : new THREE.Mesh(unitSphere, material(0x3b4350));
+    const tip = hasChildren[i] || hasAttachments[i] ? null : new THREE.Mesh(unitSphere, material(0x3b4350));
     if (tip) tip.scale.setScalar(1.6 * r);
     [link, slide, marker, axisArrow, tip].forEach((o) => o && scene.add(o));
     return { link, slide, marker, axisArrow, tip };
+  });
+  // Links from a body's origin to its frames (DH link ends and tool, URDF fixed links); a sphere
+  // marks the ends on bodies that carry no other joint, and tools.
+  const extras = data.attachments.map((f) => {
+    const link = new THREE.Mesh(unitCylinder, linkMaterial);
+    const leaf = f.kind === 'tool' || (f.body >= 0 && !hasChildren[f.body]);
+    const end = leaf ? new THREE.Mesh(unitSphere, material(f.kind === 'tool' ? 0xe0a000 : 0x3b4350)) : null;
+    if (end) end.scale.setScalar((f.kind === 'tool' ? 1.3 : 1.6) * r);
+    [link, end].forEach((o) => o && scene.add(o));
+    return { link, end, point: new THREE.Vector3() };
   });
 
   const a = new THREE.Vector3();
@@ -115,7 +131,7 @@
   const jointOrigin = new THREE.Vector3();
   const axis = new THREE.Vector3();
   function pose(f) {
-    const o = f * n * 9;
+    const o = f * stride;
     for (let i = 0; i < n; i++) {
       const k = o + 9 * i;
       const fr = data.frames;
@@ -132,6 +148,14 @@
       p.axisArrow.position.copy(jointOrigin);
       p.axisArrow.quaternion.setFromUnitVectors(Y, axis);
       if (p.tip) p.tip.position.copy(bodyOrigins[i]);
+    }
+    for (let k = 0; k < m; k++) {
+      const c = o + 9 * n + 3 * k;
+      const e = extras[k];
+      e.point.set(data.frames[c], data.frames[c + 1], data.frames[c + 2]);
+      const body = data.attachments[k].body;
+      span(e.link, body >= 0 ? bodyOrigins[body] : origin, e.point, 0.85 * r);
+      if (e.end) e.end.position.copy(e.point);
     }
   }
 
@@ -254,9 +278,13 @@
     }
     return lo;
   }
+  // Drawn only when something changed: a new frame, the camera moved, the window resized.
+  let dirty = true;
+  controls.addEventListener('change', () => { dirty = true; });
   function show(f) {
     if (f === frame) return;
     frame = f;
+    dirty = true;
     pose(f);
     slider.value = String(f);
     timeLabel.textContent = `t = ${data.t[f].toFixed(3)} s`;
@@ -299,6 +327,7 @@
     renderer.setSize(w, h, false);
     camera.aspect = w / h;
     camera.updateProjectionMatrix();
+    dirty = true;
   }
   window.addEventListener('resize', resize);
   resize();
@@ -311,12 +340,15 @@
     }
     last = now;
     show(frameAt(playTime));
-    renderer.render(scene, camera);
-    if (document.body.dataset.ready !== '1') document.body.dataset.ready = '1';
+    if (dirty) {
+      renderer.render(scene, camera);
+      dirty = false;
+    }
     requestAnimationFrame(tick);
   }
   show(frameAt(playTime));
   renderer.render(scene, camera);
+  dirty = false;
   document.body.dataset.ready = '1';
   requestAnimationFrame(tick);
   window.rodynViewer = { seek, frames: F, get frame() { return frame; } };
