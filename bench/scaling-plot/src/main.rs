@@ -11,9 +11,11 @@
 //!
 //! Options: `--criterion DIR` (default `$CARGO_TARGET_DIR/criterion`, else the workspace's
 //! `target/criterion`), `--out FILE.png` (default `bench/results/scaling.png` of the workspace),
-//! `--markdown FILE` (also write the table there), `--fit-min N` (fit over n ≥ N, default 16),
-//! `--font FILE.ttf` (or `RODYN_PLOT_FONT`; default: DejaVu Sans / Liberation Sans from the usual
-//! system folders, then `fc-match sans-serif`).
+//! `--markdown FILE` (also write the table there), `--fit-min N` (fit over n ≥ N, default 16).
+//!
+//! Text is drawn with DejaVu Sans, embedded in the binary — the font file `rodyn plot` ships
+//! (`crates/rodyn-cli/assets/fonts`, Bitstream Vera licence) — through plotters' `ab_glyph`
+//! support: no system font is needed.
 //!
 //! The value per (algorithm, n) is criterion's median of the per-iteration times (the bench
 //! measures thread CPU time).
@@ -32,8 +34,10 @@ struct Args {
     out: PathBuf,
     markdown: Option<PathBuf>,
     fit_min: usize,
-    font: Option<PathBuf>,
 }
+
+/// DejaVu Sans 2.37, the font of `rodyn plot` (licence beside it).
+const FONT: &[u8] = include_bytes!("../../../crates/rodyn-cli/assets/fonts/DejaVuSans.ttf");
 
 fn workspace_root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
@@ -49,7 +53,6 @@ fn parse_args() -> Result<Args> {
         out: root.join("bench/results/scaling.png"),
         markdown: None,
         fit_min: 16,
-        font: std::env::var_os("RODYN_PLOT_FONT").map(PathBuf::from),
     };
     let mut it = std::env::args().skip(1);
     while let Some(a) = it.next() {
@@ -63,11 +66,8 @@ fn parse_args() -> Result<Args> {
                     .parse()
                     .context("--fit-min: expected a positive integer")?
             }
-            "--font" => args.font = Some(value("a .ttf file")?.into()),
             "-h" | "--help" => {
-                println!(
-                    "usage: scaling-plot [--criterion DIR] [--out FILE.png] [--markdown FILE] [--fit-min N] [--font FILE.ttf]"
-                );
+                println!("usage: scaling-plot [--criterion DIR] [--out FILE.png] [--markdown FILE] [--fit-min N]");
                 std::process::exit(0);
             }
             _ => bail!("unknown argument `{a}` (see --help)"),
@@ -238,49 +238,10 @@ fn fmt_ns(t: f64) -> String {
     }
 }
 
-/// A TrueType font for the labels, registered with plotters as "sans-serif".
-fn register_font(explicit: Option<&Path>) -> Result<()> {
-    let mut candidates: Vec<PathBuf> = explicit.map(Path::to_path_buf).into_iter().collect();
-    if explicit.is_none() {
-        for p in [
-            "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",
-            "/usr/share/fonts/TTF/DejaVuSans.ttf",
-            "/usr/share/fonts/dejavu/DejaVuSans.ttf",
-            "/usr/share/fonts/dejavu-sans-fonts/DejaVuSans.ttf",
-            "/usr/share/fonts/truetype/liberation/LiberationSans-Regular.ttf",
-            "/usr/share/fonts/liberation-sans/LiberationSans-Regular.ttf",
-            "/Library/Fonts/Arial.ttf",
-            "/System/Library/Fonts/Supplemental/Arial.ttf",
-        ] {
-            candidates.push(p.into());
-        }
-        if let Ok(out) = std::process::Command::new("fc-match")
-            .args(["-f", "%{file}", "sans-serif"])
-            .output()
-        {
-            let p = String::from_utf8_lossy(&out.stdout).trim().to_string();
-            if !p.is_empty() {
-                candidates.push(p.into());
-            }
-        }
-    }
-    for p in &candidates {
-        if let Ok(bytes) = std::fs::read(p) {
-            let bytes: &'static [u8] = Box::leak(bytes.into_boxed_slice());
-            if plotters::style::register_font("sans-serif", FontStyle::Normal, bytes).is_ok() {
-                return Ok(());
-            }
-        }
-    }
-    bail!(
-        "no usable TrueType font (tried {}): pass --font FILE.ttf or set RODYN_PLOT_FONT \
-         (on Debian: apt-get install fonts-dejavu-core)",
-        candidates
-            .iter()
-            .map(|p| p.display().to_string())
-            .collect::<Vec<_>>()
-            .join(", ")
-    )
+/// The embedded font, registered with plotters as "sans-serif".
+fn register_font() -> Result<()> {
+    plotters::style::register_font("sans-serif", FontStyle::Normal, FONT)
+        .map_err(|_| anyhow::anyhow!("the embedded font (DejaVu Sans) could not be loaded"))
 }
 
 fn plot(series: &Series, fit_min: usize, out: &Path) -> Result<()> {
@@ -385,9 +346,55 @@ fn main() -> Result<()> {
     if let Some(md) = &args.markdown {
         std::fs::write(md, &text).with_context(|| format!("{}: cannot write", md.display()))?;
     }
-    register_font(args.font.as_deref())?;
+    register_font()?;
     plot(&series, args.fit_min, &args.out)?;
     let shown = std::fs::canonicalize(&args.out).unwrap_or(args.out);
     println!("plot: {}", shown.display());
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// t = c n^2 for rnea and c n^3 for lagrange_euler: the fit recovers the exponents.
+    fn synthetic() -> Series {
+        let mut s = Series::new();
+        for n in [2usize, 4, 8, 16, 32, 64] {
+            s.entry("rnea".into()).or_default().insert(n, 30.0 * (n as f64).powi(2));
+            s.entry("lagrange_euler".into())
+                .or_default()
+                .insert(n, 5.0 * (n as f64).powi(3));
+        }
+        s
+    }
+
+    #[test]
+    fn exponents_of_power_laws() {
+        let s = synthetic();
+        assert!((exponent(&s["rnea"], 16).unwrap() - 2.0).abs() < 1e-12);
+        assert!((exponent(&s["lagrange_euler"], 4).unwrap() - 3.0).abs() < 1e-12);
+        assert_eq!(exponent(&s["rnea"], 64), None);
+        let t = table(&s, 16);
+        assert!(t.contains("**3.00**") && t.contains("**2.00**"), "{t}");
+    }
+
+    #[test]
+    fn the_plot_is_drawn_with_the_embedded_font() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("scaling.png");
+        register_font().unwrap();
+        plot(&synthetic(), 16, &out).unwrap();
+        let decoder = png::Decoder::new(std::fs::File::open(&out).unwrap());
+        let mut reader = decoder.read_info().unwrap();
+        let mut buf = vec![0; reader.output_buffer_size()];
+        let info = reader.next_frame(&mut buf).unwrap();
+        assert_eq!((info.width, info.height), (1200, 860));
+        // Text was drawn: dark pixels in the caption band (the lines are below it).
+        let channels = info.color_type.samples();
+        let dark = (0..50 * 1200)
+            .filter(|&i| buf[i * channels..i * channels + 3].iter().all(|&c| c < 100))
+            .count();
+        assert!(dark > 500, "no caption text: {dark} dark pixels");
+    }
 }
