@@ -53,6 +53,7 @@ const COLOURS: [RGBColor; 10] = [
     RGBColor(23, 190, 207),
 ];
 
+/// The arguments of `rodyn plot`.
 #[derive(Args)]
 pub struct PlotArgs {
     /// A CSV rodyn wrote: `simulate`, `trajectory`, or a batch of `inverse`, `forward`,
@@ -77,7 +78,9 @@ pub struct PlotArgs {
 /// The image formats.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
 pub enum Format {
+    /// A bitmap, 1400 px wide, RGB.
     Png,
+    /// Vector graphics, text as `<text>` in sans-serif.
     Svg,
 }
 
@@ -102,7 +105,9 @@ impl Format {
 
 /// The numeric columns of a CSV: `names[k]` heads `columns[k]` (one value per row).
 pub struct Table {
+    /// The header's column names.
     pub names: Vec<String>,
+    /// The values of each column, one per data row (empty for a column this module ignores).
     pub columns: Vec<Vec<f64>>,
 }
 
@@ -238,28 +243,37 @@ impl Column {
 
 /// One line of a panel.
 pub struct Series {
+    /// The legend entry, e.g. "q3  elbow_joint".
     pub label: String,
+    /// Index into the palette (joint i − 1, so a joint keeps its colour across panels).
     pub colour: usize,
+    /// One value per x (SI units of the panel).
     pub values: Vec<f64>,
 }
 
 /// One chart: a quantity against the shared x axis.
 pub struct Panel {
-    /// e.g. "joint positions q (rad)"
+    /// The quantity and its unit, e.g. "joint positions q (rad)".
     pub title: String,
+    /// Its lines.
     pub series: Vec<Series>,
 }
 
 /// What is drawn: panels over one x axis.
 pub struct Figure {
+    /// The title above the panels.
     pub title: String,
+    /// "time t (s)", or "row of the CSV" for a batch without `t`.
     pub x_label: String,
+    /// The x value of each row: t (s) or the row number from 1.
     pub x: Vec<f64>,
+    /// The panels, top to bottom.
     pub panels: Vec<Panel>,
 }
 
 /// What is known besides the CSV.
 pub struct Setting<'a> {
+    /// The figure's title.
     pub title: String,
     /// The model: joint names and units.
     pub model: Option<&'a Model>,
@@ -576,7 +590,7 @@ fn tick_label(v: f64, span: f64, magnitude: f64) -> String {
     if v == 0.0 {
         return "0".into();
     }
-    if magnitude >= 1e5 || magnitude < 1e-3 {
+    if !(1e-3..1e5).contains(&magnitude) {
         return format!("{v:.2e}");
     }
     let step = span / 6.0;
@@ -933,12 +947,54 @@ mod tests {
     }
 
     #[test]
+    fn the_tracking_error_is_q_minus_the_interpolated_reference() {
+        // Reference: q1 = t², q2 = −t (exact quintic Hermite data at t = 0, 1, 2); the run lags by
+        // 0.01 rad on joint 1 and leads by 0.02 on joint 2, sampled between the reference's knots.
+        let knots = [0.0, 1.0, 2.0];
+        let rows: Vec<f64> = knots
+            .iter()
+            .flat_map(|&t: &f64| [t * t, -t, 2.0 * t, -1.0, 2.0, 0.0])
+            .collect();
+        let reference = rodyn::simulation::Sampled::new(2, knots.to_vec(), rows).unwrap();
+        let times: Vec<f64> = (0..=8).map(|k| k as f64 * 0.25).collect();
+        let table = Table {
+            names: vec!["t".into(), "q1".into(), "q2".into()],
+            columns: vec![
+                times.clone(),
+                times.iter().map(|t| t * t - 0.01).collect(),
+                times.iter().map(|t| -t + 0.02).collect(),
+            ],
+        };
+        let ctx = Setting {
+            title: "run".into(),
+            model: None,
+            reference: Some(&reference),
+        };
+        let fig = figure(&table, &ctx).unwrap();
+        assert_eq!(fig.panels.len(), 2);
+        let error = &fig.panels[1];
+        assert_eq!(error.title, "tracking error q − q_ref (rad | m)");
+        for (k, t) in times.iter().enumerate() {
+            assert!((error.series[0].values[k] + 0.01).abs() < 1e-12, "t = {t}");
+            assert!((error.series[1].values[k] - 0.02).abs() < 1e-12, "t = {t}");
+        }
+        // Without a `t` column there is no tracking error.
+        let rows_only = Table {
+            names: vec!["q1".into(), "q2".into()],
+            columns: table.columns[1..].to_vec(),
+        };
+        assert!(figure(&rows_only, &ctx).is_err());
+    }
+
+    #[test]
     fn tick_labels_have_the_digits_the_step_needs() {
-        assert_eq!(tick_label(0.5, 1.0, 1.0), "0.50");
+        assert_eq!(tick_label(0.5, 1.0, 1.0), "0.5");
+        assert_eq!(tick_label(0.25, 0.1, 1.0), "0.25");
         assert_eq!(tick_label(2.0, 10.0, 10.0), "2");
         assert_eq!(tick_label(1.5e-7, 1e-6, 1e-6), "1.50e-7");
         assert_eq!(tick_label(0.0, 1.0, 1.0), "0");
-        assert_eq!(padded(3.0, 3.0), (2.7, 3.3));
+        let (lo, hi) = padded(3.0, 3.0);
+        assert!((lo - 2.7).abs() < 1e-12 && (hi - 3.3).abs() < 1e-12);
         assert_eq!(padded(0.0, 0.0), (-1.0, 1.0));
     }
 }

@@ -34,6 +34,7 @@ const VIEWER: &str = include_str!("../assets/viewer/viewer.js");
 /// At most this many samples go into a page.
 pub const MAX_FRAMES: usize = 1500;
 
+/// The arguments of `rodyn view`.
 #[derive(Args)]
 pub struct ViewArgs {
     #[arg(help = crate::MODEL_HELP)]
