@@ -1,8 +1,7 @@
-// The parts of three.js the rodyn viewer uses, bundled as one script that sets `window.THREE`.
+// The parts of three.js the rodyn viewer uses (assets/viewer/viewer.js), bundled by build.sh into
+// one classic script that defines the global `THREE`.
 export {
-  AmbientLight, ArrowHelper, AxesHelper, BoxGeometry, BufferGeometry, Color, CylinderGeometry,
-  DirectionalLight, Float32BufferAttribute, GridHelper, Group, HemisphereLight, Line, LineBasicMaterial,
-  LineSegments, Matrix4, Mesh, MeshPhongMaterial, PerspectiveCamera, Quaternion, Scene, SphereGeometry,
-  Vector3, WebGLRenderer,
+  BoxGeometry, Color, CylinderGeometry, DirectionalLight, GridHelper, Group, HemisphereLight, Mesh,
+  MeshPhongMaterial, PerspectiveCamera, Scene, SphereGeometry, Vector3, WebGLRenderer,
 } from 'three';
 export { OrbitControls } from 'three/examples/jsm/controls/OrbitControls.js';
