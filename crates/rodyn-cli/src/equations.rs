@@ -5,7 +5,7 @@
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use nalgebra::Matrix4;
-use rodyn::symbolic::codegen::{generate, Lang};
+use rodyn::symbolic::codegen::{generate, Form, Lang};
 use rodyn::symbolic::print::{Printer, Style};
 use rodyn::symbolic::{derive_with, Equations, Expr, HMethod, ParamMode, Wanted};
 use serde_json::{json, Value};
@@ -31,6 +31,18 @@ pub struct EquationsArgs {
     /// Show the derivation: ⁰T_i, Q_j, U_ij, U_ijk, J_i, then D_ic, h_icd, C_i (text)
     #[arg(long)]
     steps: bool,
+    /// Generated code (--format rust|c): each function from the closed form, from the customized
+    /// Newton–Euler recursion on the model's numbers, or from whichever needs fewer operations
+    #[arg(long, value_enum, default_value = "best")]
+    form: CodeForm,
+}
+
+#[derive(Copy, Clone, ValueEnum, PartialEq, Eq, Debug)]
+enum CodeForm {
+    Best,
+    Closed,
+    #[value(name = "newton-euler")]
+    NewtonEuler,
 }
 
 #[derive(Copy, Clone, ValueEnum, PartialEq, Eq, Debug)]
@@ -134,13 +146,25 @@ pub fn run(w: &mut dyn Write, a: &EquationsArgs) -> Result<()> {
             Format::Json => serde_json::to_string_pretty(&to_json(&eq, a.what, a.params))? + "\n",
             Format::Rust | Format::C => {
                 let lang = if a.format == Format::Rust { Lang::Rust } else { Lang::C };
-                let g = generate(&eq, lang, a.what == What::All);
+                let form = match a.form {
+                    CodeForm::Best => Form::Best,
+                    CodeForm::Closed => Form::ClosedForm,
+                    CodeForm::NewtonEuler => Form::NewtonEuler,
+                };
+                let g = generate(&eq, &model, lang, a.what == What::All, form);
                 let mut report = String::new();
-                for (name, o) in &g.functions {
+                let count = |o: &rodyn::symbolic::codegen::OpCount| {
+                    format!("{} mul, {} add, {} neg, {} sin/cos", o.mul, o.add, o.neg, o.trig)
+                };
+                for f in &g.functions {
                     let _ = writeln!(
                         report,
-                        "operations: {name}: {} mul, {} add, {} neg, {} sin/cos",
-                        o.mul, o.add, o.neg, o.trig
+                        "operations: {}: {} (from the {}; closed form {}; Newton–Euler {})",
+                        f.name,
+                        count(&f.ops),
+                        f.form.name(),
+                        count(&f.closed_form),
+                        count(&f.newton_euler)
                     );
                 }
                 let _ = write!(std::io::stderr(), "{report}");

@@ -265,7 +265,8 @@ fn bad_input_fails_cleanly() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("this model's numbers are used"));
 }
 
-/// The generated Rust and C (τ, M, h, g), compiled with rustc and cc, against RNEA, CRBA,
+/// The generated Rust and C (τ, M, h, g), from the closed form and from the customized
+/// Newton–Euler recursion, compiled with rustc and cc, against RNEA, CRBA,
 /// nonlinear_effects − gravity and gravity, to 1e-12 relative, on random states, for every bundled
 /// model but the Panda (minutes to derive in a debug build) — a prismatic one (scara) included —
 /// and the two Puma 560 tables.
@@ -301,10 +302,17 @@ fn generated_rust_and_c_match_the_numeric_engines() {
             .map(|s| s.iter().map(|x| format!("{x:.17e}")).collect::<Vec<_>>().join(" ") + "\n")
             .collect();
         let mut outputs = vec![];
-        // Rust
-        let code = ok(&["equations", spec, "--format", "rust", "--what", "all"]);
-        assert!(code.contains("// operations: tau:"), "operation counts are reported");
-        let main = format!(
+        for form in ["closed", "newton-euler"] {
+            // Rust
+            let code = ok(&["equations", spec, "--format", "rust", "--what", "all", "--form", form]);
+            assert!(code.contains("// operations: tau:"), "operation counts are reported");
+            let from = if form == "closed" {
+                "from the closed form"
+            } else {
+                "from the Newton–Euler"
+            };
+            assert_eq!(code.matches(from).count(), 4, "{spec}: every function {from}");
+            let main = format!(
             "{code}\nfn main() {{\n    use std::io::BufRead;\n    for line in std::io::stdin().lock().lines() {{\n        \
              let v: Vec<f64> = line.unwrap().split_whitespace().map(|x| x.parse().unwrap()).collect();\n        \
              let q: [f64; {n}] = v[0..{n}].try_into().unwrap();\n        let qd: [f64; {n}] = v[{n}..{n2}].try_into().unwrap();\n        \
@@ -314,25 +322,25 @@ fn generated_rust_and_c_match_the_numeric_engines() {
             n2 = 2 * n,
             n3 = 3 * n
         );
-        let src = dir.path().join("gen.rs");
-        std::fs::write(&src, main).unwrap();
-        let bin = dir.path().join("gen_rs");
-        let o = Command::new("rustc")
-            .args(["--edition", "2021", "-C", "opt-level=1", "-o"])
-            .arg(&bin)
-            .arg(&src)
-            .output()
-            .expect("rustc");
-        assert!(
-            o.status.success(),
-            "{spec}: rustc failed: {}",
-            String::from_utf8_lossy(&o.stderr)
-        );
-        outputs.push(("rust", run_with_input(&bin, &input)));
-        // C
-        if cc {
-            let code = ok(&["equations", spec, "--format", "c", "--what", "all"]);
-            let main = format!(
+            let src = dir.path().join("gen.rs");
+            std::fs::write(&src, main).unwrap();
+            let bin = dir.path().join("gen_rs");
+            let o = Command::new("rustc")
+                .args(["--edition", "2021", "-C", "opt-level=1", "-o"])
+                .arg(&bin)
+                .arg(&src)
+                .output()
+                .expect("rustc");
+            assert!(
+                o.status.success(),
+                "{spec}: rustc failed: {}",
+                String::from_utf8_lossy(&o.stderr)
+            );
+            outputs.push((format!("rust {form}"), run_with_input(&bin, &input)));
+            // C
+            if cc {
+                let code = ok(&["equations", spec, "--format", "c", "--what", "all", "--form", form]);
+                let main = format!(
                 "#include <stdio.h>\n{code}\nint main(void) {{\n    double v[{n3}], out[{len}];\n    for (;;) {{\n        \
                  for (int k = 0; k < {n3}; k++) if (scanf(\"%lf\", &v[k]) != 1) return 0;\n        \
                  rodyn_tau(v, v + {n}, v + {n2}, out);\n        rodyn_mass_matrix(v, out + {n});\n        \
@@ -343,22 +351,23 @@ fn generated_rust_and_c_match_the_numeric_engines() {
                 nn = n * n,
                 len = 3 * n + n * n
             );
-            let src = dir.path().join("gen.c");
-            std::fs::write(&src, main).unwrap();
-            let bin = dir.path().join("gen_c");
-            let o = Command::new("cc")
-                .args(["-O1", "-std=c99", "-o"])
-                .arg(&bin)
-                .arg(&src)
-                .arg("-lm")
-                .output()
-                .expect("cc");
-            assert!(
-                o.status.success(),
-                "{spec}: cc failed: {}",
-                String::from_utf8_lossy(&o.stderr)
-            );
-            outputs.push(("c", run_with_input(&bin, &input)));
+                let src = dir.path().join("gen.c");
+                std::fs::write(&src, main).unwrap();
+                let bin = dir.path().join("gen_c");
+                let o = Command::new("cc")
+                    .args(["-O1", "-std=c99", "-o"])
+                    .arg(&bin)
+                    .arg(&src)
+                    .arg("-lm")
+                    .output()
+                    .expect("cc");
+                assert!(
+                    o.status.success(),
+                    "{spec}: cc failed: {}",
+                    String::from_utf8_lossy(&o.stderr)
+                );
+                outputs.push((format!("c {form}"), run_with_input(&bin, &input)));
+            }
         }
         // The reference: the model as the derivation reads it (rotation entries within 1e-9 of
         // 0 or ±1 exact, which `rodyn equations` notes; UR5 and Kinova change by < 5e-12).

@@ -1,9 +1,11 @@
 //! Code generation: self-contained Rust or C functions computing τ(q, q̇, q̈) and, on request,
 //! M(q) (row-major), h(q, q̇) = C(q, q̇) q̇ and g(q) from the closed-form expressions.
 //!
-//! τ is generated from whichever of two forms needs fewer operations: the expanded τ_i, or
-//! Σ_c D_ic q̈_c + Σ_{c≤d} (2 − δ_cd) h_icd q̇_c q̇_d + C_i with each coefficient computed once.
-//! Each expression is turned into a multivariate Horner scheme (greedily factoring out the
+//! Each function is generated from whichever of two forms needs fewer operations ([`Form`]):
+//! the closed form — for τ the cheaper of the expanded τ_i and
+//! Σ_c D_ic q̈_c + Σ_{c≤d} (2 − δ_cd) h_icd q̇_c q̇_d + C_i with each coefficient computed once —
+//! or the customized Newton–Euler recursion of [`super::newton_euler`](mod@super::newton_euler),
+//! unrolled on the model's numbers. Each closed-form expression is turned into a multivariate Horner scheme (greedily factoring out the
 //! variable present in most terms: p = v·p₁ + p₀, recursively), into one expression graph per
 //! function whose nodes are hash-consed — so a subexpression shared by several terms or outputs
 //! (common-subexpression elimination) is computed once — and sin q_j, cos q_j are computed once
@@ -49,24 +51,8 @@ impl OpCount {
     }
 }
 
-/// Generated code and its operation counts, per function and in total.
-#[derive(Clone, Debug)]
-pub struct Generated {
-    /// The source text.
-    pub code: String,
-    /// (function name, operations) for each function.
-    pub functions: Vec<(String, OpCount)>,
-}
-
-impl Generated {
-    /// Operations of all functions together.
-    pub fn total(&self) -> OpCount {
-        self.functions.iter().fold(OpCount::default(), |a, (_, o)| a.plus(*o))
-    }
-}
-
 #[derive(Clone, Debug, PartialEq, Eq, Hash)]
-enum Node {
+pub(super) enum Node {
     Const(u64),
     /// An input array element: 0 q, 1 qd, 2 qdd; index.
     Input(u8, usize),
@@ -78,17 +64,19 @@ enum Node {
     Neg(usize),
 }
 
+/// The expression graph of one generated function: hash-consed nodes (a repeated subexpression
+/// is one node: common-subexpression elimination), with constants folded and the operations
+/// with 0 and ±1 simplified as they are built (x·0 = 0, x·1 = x, x·(−1) = −x, x + 0 = x,
+/// −(a − b) = b − a, a + (−b) = a − b, ...), so code written for the general case costs only
+/// what the model's numbers need.
 #[derive(Default)]
-struct Dag {
+pub(super) struct Dag {
     nodes: Vec<Node>,
     index: HashMap<Node, usize>,
 }
 
 impl Dag {
     fn intern(&mut self, n: Node) -> usize {
-        if let Some(&k) = self.index.get(&n) {
-            return k;
-        }
         // Commutative operations are stored in one order, so a·b and b·a are one node.
         let n = match n {
             Node::Add(a, b) if a > b => Node::Add(b, a),
@@ -102,8 +90,22 @@ impl Dag {
         self.index.insert(n, self.nodes.len() - 1);
         self.nodes.len() - 1
     }
-    fn constant(&mut self, x: f64) -> usize {
+    /// The constant `x` (−0 is 0).
+    pub(super) fn constant(&mut self, x: f64) -> usize {
+        let x = if x == 0.0 { 0.0 } else { x };
         self.intern(Node::Const(x.to_bits()))
+    }
+    /// An input: `array` 0 q, 1 q̇, 2 q̈; element `j`.
+    pub(super) fn input(&mut self, array: u8, j: usize) -> usize {
+        self.intern(Node::Input(array, j))
+    }
+    /// sin q_j.
+    pub(super) fn sin(&mut self, j: usize) -> usize {
+        self.intern(Node::Sin(j))
+    }
+    /// cos q_j.
+    pub(super) fn cos(&mut self, j: usize) -> usize {
+        self.intern(Node::Cos(j))
     }
     fn value(&self, k: usize) -> Option<f64> {
         match self.nodes[k] {
@@ -111,26 +113,110 @@ impl Dag {
             _ => None,
         }
     }
-    fn mul(&mut self, a: usize, b: usize) -> usize {
-        match (self.value(a), self.value(b)) {
-            (Some(1.0), _) => b,
-            (_, Some(1.0)) => a,
-            (Some(-1.0), _) => self.intern(Node::Neg(b)),
-            (_, Some(-1.0)) => self.intern(Node::Neg(a)),
-            _ => self.intern(Node::Mul(a, b)),
+    fn negated(&self, k: usize) -> Option<usize> {
+        match self.nodes[k] {
+            Node::Neg(x) => Some(x),
+            _ => None,
         }
     }
-    fn add(&mut self, a: usize, b: usize) -> usize {
-        match (&self.nodes[a], &self.nodes[b]) {
-            (_, Node::Neg(y)) => {
-                let y = *y;
-                self.intern(Node::Sub(a, y))
+    /// Evaluates node `k` (and what it needs) at (q, q̇, q̈): a check of the graph itself.
+    #[cfg(test)]
+    pub(super) fn eval(&self, k: usize, x: [&[f64]; 3], memo: &mut HashMap<usize, f64>) -> f64 {
+        if let Some(&v) = memo.get(&k) {
+            return v;
+        }
+        let v = match self.nodes[k] {
+            Node::Const(b) => f64::from_bits(b),
+            Node::Input(a, j) => x[a as usize][j],
+            Node::Sin(j) => x[0][j].sin(),
+            Node::Cos(j) => x[0][j].cos(),
+            Node::Add(a, b) => self.eval(a, x, memo) + self.eval(b, x, memo),
+            Node::Sub(a, b) => self.eval(a, x, memo) - self.eval(b, x, memo),
+            Node::Mul(a, b) => self.eval(a, x, memo) * self.eval(b, x, memo),
+            Node::Neg(a) => -self.eval(a, x, memo),
+        };
+        memo.insert(k, v);
+        v
+    }
+    /// −a.
+    pub(super) fn neg(&mut self, a: usize) -> usize {
+        if let Some(x) = self.value(a) {
+            return self.constant(-x);
+        }
+        match self.nodes[a] {
+            Node::Neg(x) => x,
+            Node::Sub(x, y) => self.intern(Node::Sub(y, x)),
+            _ => self.intern(Node::Neg(a)),
+        }
+    }
+    /// a·b.
+    pub(super) fn mul(&mut self, a: usize, b: usize) -> usize {
+        match (self.value(a), self.value(b)) {
+            (Some(x), Some(y)) => return self.constant(x * y),
+            (Some(0.0), _) | (_, Some(0.0)) => return self.constant(0.0),
+            (Some(1.0), _) => return b,
+            (_, Some(1.0)) => return a,
+            (Some(x), _) if x < 0.0 => {
+                let k = self.constant(-x);
+                let p = self.mul(k, b);
+                return self.neg(p);
             }
-            (Node::Neg(x), _) => {
-                let x = *x;
-                self.intern(Node::Sub(b, x))
+            (_, Some(y)) if y < 0.0 => {
+                let k = self.constant(-y);
+                let p = self.mul(a, k);
+                return self.neg(p);
             }
-            _ => self.intern(Node::Add(a, b)),
+            _ => {}
+        }
+        match (self.negated(a), self.negated(b)) {
+            (Some(x), Some(y)) => self.mul(x, y),
+            (Some(x), None) => {
+                let p = self.mul(x, b);
+                self.neg(p)
+            }
+            (None, Some(y)) => {
+                let p = self.mul(a, y);
+                self.neg(p)
+            }
+            (None, None) => self.intern(Node::Mul(a, b)),
+        }
+    }
+    /// a + b.
+    pub(super) fn add(&mut self, a: usize, b: usize) -> usize {
+        match (self.value(a), self.value(b)) {
+            (Some(x), Some(y)) => return self.constant(x + y),
+            (Some(0.0), _) => return b,
+            (_, Some(0.0)) => return a,
+            _ => {}
+        }
+        match (self.negated(a), self.negated(b)) {
+            (Some(x), Some(y)) => {
+                let s = self.add(x, y);
+                self.neg(s)
+            }
+            (None, Some(y)) => self.sub(a, y),
+            (Some(x), None) => self.sub(b, x),
+            (None, None) => self.intern(Node::Add(a, b)),
+        }
+    }
+    /// a − b.
+    pub(super) fn sub(&mut self, a: usize, b: usize) -> usize {
+        match (self.value(a), self.value(b)) {
+            (Some(x), Some(y)) => return self.constant(x - y),
+            (Some(0.0), _) => return self.neg(b),
+            (_, Some(0.0)) => return a,
+            _ => {}
+        }
+        if a == b {
+            return self.constant(0.0);
+        }
+        match (self.negated(a), self.negated(b)) {
+            (_, Some(y)) => self.add(a, y),
+            (Some(x), None) => {
+                let s = self.add(x, b);
+                self.neg(s)
+            }
+            (None, None) => self.intern(Node::Sub(a, b)),
         }
     }
 }
@@ -139,11 +225,11 @@ impl Dag {
 fn leaf(dag: &mut Dag, eq: &Equations, v: Var) -> usize {
     let s = eq.symbols.of(v);
     match (s.role, v.kind()) {
-        (Role::Angle(j), VarKind::Sin) => dag.intern(Node::Sin(j)),
-        (Role::Angle(j), VarKind::Cos) => dag.intern(Node::Cos(j)),
-        (Role::Angle(j), VarKind::Plain) | (Role::Displacement(j), _) => dag.intern(Node::Input(0, j)),
-        (Role::Rate(j), _) => dag.intern(Node::Input(1, j)),
-        (Role::Accel(j), _) => dag.intern(Node::Input(2, j)),
+        (Role::Angle(j), VarKind::Sin) => dag.sin(j),
+        (Role::Angle(j), VarKind::Cos) => dag.cos(j),
+        (Role::Angle(j), VarKind::Plain) | (Role::Displacement(j), _) => dag.input(0, j),
+        (Role::Rate(j), _) => dag.input(1, j),
+        (Role::Accel(j), _) => dag.input(2, j),
         // Numeric parameters only: a named parameter takes its model value.
         (Role::Param { .. }, VarKind::Plain) => dag.constant(s.value),
         (Role::Param { .. }, VarKind::Sin) => dag.constant(s.value.sin()),
@@ -207,11 +293,11 @@ fn literal(x: f64) -> String {
     }
 }
 
-/// Emits one function: `inputs` the array parameters used, `outputs` the expressions.
-fn function(eq: &Equations, lang: Lang, name: &str, inputs: &[&str], out: &str, exprs: &[Expr]) -> (String, OpCount) {
+/// The graph of the closed-form expressions `exprs`, one root each.
+fn closed_form(eq: &Equations, exprs: &[Expr]) -> (Dag, Vec<usize>) {
     let mut dag = Dag::default();
     let roots: Vec<usize> = exprs.iter().map(|e| build(&mut dag, eq, e)).collect();
-    emit(eq, lang, name, inputs, out, dag, roots)
+    (dag, roots)
 }
 
 /// τ in its structured form: τ_i = Σ_c D_ic q̈_c + Σ_{c≤d} (2 − δ_cd) h_icd q̇_c q̇_d + C_i, each
@@ -244,7 +330,7 @@ fn structured_tau(eq: &Equations) -> (Dag, Vec<usize>) {
         };
         for c in 0..n {
             if let Some(k) = d[i][c] {
-                let qdd = dag.intern(Node::Input(2, c));
+                let qdd = dag.input(2, c);
                 let t = dag.mul(k, qdd);
                 add(&mut dag, &mut acc, t);
             }
@@ -255,7 +341,7 @@ fn structured_tau(eq: &Equations) -> (Dag, Vec<usize>) {
                 }
                 let h = if c == dd { h.clone() } else { h.scale(&two) };
                 let k = build(&mut dag, eq, &h);
-                let (a, b) = (dag.intern(Node::Input(1, c)), dag.intern(Node::Input(1, dd)));
+                let (a, b) = (dag.input(1, c), dag.input(1, dd));
                 let rates = dag.mul(a, b);
                 let t = dag.mul(k, rates);
                 add(&mut dag, &mut acc, t);
@@ -268,7 +354,7 @@ fn structured_tau(eq: &Equations) -> (Dag, Vec<usize>) {
 
 /// Emits a function computing the graph nodes `roots`.
 fn emit(
-    eq: &Equations,
+    n: usize,
     lang: Lang,
     name: &str,
     inputs: &[&str],
@@ -276,7 +362,6 @@ fn emit(
     dag: Dag,
     roots: Vec<usize>,
 ) -> (String, OpCount) {
-    let n = eq.n();
     // Nodes reachable from the outputs.
     let mut used = vec![false; dag.nodes.len()];
     let mut stack = roots.clone();
@@ -377,42 +462,131 @@ fn emit(
     (s, ops)
 }
 
-/// Generates τ (and with `all`, M row-major, h = C(q, q̇) q̇ and g) for `eq` (everything derived).
-pub fn generate(eq: &Equations, lang: Lang, all: bool) -> Generated {
+/// Which form generated code is built from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Form {
+    /// Per function, whichever of the two below needs fewer operations (mul + add + neg).
+    Best,
+    /// The closed-form expressions (for τ the cheaper of the expanded τ_i and the assembly of
+    /// D, h, C), as Horner schemes.
+    ClosedForm,
+    /// The customized Newton–Euler recursion on the model's numbers
+    /// ([`super::newton_euler`](mod@super::newton_euler)).
+    NewtonEuler,
+}
+
+impl Form {
+    /// "best", "closed form" or "Newton–Euler".
+    pub fn name(self) -> &'static str {
+        match self {
+            Form::Best => "best",
+            Form::ClosedForm => "closed form",
+            Form::NewtonEuler => "Newton–Euler",
+        }
+    }
+}
+
+/// One generated function: the form it was built from, its operations, and those of both forms.
+#[derive(Clone, Debug)]
+pub struct Function {
+    /// `tau`, `mass_matrix`, `h` or `gravity`.
+    pub name: String,
+    /// The form used ([`Form::ClosedForm`] or [`Form::NewtonEuler`]).
+    pub form: Form,
+    /// Operations of the emitted function.
+    pub ops: OpCount,
+    /// Operations from the closed form.
+    pub closed_form: OpCount,
+    /// Operations from the customized Newton–Euler recursion.
+    pub newton_euler: OpCount,
+}
+
+/// Generated code and its operation counts, per function.
+#[derive(Clone, Debug)]
+pub struct Generated {
+    /// The source text.
+    pub code: String,
+    /// The functions, in order.
+    pub functions: Vec<Function>,
+}
+
+impl Generated {
+    /// Operations of all functions together.
+    pub fn total(&self) -> OpCount {
+        self.functions.iter().fold(OpCount::default(), |a, f| a.plus(f.ops))
+    }
+}
+
+fn cost(o: &OpCount) -> usize {
+    o.mul + o.add + o.neg
+}
+
+/// Generates τ (and with `all`, M row-major, h = C(q, q̇) q̇ and g) for `eq` (everything
+/// derived) of `model`, each function from `form` (with [`Form::Best`], the cheaper one).
+pub fn generate(eq: &Equations, model: &crate::Model, lang: Lang, all: bool, form: Form) -> Generated {
+    use super::newton_euler::{newton_euler, Accel};
     let n = eq.n();
-    let mut code = String::new();
-    let mut functions = vec![];
-    let header = format!(
+    let mut code = format!(
         "// Generated by rodyn equations: {} ({n} joints). SI units: q rad or m, τ N·m or N.\n",
         eq.model
     );
-    code += &header;
     if lang == Lang::C {
         code += "#include <math.h>\n";
     }
-    let tau: Vec<Expr> = (0..n).map(|i| eq.tau(i)).collect();
-    // τ from whichever form needs fewer operations: the expanded τ_i, or D, h, C assembled.
-    let expanded = function(eq, lang, "tau", &["q", "qd", "qdd"], "tau", &tau);
-    let (dag, roots) = structured_tau(eq);
-    let structured = emit(eq, lang, "tau", &["q", "qd", "qdd"], "tau", dag, roots);
-    let cost = |o: &OpCount| o.mul + o.add + o.neg;
-    let (s, ops) = if cost(&structured.1) < cost(&expanded.1) {
-        structured
-    } else {
-        expanded
-    };
-    code.push('\n');
-    code += &s;
-    functions.push(("tau".to_string(), ops));
-    let mut push = |name: &str, inputs: &[&str], out: &str, exprs: &[Expr]| {
-        let (s, ops) = function(eq, lang, name, inputs, out, exprs);
+    let mut functions = vec![];
+    let mut push = |name: &str, inputs: &[&str], out: &str, closed: Vec<(Dag, Vec<usize>)>, ne: (Dag, Vec<usize>)| {
+        let closed = closed
+            .into_iter()
+            .map(|(dag, roots)| emit(n, lang, name, inputs, out, dag, roots))
+            .min_by_key(|(_, o)| cost(o))
+            .expect("a closed form");
+        let ne = emit(n, lang, name, inputs, out, ne.0, ne.1);
+        let use_ne = match form {
+            Form::Best => cost(&ne.1) < cost(&closed.1),
+            Form::ClosedForm => false,
+            Form::NewtonEuler => true,
+        };
+        let (chosen, ops) = if use_ne {
+            (Form::NewtonEuler, ne.1)
+        } else {
+            (Form::ClosedForm, closed.1)
+        };
         code.push('\n');
-        code += &s;
-        functions.push((name.to_string(), ops));
+        code += if use_ne { &ne.0 } else { &closed.0 };
+        functions.push(Function {
+            name: name.to_string(),
+            form: chosen,
+            ops,
+            closed_form: closed.1,
+            newton_euler: ne.1,
+        });
     };
+    let ne = |rates: bool, accel: Accel, gravity: bool| {
+        let mut dag = Dag::default();
+        let roots = newton_euler(&mut dag, model, rates, accel, gravity);
+        (dag, roots)
+    };
+    let tau: Vec<Expr> = (0..n).map(|i| eq.tau(i)).collect();
+    push(
+        "tau",
+        &["q", "qd", "qdd"],
+        "tau",
+        vec![closed_form(eq, &tau), structured_tau(eq)],
+        ne(true, Accel::Input, true),
+    );
     if all {
         let m: Vec<Expr> = (0..n * n).map(|k| eq.d[k / n][k % n].clone()).collect();
-        push("mass_matrix", &["q"], "m", &m);
+        // M by columns: column k is the Newton–Euler pass with q̈ = e_k; entry (i, c) is read
+        // from column max(i, c) (the rows of a column above its index need only the ancestors).
+        let mut dag = Dag::default();
+        let cols: Vec<Vec<usize>> = (0..n)
+            .map(|k| newton_euler(&mut dag, model, false, Accel::Unit(k), false))
+            .collect();
+        let roots: Vec<usize> = (0..n * n)
+            .map(|k| (k / n, k % n))
+            .map(|(i, c)| cols[i.max(c)][i.min(c)])
+            .collect();
+        push("mass_matrix", &["q"], "m", vec![closed_form(eq, &m)], (dag, roots));
         let h: Vec<Expr> = (0..n)
             .map(|i| {
                 let mut s = Expr::zero();
@@ -422,8 +596,20 @@ pub fn generate(eq: &Equations, lang: Lang, all: bool) -> Generated {
                 s
             })
             .collect();
-        push("h", &["q", "qd"], "h", &h);
-        push("gravity", &["q"], "g", &eq.c);
+        push(
+            "h",
+            &["q", "qd"],
+            "h",
+            vec![closed_form(eq, &h)],
+            ne(true, Accel::Zero, false),
+        );
+        push(
+            "gravity",
+            &["q"],
+            "g",
+            vec![closed_form(eq, &eq.c)],
+            ne(false, Accel::Zero, true),
+        );
     }
     Generated { code, functions }
 }

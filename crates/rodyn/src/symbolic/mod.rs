@@ -7,13 +7,17 @@
 //!   exact rationals, or named DH parameters).
 //! * [`derive`](mod@derive): D_ic, h_icd, C_i and τ_i of a model.
 //! * [`codegen`]: self-contained Rust or C functions for τ, M, h, g (Horner schemes, common
-//!   subexpressions computed once, sin/cos once), with their operation counts.
+//!   subexpressions computed once, sin/cos once), with their operation counts, each from the
+//!   closed form or from [`newton_euler`](mod@newton_euler), whichever is cheaper.
+//! * [`newton_euler`](mod@newton_euler): a customized Newton–Euler code generator (SYMORO's
+//!   method): the RNEA unrolled on the model's numbers, its zeros and ones exploited.
 //! * [`print`](mod@print): readable output (text, LaTeX, Python/SymPy) with the simplifications a reader
 //!   expects: collected coefficients, common factors pulled out, angle sums (c1 c2 − s1 s2 = c12).
 
 pub mod codegen;
 pub mod derive;
 pub mod expr;
+pub mod newton_euler;
 pub mod params;
 pub mod print;
 
