@@ -4,12 +4,11 @@
 
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
-use nalgebra::Matrix4;
-use rodyn::symbolic::codegen::{generate, Form, Lang};
+use rodyn::symbolic::codegen::Form;
+use rodyn::symbolic::document::{self as doc, shows, Request, What as W};
 use rodyn::symbolic::print::{Printer, Style};
-use rodyn::symbolic::{derive_with, Equations, Expr, HMethod, ParamMode, Wanted};
+use rodyn::symbolic::{Equations, Expr, ParamMode};
 use serde_json::{json, Value};
-use std::fmt::Write as _;
 use std::io::Write;
 
 /// `rodyn equations` arguments.
@@ -75,6 +74,18 @@ enum What {
     All,
 }
 
+impl From<What> for W {
+    fn from(w: What) -> W {
+        match w {
+            What::Tau => W::Tau,
+            What::D => W::D,
+            What::H => W::H,
+            What::C => W::C,
+            What::All => W::All,
+        }
+    }
+}
+
 /// Runs `rodyn equations`, writing to `w`.
 pub fn run(w: &mut dyn Write, a: &EquationsArgs) -> Result<()> {
     let model = rodyn::bundled::load_model(&a.model)?;
@@ -110,196 +121,40 @@ pub fn run(w: &mut dyn Write, a: &EquationsArgs) -> Result<()> {
             "--steps prints the derivation as text; it cannot be combined with --format rust|c"
         );
     }
-    let wanted = match (a.what, a.steps) {
-        _ if codegen => Wanted::ALL,
-        (_, true) | (What::Tau, _) | (What::All, _) => Wanted::ALL,
-        (What::D, _) => Wanted {
-            d: true,
-            h: false,
-            c: false,
+    let req = Request {
+        params: mode,
+        format: match a.format {
+            Format::Text | Format::Json => doc::Format::Text,
+            Format::Latex => doc::Format::Latex,
+            Format::Python => doc::Format::Python,
+            Format::Rust => doc::Format::Rust,
+            Format::C => doc::Format::C,
         },
-        (What::H, _) => Wanted {
-            d: false,
-            h: true,
-            c: false,
-        },
-        (What::C, _) => Wanted {
-            d: false,
-            h: false,
-            c: true,
+        what: a.what.into(),
+        steps: a.steps,
+        form: match a.form {
+            CodeForm::Best => Form::Best,
+            CodeForm::Closed => Form::ClosedForm,
+            CodeForm::NewtonEuler => Form::NewtonEuler,
         },
     };
-    // --steps shows h_icd as the lecture forms it, Σ_j Tr(U_jcd J_j U_jiᵀ); otherwise the
-    // (identical, faster) Christoffel symbols of D.
-    let method = if a.steps { HMethod::Traces } else { HMethod::Christoffel };
-    let eq = derive_with(&model, mode, dh, wanted, method)?;
+    let eq = doc::derive_for(&model, dh, &req)?;
     for note in &eq.setup.notes {
         let _ = writeln!(std::io::stderr(), "note: {}", crate::text::clean_line(note));
     }
-    let out = if a.steps {
-        steps(&eq, a.params)
+    let out = if a.format == Format::Json && !a.steps {
+        serde_json::to_string_pretty(&to_json(&eq, a.what.into(), mode))? + "\n"
     } else {
-        match a.format {
-            Format::Text => text(&eq, a.what, Style::Text, a.params),
-            Format::Python => text(&eq, a.what, Style::Python, a.params),
-            Format::Latex => latex(&eq, a.what, a.params),
-            Format::Json => serde_json::to_string_pretty(&to_json(&eq, a.what, a.params))? + "\n",
-            Format::Rust | Format::C => {
-                let lang = if a.format == Format::Rust { Lang::Rust } else { Lang::C };
-                let form = match a.form {
-                    CodeForm::Best => Form::Best,
-                    CodeForm::Closed => Form::ClosedForm,
-                    CodeForm::NewtonEuler => Form::NewtonEuler,
-                };
-                let g = generate(&eq, &model, lang, a.what == What::All, form);
-                let mut report = String::new();
-                let count = |o: &rodyn::symbolic::codegen::OpCount| {
-                    format!("{} mul, {} add, {} neg, {} sin/cos", o.mul, o.add, o.neg, o.trig)
-                };
-                for f in &g.functions {
-                    let _ = writeln!(
-                        report,
-                        "operations: {}: {} (from the {}; closed form {}; Newton–Euler {})",
-                        f.name,
-                        count(&f.ops),
-                        f.form.name(),
-                        count(&f.closed_form),
-                        count(&f.newton_euler)
-                    );
-                }
-                let _ = write!(std::io::stderr(), "{report}");
-                let comment: String = report.lines().map(|l| format!("// {l}\n")).collect();
-                comment + &g.code
-            }
+        let d = doc::render(&eq, &model, &req);
+        for line in &d.operations {
+            let _ = writeln!(std::io::stderr(), "{line}");
         }
+        d.text
     };
     w.write_all(out.as_bytes()).context("writing to stdout")
 }
 
-fn shows(what: What, w: What) -> bool {
-    what == w || what == What::All
-}
-
-/// One `(name, expression)` per quantity, in the naming of `style`: text uses the lecture's
-/// (D1_2, h1_1_2, C1 for gravity), python the field's (D1_2, h1_1_2, C1_2 for the Coriolis
-/// matrix, g1 for gravity).
-fn entries(eq: &Equations, what: What, python: bool) -> Vec<(String, Expr)> {
-    let n = eq.n();
-    let mut out = vec![];
-    if shows(what, What::D) {
-        for i in 0..n {
-            for c in i..n {
-                out.push((format!("D{}_{}", i + 1, c + 1), eq.d[i][c].clone()));
-            }
-        }
-    }
-    if shows(what, What::H) {
-        for i in 0..n {
-            for c in 0..n {
-                for d in c..n {
-                    if !eq.h[i][c][d].is_zero() {
-                        out.push((format!("h{}_{}_{}", i + 1, c + 1, d + 1), eq.h[i][c][d].clone()));
-                    }
-                }
-            }
-        }
-        if python {
-            for i in 0..n {
-                for c in 0..n {
-                    let x = eq.coriolis(i, c);
-                    if !x.is_zero() {
-                        out.push((format!("C{}_{}", i + 1, c + 1), x));
-                    }
-                }
-            }
-        }
-    }
-    if shows(what, What::C) {
-        for i in 0..n {
-            let name = if python {
-                format!("g{}", i + 1)
-            } else {
-                format!("C{}", i + 1)
-            };
-            out.push((name, eq.c[i].clone()));
-        }
-    }
-    if shows(what, What::Tau) {
-        for i in 0..n {
-            out.push((format!("tau{}", i + 1), eq.tau(i)));
-        }
-    }
-    out
-}
-
-fn header(eq: &Equations, params: Params, comment: &str, python: bool) -> String {
-    let mut s = String::new();
-    let kind = match params {
-        Params::Numeric => "the model's numbers",
-        Params::Symbolic if eq.symbols.params().is_empty() => "the model's numbers (no DH table to name)",
-        Params::Symbolic => "named parameters",
-    };
-    let _ = writeln!(
-        s,
-        "{comment} {}: closed-form equations of motion (Lagrange–Euler), {kind}",
-        eq.model
-    );
-    let _ = writeln!(
-        s,
-        "{comment} tau_i = sum_c D_ic qdd_c + sum_c sum_d h_icd qd_c qd_d + {}_i   (SI units: N m or N)",
-        if python { "g" } else { "C" }
-    );
-    if python {
-        let _ = writeln!(
-            s,
-            "{comment} C_ic = sum_d h_icd qd_d is the Coriolis matrix, g_i the gravity torque (the lecture's C_i); h_idc = h_icd"
-        );
-    } else {
-        let _ = writeln!(
-            s,
-            "{comment} C_i is the gravity term (the lecture's name); s12 = sin(q1 + q2), c1 = cos(q1); h_idc = h_icd"
-        );
-    }
-    for p in eq.symbols.params() {
-        let _ = writeln!(s, "{comment} {} = {:?}  {}, {}", p.name, p.value, p.unit, p.description);
-    }
-    s
-}
-
-fn text(eq: &Equations, what: What, style: Style, params: Params) -> String {
-    let python = style == Style::Python;
-    let mut s = header(eq, params, "#", python);
-    let p = Printer::new(&eq.symbols, style);
-    for (name, e) in entries(eq, what, python) {
-        let _ = writeln!(s, "{name} = {}", p.expr(&e));
-    }
-    s
-}
-
-fn latex(eq: &Equations, what: What, params: Params) -> String {
-    let mut s = header(eq, params, "%", false);
-    let p = Printer::new(&eq.symbols, Style::Latex);
-    let _ = writeln!(s, "\\begin{{aligned}}");
-    let list = entries(eq, what, false);
-    for (k, (name, e)) in list.iter().enumerate() {
-        let end = if k + 1 < list.len() { " \\\\" } else { "" };
-        let _ = writeln!(s, "{} &= {}{end}", latex_name(name), p.expr(e));
-    }
-    let _ = writeln!(s, "\\end{{aligned}}");
-    s
-}
-
-/// `tau1` → `\tau_{1}`, `D1_2` → `D_{12}`, `h1_1_2` → `h_{112}`, `C1` → `C_{1}`.
-fn latex_name(name: &str) -> String {
-    let split = name.find(|c: char| c.is_ascii_digit()).unwrap_or(name.len());
-    let (base, idx) = name.split_at(split);
-    let base = if base == "tau" { "\\tau" } else { base };
-    let parts: Vec<&str> = idx.split('_').collect();
-    let sep = if parts.iter().any(|p| p.len() > 1) { "," } else { "" };
-    format!("{base}_{{{}}}", parts.join(sep))
-}
-
-fn to_json(eq: &Equations, what: What, params: Params) -> Value {
+fn to_json(eq: &Equations, what: W, params: ParamMode) -> Value {
     let n = eq.n();
     let p = Printer::new(&eq.symbols, Style::Python);
     let e = |x: &Expr| Value::String(p.expr(x));
@@ -307,7 +162,7 @@ fn to_json(eq: &Equations, what: What, params: Params) -> Value {
     obj.insert("model".into(), json!(eq.model));
     obj.insert(
         "params".into(),
-        json!(if params == Params::Symbolic {
+        json!(if params == ParamMode::Symbolic {
             "symbolic"
         } else {
             "numeric"
@@ -327,7 +182,7 @@ fn to_json(eq: &Equations, what: What, params: Params) -> Value {
                 .collect(),
         ),
     );
-    if shows(what, What::D) {
+    if shows(what, W::D) {
         obj.insert(
             "D".into(),
             json!((0..n)
@@ -335,7 +190,7 @@ fn to_json(eq: &Equations, what: What, params: Params) -> Value {
                 .collect::<Vec<_>>()),
         );
     }
-    if shows(what, What::H) {
+    if shows(what, W::H) {
         let h: Vec<Vec<Vec<Value>>> = (0..n)
             .map(|i| (0..n).map(|c| (0..n).map(|d| e(&eq.h[i][c][d])).collect()).collect())
             .collect();
@@ -345,117 +200,11 @@ fn to_json(eq: &Equations, what: What, params: Params) -> Value {
             .collect();
         obj.insert("coriolis".into(), json!(cor));
     }
-    if shows(what, What::C) {
+    if shows(what, W::C) {
         obj.insert("gravity".into(), json!((0..n).map(|i| e(&eq.c[i])).collect::<Vec<_>>()));
     }
-    if shows(what, What::Tau) {
+    if shows(what, W::Tau) {
         obj.insert("tau".into(), json!((0..n).map(|i| e(&eq.tau(i))).collect::<Vec<_>>()));
     }
     Value::Object(obj)
-}
-
-/// [Rᵀ, −Rᵀp; 0, 1].
-fn rigid_inverse(t: &Matrix4<Expr>) -> Matrix4<Expr> {
-    let mut inv = Matrix4::<Expr>::identity();
-    for r in 0..3 {
-        for c in 0..3 {
-            inv[(r, c)] = t[(c, r)].clone();
-        }
-        let mut s = Expr::zero();
-        for k in 0..3 {
-            s -= t[(k, r)].clone() * t[(k, 3)].clone();
-        }
-        inv[(r, 3)] = s;
-    }
-    inv
-}
-
-fn matrix(s: &mut String, title: &str, m: &Matrix4<Expr>, p: &Printer) {
-    let _ = writeln!(s, "{title} =");
-    let cells: Vec<Vec<String>> = (0..4).map(|r| (0..4).map(|c| p.expr(&m[(r, c)])).collect()).collect();
-    let widths: Vec<usize> = (0..4)
-        .map(|c| (0..4).map(|r| cells[r][c].chars().count()).max().unwrap_or(1))
-        .collect();
-    for row in &cells {
-        let padded: Vec<String> = row.iter().zip(&widths).map(|(x, w)| format!("{x:>w$}")).collect();
-        let _ = writeln!(s, "  [ {} ]", padded.join("  "));
-    }
-}
-
-/// "Show your work": the lecture's derivation, each step simplified.
-// Index loops on purpose: the lecture's subscripts (i, j, c, d).
-#[allow(clippy::needless_range_loop)]
-fn steps(eq: &Equations, params: Params) -> String {
-    let n = eq.n();
-    let p = Printer::new(&eq.symbols, Style::Text);
-    let le = &eq.le;
-    let tail = &eq.setup.tail;
-    let mut s = header(eq, params, "#", false);
-    let _ = writeln!(s, "\n## Link transforms ⁰T_i (base ← link i frame)\n");
-    for i in 0..n {
-        matrix(&mut s, &format!("0T{}", i + 1), &(&le.t[i] * &tail[i]), &p);
-    }
-    let _ = writeln!(
-        s,
-        "\n## Derivative operators Q_j (in joint j's frame) and U_ij = dT_i/dq_j = 0T_(j-1) Q_j (j-1)T_i\n"
-    );
-    for j in 0..n {
-        // Δ_j = ⁰T_{j−1} Q_j (⁰T_{j−1})⁻¹, so Q_j = (⁰T_{j−1})⁻¹ Δ_j ⁰T_{j−1} with ⁰T_{j−1} the
-        // joint frame, which the joint's motion about/along its own axis leaves invariant.
-        let frame = &le.t[j];
-        let q = &(&rigid_inverse(frame) * &le.delta[j]) * frame;
-        matrix(&mut s, &format!("Q{}", j + 1), &q, &p);
-    }
-    for i in 0..n {
-        for j in 0..n {
-            if le.moves(j, i) {
-                matrix(&mut s, &format!("U{}{}", i + 1, j + 1), &(le.u_ij(i, j) * &tail[i]), &p);
-            }
-        }
-    }
-    let _ = writeln!(s, "\n## U_ijk = dU_ij/dq_k (non-zero ones, j ≤ k)\n");
-    for i in 0..n {
-        for j in 0..n {
-            for k in j..n {
-                let u = le.u_ijk(i, j, k) * &tail[i];
-                if u.iter().any(|x| !x.is_zero()) {
-                    matrix(&mut s, &format!("U{}{}{}", i + 1, j + 1, k + 1), &u, &p);
-                }
-            }
-        }
-    }
-    let _ = writeln!(s, "\n## Pseudo-inertias J_i = ∫ r rᵀ dm (link i's frame)\n");
-    for i in 0..n {
-        let inv = rigid_inverse(&tail[i]);
-        let j = &(&inv * &le.pseudo_inertia[i]) * inv.transpose();
-        matrix(&mut s, &format!("J{}", i + 1), &j, &p);
-    }
-    let _ = writeln!(s, "\n## Inertia term D_ic = Σ_j Tr(U_jc J_j U_jiᵀ), j ≥ max(i, c)\n");
-    for i in 0..n {
-        for c in i..n {
-            let _ = writeln!(s, "D{}{} = {}", i + 1, c + 1, p.expr(&eq.d[i][c]));
-        }
-    }
-    let _ = writeln!(
-        s,
-        "\n## Coriolis and centrifugal term h_icd = Σ_j Tr(U_jcd J_j U_jiᵀ) (non-zero ones)\n"
-    );
-    for i in 0..n {
-        for c in 0..n {
-            for d in 0..n {
-                if !eq.h[i][c][d].is_zero() {
-                    let _ = writeln!(s, "h{}{}{} = {}", i + 1, c + 1, d + 1, p.expr(&eq.h[i][c][d]));
-                }
-            }
-        }
-    }
-    let _ = writeln!(s, "\n## Gravity term C_i = Σ_j −m_j g U_ji r̄_j\n");
-    for i in 0..n {
-        let _ = writeln!(s, "C{} = {}", i + 1, p.expr(&eq.c[i]));
-    }
-    let _ = writeln!(s, "\n## τ_i = Σ_c D_ic q̈_c + Σ_c Σ_d h_icd q̇_c q̇_d + C_i\n");
-    for i in 0..n {
-        let _ = writeln!(s, "tau{} = {}", i + 1, p.expr(&eq.tau(i)));
-    }
-    s
 }

@@ -6,6 +6,8 @@
 //! * [`params`]: the symbols, and the model's constants as expressions (the model's numbers as
 //!   exact rationals, or named DH parameters).
 //! * [`derive`](mod@derive): D_ic, h_icd, C_i and τ_i of a model.
+//! * [`document`](mod@document): the documents `rodyn equations` prints (text, LaTeX, Python,
+//!   Rust, C, the steps), for the command line and Python alike.
 //! * [`codegen`]: self-contained Rust or C functions for τ, M, h, g (Horner schemes, common
 //!   subexpressions computed once, sin/cos once), with their operation counts, each from the
 //!   closed form or from [`newton_euler`](mod@newton_euler), whichever is cheaper.
@@ -16,6 +18,7 @@
 
 pub mod codegen;
 pub mod derive;
+pub mod document;
 pub mod expr;
 pub mod newton_euler;
 pub mod params;
