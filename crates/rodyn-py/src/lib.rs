@@ -9,6 +9,7 @@
 
 mod arrays;
 mod dynamics;
+mod equations;
 mod errors;
 mod fastcall;
 mod lagrange;
@@ -37,6 +38,7 @@ fn _rodyn(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(dynamics::kinetic_energy, m)?)?;
     m.add_function(wrap_pyfunction!(dynamics::potential_energy, m)?)?;
     m.add_function(wrap_pyfunction!(lagrange::lagrange_euler_terms, m)?)?;
+    m.add_function(wrap_pyfunction!(equations::equations, m)?)?;
     m.add_function(wrap_pyfunction!(threads::set_num_threads, m)?)?;
     m.add_function(wrap_pyfunction!(threads::get_num_threads, m)?)?;
     fastcall::install(m)?;

@@ -1,7 +1,7 @@
 """Type stubs of rodyn (the native module rodyn._rodyn, re-exported by rodyn/__init__.py)."""
 
 import os
-from typing import Optional, Union, overload
+from typing import Literal, Optional, Union, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -146,6 +146,17 @@ def lagrange_euler_terms(
     model: Model, q: ArrayLike, qd: ArrayLike, qdd: Optional[ArrayLike] = None, *, h_icd: bool = False
 ) -> LagrangeEulerTerms:
     """The lecture's Lagrange–Euler terms D, h, C, tau, K, P (and h_icd on request)."""
+
+def equations(
+    model: PathLike,
+    params: Literal["numeric", "symbolic"] = "numeric",
+    fmt: Literal["text", "latex", "python", "rust", "c"] = "text",
+    what: Literal["tau", "D", "h", "C", "all"] = "tau",
+    *,
+    steps: bool = False,
+    form: Literal["best", "closed", "newton-euler"] = "best",
+) -> str:
+    """The closed-form equations of motion as ``rodyn equations`` prints them (same text)."""
 
 inverse_dynamics = rnea
 forward_dynamics = aba
