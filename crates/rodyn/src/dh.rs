@@ -467,3 +467,28 @@ fn build_at(
     }
     Model::with_findings_at(name.to_string(), location, joints, bodies, gravity, Findings::default())
 }
+
+/// The table as written, for the symbolic engine's named parameters
+/// ([`crate::symbolic::params`]): this module's own parser, its errors and checks.
+pub(crate) fn written_table(text: &str, location: &str) -> Result<crate::symbolic::params::WrittenTable> {
+    use crate::symbolic::params::{WrittenLink, WrittenTable};
+    let file = parse(text, location)?;
+    Ok(WrittenTable {
+        standard: file.convention == Convention::Standard,
+        gravity: file.gravity,
+        links: file
+            .links
+            .into_iter()
+            .map(|l| WrittenLink {
+                a: l.a,
+                alpha: l.alpha,
+                d: l.d,
+                theta: l.theta,
+                mass: l.mass,
+                com: l.com,
+                inertia: l.inertia.map(|t| t.0),
+                shape: l.shape.map(Shape::from),
+            })
+            .collect(),
+    })
+}

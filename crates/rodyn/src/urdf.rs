@@ -295,13 +295,7 @@ type Merged = (Vec<Joint>, Vec<Inertia>, Findings, Vec<Option<Attachment>>);
 
 /// The joints and bodies, visiting the joints in `order`: a moving joint starts a body, a fixed
 /// joint welds its child link into the body it hangs on (or drops it with the fixed base).
-fn merge(
-    robot: &Robot,
-    tree: &Tree,
-    root: usize,
-    order: &[usize],
-    location: &str,
-) -> Result<Merged> {
+fn merge(robot: &Robot, tree: &Tree, root: usize, order: &[usize], location: &str) -> Result<Merged> {
     let mut attach: Vec<Option<Attachment>> = vec![None; robot.links.len()];
     attach[root] = Some(Attachment {
         body: None,

@@ -13,12 +13,11 @@
 
 use super::expr::{Expr, Var};
 use crate::error::{Error, Result};
-use crate::inertia::Axis;
+use crate::inertia::Shape;
 use crate::lagrange_euler::LeParameters;
 use crate::model::{JointType, Model};
 use crate::scalar::Real;
 use nalgebra::{Matrix3, Matrix4, Vector3, Vector4};
-use serde::Deserialize;
 use std::f64::consts::FRAC_PI_2;
 
 /// How the model's constants enter the equations.
@@ -173,23 +172,27 @@ pub struct Setup {
     pub notes: Vec<String>,
 }
 
-#[derive(Deserialize)]
-struct DhFile {
-    convention: String,
-    gravity: Option<[f64; 3]>,
-    links: Vec<DhLink>,
+/// A DH table as written (read by [`crate::dh`]'s own parser), for naming its entries.
+pub(crate) struct WrittenTable {
+    /// `convention = "standard"`?
+    pub standard: bool,
+    /// `gravity`, m/s², if given.
+    pub gravity: Option<[f64; 3]>,
+    /// The `[[links]]` entries.
+    pub links: Vec<WrittenLink>,
 }
 
-#[derive(Deserialize)]
-struct DhLink {
-    a: f64,
-    alpha: f64,
-    d: f64,
-    theta: f64,
-    mass: f64,
-    com: Option<[f64; 3]>,
-    inertia: Option<toml::Value>,
-    shape: Option<toml::Value>,
+/// One `[[links]]` entry as written (SI units).
+pub(crate) struct WrittenLink {
+    pub a: f64,
+    pub alpha: f64,
+    pub d: f64,
+    pub theta: f64,
+    pub mass: f64,
+    pub com: Option<[f64; 3]>,
+    /// The inertia tensor about the centre of mass.
+    pub inertia: Option<Matrix3<f64>>,
+    pub shape: Option<Shape>,
 }
 
 /// The constants of `model` in mode `mode`. `dh_toml` is the model's DH table (TOML text), if it
@@ -214,10 +217,7 @@ pub fn setup(model: &Model, mode: ParamMode, dh_toml: Option<&str>) -> Result<Se
             })
         }
         (ParamMode::Symbolic, Some(text)) => {
-            let file: DhFile = toml::from_str(text).map_err(|e| Error::Parse {
-                location: model.name().to_string(),
-                message: e.to_string(),
-            })?;
+            let file = crate::dh::written_table(text, model.name())?;
             if file.links.len() != n {
                 return Err(Error::invalid(
                     model.name(),
@@ -225,7 +225,7 @@ pub fn setup(model: &Model, mode: ParamMode, dh_toml: Option<&str>) -> Result<Se
                     format!("the DH table has {} links but the model {} joints", file.links.len(), n),
                 ));
             }
-            let standard = file.convention == "standard";
+            let standard = file.standard;
             let mut placement = Vec::with_capacity(n);
             let mut tails: Vec<Matrix4<Expr>> = Vec::with_capacity(n);
             let mut pseudo_inertia = Vec::with_capacity(n);
@@ -233,7 +233,6 @@ pub fn setup(model: &Model, mode: ParamMode, dh_toml: Option<&str>) -> Result<Se
             let mut rbar = Vec::with_capacity(n);
             for (i, l) in file.links.iter().enumerate() {
                 let k = i + 1;
-                let loc = format!("{}: links[{i}]", model.name());
                 let a = length(&mut symbols, format!("a{k}"), l.a, format!("DH a of link {k}"));
                 let d = length(&mut symbols, format!("d{k}"), l.d, format!("DH d of link {k}"));
                 let (sa, ca) = angle(&mut symbols, format!("alpha{k}"), l.alpha, format!("DH α of link {k}"));
@@ -251,7 +250,7 @@ pub fn setup(model: &Model, mode: ParamMode, dh_toml: Option<&str>) -> Result<Se
                     symbols.param(format!("m{k}"), l.mass, "kg", format!("mass of link {k}"), false)
                 };
                 let lengths = [(l.a, a.clone()), (l.d, d.clone())];
-                let (com, ic) = link_inertia(&mut symbols, l, k, &m, &lengths, &loc)?;
+                let (com, ic) = link_inertia(&mut symbols, l, k, &m, &lengths);
                 let j_dh = pseudo(&m, &com, &ic);
                 let rbar_dh = Vector4::new(com[0].clone(), com[1].clone(), com[2].clone(), Expr::int(1));
                 if standard {
@@ -402,30 +401,20 @@ fn pseudo(m: &Expr, com: &Vector3<Expr>, ic: &Matrix3<Expr>) -> Matrix4<Expr> {
     j
 }
 
-fn num(v: &toml::Value) -> Option<f64> {
-    v.as_float().or_else(|| v.as_integer().map(|i| i as f64))
-}
-
 /// Centre of mass and inertia about it (classical tensor) of a link, as expressions.
 fn link_inertia(
     symbols: &mut Symbols,
-    l: &DhLink,
+    l: &WrittenLink,
     k: usize,
     m: &Expr,
     lengths: &[(f64, Expr)],
-    loc: &str,
-) -> Result<(Vector3<Expr>, Matrix3<Expr>)> {
+) -> (Vector3<Expr>, Matrix3<Expr>) {
     if let Some(shape) = &l.shape {
-        let bad = |field: &str| Error::invalid(loc, format!("shape.{field}"), "is missing or not valid");
-        let t = shape.as_table().ok_or_else(|| bad("kind"))?;
-        let get = |key: &str| t.get(key).and_then(num).ok_or_else(|| bad(key));
-        let kind = t.get("kind").and_then(|v| v.as_str()).ok_or_else(|| bad("kind"))?;
-        let axis = t
-            .get("axis")
-            .and_then(|v| v.as_str())
-            .and_then(Axis::parse)
-            .ok_or_else(|| bad("axis"))?;
-        let len_value = get("length")?;
+        let (kind, len_value, axis) = match *shape {
+            Shape::Cylinder { length, axis, .. } => ("cylinder", length, axis),
+            Shape::Box { length, axis, .. } => ("box", length, axis),
+            Shape::Rod { length, axis } => ("rod", length, axis),
+        };
         let len = match lengths
             .iter()
             .find(|(v, _)| *v != 0.0 && (*v - len_value).abs() < 1e-12)
@@ -450,11 +439,11 @@ fn link_inertia(
         // Second moments ∫ u² dm about the COM along each axis, as in `Shape::inertia`.
         let mut second: [Expr; 3] = Default::default();
         second[ax] = (m * &(&len * &len)).scale(&twelfth);
-        match kind {
-            "cylinder" => {
+        match *shape {
+            Shape::Cylinder { radius, .. } => {
                 let r = symbols.param(
                     format!("r{k}"),
-                    get("radius")?,
+                    radius,
                     "m",
                     format!("radius of link {k}'s cylinder"),
                     false,
@@ -463,17 +452,11 @@ fn link_inertia(
                 second[others[0]] = mr2.clone();
                 second[others[1]] = mr2;
             }
-            "box" => {
-                let w = symbols.param(
-                    format!("w{k}"),
-                    get("width")?,
-                    "m",
-                    format!("width of link {k}'s box"),
-                    false,
-                );
+            Shape::Box { width, height, .. } => {
+                let w = symbols.param(format!("w{k}"), width, "m", format!("width of link {k}'s box"), false);
                 let h = symbols.param(
                     format!("ht{k}"),
-                    get("height")?,
+                    height,
                     "m",
                     format!("height of link {k}'s box"),
                     false,
@@ -481,8 +464,7 @@ fn link_inertia(
                 second[others[0]] = (m * &(&w * &w)).scale(&twelfth);
                 second[others[1]] = (m * &(&h * &h)).scale(&twelfth);
             }
-            "rod" => {}
-            _ => return Err(bad("kind")),
+            Shape::Rod { .. } => {}
         }
         let mut com = Vector3::<Expr>::zeros();
         com[ax] = len.scale(&super::Q::new((sign as i64).into(), 2.into()));
@@ -498,7 +480,7 @@ fn link_inertia(
                 Expr::zero()
             }
         });
-        return Ok((com, ic));
+        return (com, ic);
     }
     let com_v = l.com.unwrap_or([0.0; 3]);
     let mut com = Vector3::<Expr>::zeros();
@@ -513,35 +495,16 @@ fn link_inertia(
             );
         }
     }
-    let tensor: [[f64; 3]; 3] = match &l.inertia {
-        None => [[0.0; 3]; 3],
-        Some(v) => {
-            let bad = || Error::invalid(loc, "inertia", format!("is not valid: {v}"));
-            let arr = v.as_array().ok_or_else(bad)?;
-            if arr.len() == 6 {
-                let x: Vec<f64> = arr.iter().map(num).collect::<Option<_>>().ok_or_else(bad)?;
-                [[x[0], x[3], x[5]], [x[3], x[1], x[4]], [x[5], x[4], x[2]]]
-            } else {
-                let mut t = [[0.0; 3]; 3];
-                for (r, row) in arr.iter().enumerate().take(3) {
-                    let row = row.as_array().ok_or_else(bad)?;
-                    for (c, e) in row.iter().enumerate().take(3) {
-                        t[r][c] = num(e).ok_or_else(bad)?;
-                    }
-                }
-                t
-            }
-        }
-    };
+    let tensor = l.inertia.unwrap_or_else(Matrix3::zeros);
     let names = [["Ixx", "Ixy", "Ixz"], ["Ixy", "Iyy", "Iyz"], ["Ixz", "Iyz", "Izz"]];
     let mut ic = Matrix3::<Expr>::zeros();
     for r in 0..3 {
         for c in r..3 {
-            if tensor[r][c] != 0.0 {
+            if tensor[(r, c)] != 0.0 {
                 let name = names[r][c];
                 let e = symbols.param(
                     format!("{name}{k}"),
-                    tensor[r][c],
+                    tensor[(r, c)],
                     "kg m^2",
                     format!("inertia tensor of link {k} about its centre of mass, {}", &name[1..]),
                     false,
@@ -551,7 +514,7 @@ fn link_inertia(
             }
         }
     }
-    Ok((com, ic))
+    (com, ic)
 }
 
 fn gravity(symbols: &mut Symbols, g: [f64; 3]) -> Vector4<Expr> {
