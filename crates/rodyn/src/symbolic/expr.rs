@@ -18,6 +18,7 @@
 use num_bigint::BigInt;
 use num_rational::BigRational;
 use num_traits::{One, Signed, ToPrimitive, Zero};
+use std::collections::hash_map::Entry;
 use std::collections::HashMap;
 use std::fmt;
 use std::ops::{Add, AddAssign, Mul, MulAssign, Neg, Sub, SubAssign};
@@ -357,7 +358,20 @@ fn merge(a: &[(Mono, Q)], b: &[(Mono, Q)], negate_b: bool) -> Vec<(Mono, Q)> {
                 j += 1;
             }
             std::cmp::Ordering::Equal => {
-                let c = if negate_b { &a[i].1 - &b[j].1 } else { &a[i].1 + &b[j].1 };
+                let (x, y) = (&a[i].1, &b[j].1);
+                // Equal denominators (the common case: the model's decimals) need one gcd, not two.
+                let c = if x.denom() == y.denom() {
+                    let n = if negate_b {
+                        x.numer() - y.numer()
+                    } else {
+                        x.numer() + y.numer()
+                    };
+                    Q::new(n, x.denom().clone())
+                } else if negate_b {
+                    x - y
+                } else {
+                    x + y
+                };
                 if !c.is_zero() {
                     out.push((a[i].0.clone(), c));
                 }
@@ -381,21 +395,38 @@ fn mul(a: &Expr, b: &Expr) -> Expr {
     if let Some(k) = b.as_constant() {
         return a.scale(&k);
     }
-    let mut acc: HashMap<Mono, Q> = HashMap::with_capacity(a.len() * b.len());
+    // The products are summed as unreduced fractions (numerator, denominator), reduced once per
+    // resulting term: a reduction costs a big-integer gcd, and there are far more products than
+    // terms (the gcds were 70 % of the Panda's derivation time).
+    let mut acc: HashMap<Mono, (BigInt, BigInt)> = HashMap::with_capacity(a.len() * b.len());
     for (ma, ca) in a.0.iter() {
         for (mb, cb) in b.0.iter() {
-            let c = ca * cb;
+            let num = ca.numer() * cb.numer();
+            let den = ca.denom() * cb.denom();
             reduce(ma.times(mb), &mut |m, k| {
-                let add = if k == 1 {
-                    c.clone()
-                } else {
-                    &c * Q::from_integer(BigInt::from(k))
-                };
-                *acc.entry(m).or_insert_with(Q::zero) += add;
+                let n = if k == 1 { num.clone() } else { &num * BigInt::from(k) };
+                match acc.entry(m) {
+                    Entry::Vacant(v) => {
+                        v.insert((n, den.clone()));
+                    }
+                    Entry::Occupied(mut o) => {
+                        let (an, ad) = o.get_mut();
+                        if *ad == den {
+                            *an += n;
+                        } else {
+                            *an = &*an * &den + n * &*ad;
+                            *ad = &*ad * &den;
+                        }
+                    }
+                }
             });
         }
     }
-    let mut v: Vec<(Mono, Q)> = acc.into_iter().filter(|(_, c)| !c.is_zero()).collect();
+    let mut v: Vec<(Mono, Q)> = acc
+        .into_iter()
+        .filter(|(_, (n, _))| !n.is_zero())
+        .map(|(m, (n, d))| (m, Q::new(n, d)))
+        .collect();
     v.sort_unstable_by(|x, y| x.0.cmp(&y.0));
     Expr(Arc::new(v))
 }
