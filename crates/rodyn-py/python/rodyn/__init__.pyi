@@ -1,7 +1,7 @@
 """Type stubs of rodyn (the native module rodyn._rodyn, re-exported by rodyn/__init__.py)."""
 
 import os
-from typing import Callable, NamedTuple, Optional, Tuple, Union, overload
+from typing import Callable, Literal, NamedTuple, Optional, Tuple, Union, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -238,6 +238,16 @@ def trajectory(
 ) -> TrajectorySamples:
     """Way points via (K, n) reached at times (K,) (default 0, 1, ...), profile "cubic", "quintic" or
     "trapezoidal", sampled at rate Hz (the last time always a sample)."""
+def equations(
+    model: PathLike,
+    params: Literal["numeric", "symbolic"] = "numeric",
+    fmt: Literal["text", "latex", "python", "rust", "c"] = "text",
+    what: Literal["tau", "D", "h", "C", "all"] = "tau",
+    *,
+    steps: bool = False,
+    form: Literal["best", "closed", "newton-euler"] = "best",
+) -> str:
+    """The closed-form equations of motion as ``rodyn equations`` prints them (same text)."""
 
 inverse_dynamics = rnea
 forward_dynamics = aba
