@@ -46,6 +46,7 @@ FRAMES_panda=(panda_hand panda_hand_tcp panda_leftfinger panda_rightfinger)
 FRAMES_kinova=(j2s6s200_end_effector j2s6s200_link_finger_tip_2)
 FRAMES_finger_edu=(finger_tip_link finger_upper_link)
 FRAMES_double_pendulum_continuous=(link2)
+FRAMES_dual_panda=(left_panda_hand right_panda_hand)
 FRAMES_tree_mix=(alpha_tip slide_end plate_arm zed_link beta_link)
 NREG=20   # states of regressor.csv (n x 10n values each)
 
