@@ -241,12 +241,34 @@ fn chromium() -> Option<PathBuf> {
     None
 }
 
-/// Runs headless Chromium on `url` with `extra` arguments (its own profile, software WebGL);
-/// returns (stdout, stderr).
+/// Runs headless Chromium on `url` with `extra` arguments (its own profile, software WebGL),
+/// under `timeout` (coreutils): a browser that has not finished in 120 s is ended and tried once
+/// more (on a loaded machine one sometimes hangs after its work is done); returns (stdout, stderr).
 fn browse(chrome: &Path, url: &str, extra: &[&str]) -> (String, String) {
+    for attempt in 1..=2 {
+        let (status, out, err) = browse_once(chrome, url, extra);
+        if status == Some(124) || status == Some(137) {
+            eprintln!("chromium {url}: timed out (attempt {attempt})");
+            continue;
+        }
+        assert!(status == Some(0), "chromium {url} failed ({status:?}): {err}");
+        return (out, err);
+    }
+    panic!("chromium {url}: timed out twice");
+}
+
+fn browse_once(chrome: &Path, url: &str, extra: &[&str]) -> (Option<i32>, String, String) {
     let profile = tempfile::tempdir().unwrap();
-    let o = Command::new(chrome)
+    let o = Command::new("timeout")
+        .args(["-k", "10", "120"])
+        .arg(chrome)
         .args([
+            "--disable-extensions",
+            "--disable-component-update",
+            "--disable-background-networking",
+            "--disable-default-apps",
+            "--disable-sync",
+            "--no-default-browser-check",
             "--headless",
             "--no-sandbox",
             "--disable-dev-shm-usage",
@@ -263,13 +285,12 @@ fn browse(chrome: &Path, url: &str, extra: &[&str]) -> (String, String) {
         .args(extra)
         .arg(url)
         .output()
-        .expect("run chromium");
-    let (out, err) = (
+        .expect("run chromium (through coreutils' timeout)");
+    (
+        o.status.code(),
         String::from_utf8_lossy(&o.stdout).into_owned(),
         String::from_utf8_lossy(&o.stderr).into_owned(),
-    );
-    assert!(o.status.success(), "chromium {url} failed: {err}");
-    (out, err)
+    )
 }
 
 /// The rendered DOM of `url`: checks that the page drew without errors; returns the frame shown.
