@@ -630,6 +630,7 @@ where
             let mut k: [Vec<f64>; 4] = std::array::from_fn(|_| vec![0.0; len]);
             let mut tmp = vec![0.0; len];
             let mut prev = vec![0.0; len];
+            let stop = options.limits == Limits::Stop;
             let h = step;
             let mut power = 0.0;
             for s in 0..=count {
@@ -647,7 +648,9 @@ where
                 if s == count {
                     break;
                 }
-                prev.copy_from_slice(&x); // the state at t, for a limit crossing
+                if stop {
+                    prev.copy_from_slice(&x); // the state at t, for a limit crossing
+                }
                 if integrator == Integrator::SemiImplicitEuler {
                     // Symplectic Euler: q̇ₖ₊₁ = q̇ₖ + h q̈(qₖ, q̇ₖ), then qₖ₊₁ = qₖ + h q̇ₖ₊₁.
                     let (q, qd) = x.split_at_mut(n);
@@ -668,7 +671,7 @@ where
                 }
                 summary.steps += 1;
                 sys.check_state((s + 1) as f64 * h, &x)?;
-                if sys.options.limits == Limits::Stop {
+                if stop {
                     if let Some(hit) = sys.beyond_limit(&x) {
                         // Linear in q between the two steps.
                         let (a, b) = (prev[hit.0], x[hit.0]);
