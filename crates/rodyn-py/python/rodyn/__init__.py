@@ -60,8 +60,43 @@ SimulationResult.__doc__ = (
 TrajectorySamples.__doc__ = "A sampled trajectory of rodyn.trajectory: t (N,) in s; q, qd, qdd (N, n)."
 
 
-def simulate(model, q0, qd0, duration, dt, integrator="rk4", controller=None, **options):
-    return SimulationResult(*_rodyn.simulate(model, q0, qd0, duration, dt, integrator, controller, **options))
+def simulate(
+    model,
+    q0,
+    qd0,
+    duration,
+    dt,
+    integrator="rk4",
+    controller=None,
+    *,
+    rtol=1e-8,
+    atol=1e-8,
+    friction="model",
+    damping=None,
+    coulomb=None,
+    saturate=None,
+    limits="ignore",
+    every=1,
+):
+    return SimulationResult(
+        *_rodyn.simulate(
+            model,
+            q0,
+            qd0,
+            duration,
+            dt,
+            integrator,
+            controller,
+            rtol=rtol,
+            atol=atol,
+            friction=friction,
+            damping=damping,
+            coulomb=coulomb,
+            saturate=saturate,
+            limits=limits,
+            every=every,
+        )
+    )
 
 
 def trajectory(via, times=None, *, profile="quintic", rate):
