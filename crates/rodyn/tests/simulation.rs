@@ -1037,6 +1037,18 @@ fn normal_runs_never_trip_the_energy_criterion() {
         (Integrator::Rk45 { rtol: 1e-6, atol: 1e-6 }, 5e-2),
     ] {
         run(&model, &q0, &[0.0; 6], &mut Passive, integrator, 10.0, h, &o).unwrap();
+        // Two samples only (t = 0 and 10 s): the budget does not depend on what was sampled.
+        let sparse = Options {
+            every: (10.0 / h).round() as usize,
+            ..Options::default()
+        };
+        assert_eq!(
+            run(&model, &q0, &[0.0; 6], &mut Passive, integrator, 10.0, h, &sparse)
+                .unwrap()
+                .t
+                .len(),
+            2
+        );
         let mut ct = ComputedTorque::new(&model, traj.clone(), vec![100.0; 6], vec![20.0; 6]).unwrap();
         run(&model, &q0, &[0.0; 6], &mut ct, integrator, 3.0, h.min(5e-3), &o).unwrap();
         // From rest without gravity, all the energy is the work of τ.

@@ -203,8 +203,11 @@ pub enum SimulationError {
     },
     /// The energy grew without bound: K + P − (E₀ + W_in) > [`ENERGY_GROWTH_FACTOR`] · B, where
     /// E₀ is the initial energy, W_in = ∫ Σᵢ max(0, q̇ᵢ (τᵢ + τ_lim,ᵢ)) dt the work put in by the
-    /// actuators and the limit springs (damping and friction only take energy out), and the
-    /// budget B = K₀ + max |P − P₀| + W_in + [`ENERGY_FLOOR`]. A physical run has
+    /// actuators and the limit springs (damping and friction only take energy out; trapezoidal
+    /// rule over the steps), and the budget B = K₀ + ΔP + W_in + [`ENERGY_FLOOR`], with ΔP the
+    /// model's bound on the variation of P, 2 Σᵢ mᵢ |g| rᵢ (rᵢ: the farthest body i's centre of
+    /// mass can be from the base origin), or, for a model where that is unbounded (a prismatic
+    /// joint without limits), the largest |P − P₀| of the samples. A physical run has
     /// K + P ≤ E₀ + W_in, so only a numerical instability (a step too large for the stiffness,
     /// damping or speed) trips it; checked at every emitted sample.
     #[error(
@@ -254,6 +257,28 @@ pub enum SimulationError {
     /// The observer stopped the run.
     #[error("{0}")]
     Observer(ObserverError),
+}
+
+/// A bound on the variation of the potential energy over all configurations, 2 Σᵢ mᵢ |g| rᵢ (J),
+/// rᵢ bounding the distance of body i's centre of mass from the base origin (the lengths of the
+/// joint placements on its path, the prismatic travels, |com|); ∞ if a prismatic joint on the
+/// path of a massive body has no finite limits.
+fn potential_range(model: &Model) -> f64 {
+    let g = model.gravity().norm();
+    let mut reach = vec![0.0; model.nv()];
+    let mut total = 0.0;
+    for (i, (j, b)) in model.joints().iter().zip(model.bodies()).enumerate() {
+        let travel = match (j.kind, j.limits) {
+            (JointType::Revolute, _) => 0.0,
+            (JointType::Prismatic, Some((lo, hi))) => lo.abs().max(hi.abs()),
+            (JointType::Prismatic, None) => f64::INFINITY,
+        };
+        reach[i] = j.parent.map_or(0.0, |p| reach[p]) + j.placement.trans.norm() + travel;
+        if b.mass > 0.0 && g > 0.0 {
+            total += 2.0 * b.mass * g * (reach[i] + b.com.norm());
+        }
+    }
+    total
 }
 
 /// A time for a message: rounded to 12 significant digits (k·h shows as 2.4, not 2.4000000000000004).
@@ -329,8 +354,11 @@ struct EnergyMonitor {
     /// K₀, P₀ (J), set by the first sample.
     k0: f64,
     p0: f64,
-    /// max |P − P₀| over the samples (J).
+    /// The model's bound on the variation of P ([`potential_range`]), or where that is
+    /// unbounded, max |P − P₀| over the samples (J).
     dp: f64,
+    /// Whether `dp` is the model's bound (fixed) rather than the samples' largest change.
+    bounded: bool,
     /// W_in (J) up to the current time, by the trapezoidal rule over the steps.
     work_in: f64,
 }
@@ -493,7 +521,9 @@ impl<C: Controller + ?Sized> System<'_, C> {
         if index == 0 {
             (m.k0, m.p0) = (kinetic, potential);
         }
-        m.dp = m.dp.max((potential - m.p0).abs());
+        if !m.bounded {
+            m.dp = m.dp.max((potential - m.p0).abs());
+        }
         let excess = (kinetic + potential) - (m.k0 + m.p0 + m.work_in);
         let budget = m.k0 + m.dp + m.work_in + ENERGY_FLOOR;
         if excess > ENERGY_GROWTH_FACTOR * budget {
@@ -620,7 +650,14 @@ where
         total: vec![0.0; n],
         power: 0.0,
         evaluations: 0,
-        energy: EnergyMonitor::default(),
+        energy: {
+            let range = potential_range(model);
+            EnergyMonitor {
+                dp: if range.is_finite() { range } else { 0.0 },
+                bounded: range.is_finite(),
+                ..EnergyMonitor::default()
+            }
+        },
     };
     let mut x: Vec<f64> = q0.iter().chain(qd0).copied().collect();
     let mut summary = Summary::default();
@@ -843,4 +880,61 @@ where
         last_rejected = false;
     }
     Ok(())
+}
+
+#[cfg(all(test, feature = "bundled"))]
+mod tests {
+    use super::*;
+    use crate::inertia::Inertia;
+    use crate::model::Joint;
+    use crate::spatial::Transform;
+    use nalgebra::Vector3;
+
+    /// The bound holds over random configurations, is tight for the planar two-link arm (straight
+    /// up against straight down), and is infinite with an unlimited prismatic joint.
+    #[test]
+    fn potential_range_bounds_the_potential_energy() {
+        let mut rng = 0x2545_f491_4f6c_dd1d_u64;
+        let mut uniform = || {
+            rng ^= rng << 13;
+            rng ^= rng >> 7;
+            rng ^= rng << 17;
+            (rng >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for name in ["two-link", "ur5", "panda", "scara"] {
+            let model = crate::bundled::load_model(name).unwrap();
+            let range = potential_range(&model);
+            let mut data = Data::new(&model);
+            let (mut lo, mut hi) = (f64::MAX, f64::MIN);
+            for _ in 0..2000 {
+                let q: Vec<f64> = model
+                    .joints()
+                    .iter()
+                    .map(|j| {
+                        let (a, b) = j.limits.unwrap_or((-std::f64::consts::PI, std::f64::consts::PI));
+                        a + (b - a) * uniform()
+                    })
+                    .collect();
+                let p = potential_energy(&model, &mut data, &q);
+                (lo, hi) = (lo.min(p), hi.max(p));
+            }
+            assert!(range.is_finite() && hi - lo <= range, "{name}: {} > {range}", hi - lo);
+            if name == "two-link" {
+                let (up, down) = ([std::f64::consts::FRAC_PI_2, 0.0], [-std::f64::consts::FRAC_PI_2, 0.0]);
+                let span = potential_energy(&model, &mut data, &up) - potential_energy(&model, &mut data, &down);
+                assert!((span - range).abs() < 1e-12 * range, "{span} {range}");
+            }
+        }
+        let slide = Joint::prismatic("s", None, Transform::identity(), Vector3::z());
+        let body = Inertia::new(1.0, Vector3::zeros(), nalgebra::Matrix3::zeros());
+        let free = Model::new("slide", vec![slide.clone()], vec![body], Vector3::new(0.0, 0.0, -9.81)).unwrap();
+        assert_eq!(potential_range(&free), f64::INFINITY);
+        let limited = Model::new(
+            "slide",
+            vec![slide.with_limits(-0.5, 2.0)],
+            vec![body],
+            Vector3::new(0.0, 0.0, -9.81),
+        );
+        assert!((potential_range(&limited.unwrap()) - 2.0 * 9.81 * 2.0).abs() < 1e-12);
+    }
 }
