@@ -35,11 +35,25 @@ pub enum Algorithm {
     /// Inverse dynamics, the lecture's Lagrange–Euler engine
     #[value(alias = "lagrange_euler")]
     LagrangeEuler,
+    /// World poses of all bodies and frames (forward kinematics)
+    Kinematics,
+    /// The Jacobian of the model's last frame, from q (world-aligned)
+    Jacobian,
+    /// Inverse mass matrix M(q)⁻¹
+    Minv,
+    /// Analytical derivatives of inverse dynamics, ∂τ/∂q and ∂τ/∂q̇
+    #[value(alias = "rnea_derivatives")]
+    RneaDerivatives,
+    /// Analytical derivatives of forward dynamics, ∂q̈/∂q, ∂q̈/∂q̇ and M⁻¹
+    #[value(alias = "aba_derivatives")]
+    AbaDerivatives,
+    /// Joint-torque regressor Y(q, q̇, q̈) (τ = Y π)
+    Regressor,
 }
 
 impl Algorithm {
     /// Every algorithm, in the order of the report.
-    pub const ALL: [Algorithm; 8] = [
+    pub const ALL: [Algorithm; 14] = [
         Algorithm::Rnea,
         Algorithm::Crba,
         Algorithm::Aba,
@@ -48,6 +62,12 @@ impl Algorithm {
         Algorithm::Coriolis,
         Algorithm::Cholesky,
         Algorithm::LagrangeEuler,
+        Algorithm::Kinematics,
+        Algorithm::Jacobian,
+        Algorithm::Minv,
+        Algorithm::RneaDerivatives,
+        Algorithm::AbaDerivatives,
+        Algorithm::Regressor,
     ];
 
     /// The name in the report and the JSON key.
@@ -61,6 +81,12 @@ impl Algorithm {
             Algorithm::Coriolis => "coriolis",
             Algorithm::Cholesky => "cholesky",
             Algorithm::LagrangeEuler => "lagrange_euler",
+            Algorithm::Kinematics => "kinematics",
+            Algorithm::Jacobian => "jacobian",
+            Algorithm::Minv => "minv",
+            Algorithm::RneaDerivatives => "rnea_derivatives",
+            Algorithm::AbaDerivatives => "aba_derivatives",
+            Algorithm::Regressor => "regressor",
         }
     }
 }
@@ -218,6 +244,9 @@ pub fn run(w: &mut dyn Write, model: &Model, states: Option<&Path>, opts: &Optio
     let mut data = Data::new(model);
     let needs_le = only.is_empty() || only.contains(&Algorithm::LagrangeEuler);
     let mut led = needs_le.then(|| LeData::<f64>::new(model));
+    let mut kd = rodyn::kinematics::KinematicsData::new(model);
+    // The frame of `jacobian`: the model's last (UR5 `tool0`).
+    let last_frame = model.frames().len().checked_sub(1);
     for algo in Algorithm::ALL {
         if !only.is_empty() && !only.contains(&algo) {
             continue;
@@ -251,12 +280,34 @@ pub fn run(w: &mut dyn Write, model: &Model, states: Option<&Path>, opts: &Optio
             Algorithm::Cholesky => t!(|q, qd, _, tau| {
                 black_box(alg::forward_dynamics_cholesky(model, d, q, qd, tau));
             }),
+            Algorithm::Regressor => t!(|q, qd, qdd, _| {
+                black_box(alg::regressor(model, d, q, qd, qdd));
+            }),
             Algorithm::LagrangeEuler => {
                 let led = led.as_mut().expect("built when Lagrange–Euler is timed");
                 t!(|q, qd, qdd, _| {
                     black_box(le::inverse_dynamics(led, q, qd, qdd));
                 })
             }
+            Algorithm::Kinematics => t!(|q, _, _, _| {
+                black_box(rodyn::kinematics::forward_kinematics(model, &mut kd, q));
+            }),
+            Algorithm::Jacobian => {
+                let Some(f) = last_frame else { continue };
+                let wa = rodyn::kinematics::FrameConvention::WorldAligned;
+                t!(|q, _, _, _| {
+                    black_box(rodyn::kinematics::frame_jacobian(model, &mut kd, q, f, wa));
+                })
+            }
+            Algorithm::Minv => t!(|q, _, _, _| {
+                black_box(alg::mass_matrix_inverse(model, d, q));
+            }),
+            Algorithm::RneaDerivatives => t!(|q, qd, qdd, _| {
+                black_box(alg::rnea_derivatives(model, d, q, qd, qdd));
+            }),
+            Algorithm::AbaDerivatives => t!(|q, qd, _, tau| {
+                black_box(alg::aba_derivatives(model, d, q, qd, tau));
+            }),
         };
         let name = algo.key();
         if !json {

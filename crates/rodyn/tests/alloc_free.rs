@@ -2,9 +2,15 @@
 //! per thread, so the test harness's other threads do not interfere) checks every entry point.
 
 use rodyn::algorithms::{
-    aba, coriolis_matrix, crba, forward_dynamics_cholesky, gravity, kinetic_energy, mass_matrix_inverse,
-    nonlinear_effects, potential_energy, rnea, rnea_with_forces,
+    aba, aba_derivatives, aba_derivatives_with_forces, coriolis_matrix, crba, forward_dynamics_cholesky, gravity,
+    kinetic_energy, mass_matrix_inverse, nonlinear_effects, potential_energy, rnea, rnea_derivatives,
+    rnea_derivatives_with_forces, rnea_with_forces,
 };
+use rodyn::kinematics::{
+    forward_kinematics, frame_acceleration, frame_jacobian, frame_jacobian_dot, frame_velocity, wrench_at_frame,
+    FrameConvention, KinematicsData,
+};
+use rodyn::algorithms::{pseudo_inertia_regressor, regressor};
 use rodyn::spatial::Force;
 use rodyn::{Data, Inertia, Joint, JointType, Model, Transform};
 
@@ -66,10 +72,36 @@ fn algorithms_do_not_allocate() {
         sink += mass_matrix_inverse(&model, &mut data, &q)[(0, 0)];
         sink += kinetic_energy(&model, &mut data, &q, &qd);
         sink += potential_energy(&model, &mut data, &q);
+        sink += rnea_derivatives(&model, &mut data, &q, &qd, &qdd).0[(0, 0)];
+        sink += rnea_derivatives_with_forces(&model, &mut data, &q, &qd, &qdd, &fext).1[(0, 0)];
+        sink += aba_derivatives(&model, &mut data, &q, &qd, &qdd).0[(0, 0)];
+        sink += aba_derivatives_with_forces(&model, &mut data, &q, &qd, &qdd, &fext).2[(0, 0)];
+        sink += regressor(&model, &mut data, &q, &qd, &qdd)[(0, 0)];
+        sink += pseudo_inertia_regressor(&model, &mut data, &q, &qd, &qdd)[(0, 0)];
     }
     let after = allocations();
     assert!(sink.is_finite());
     assert_eq!(after - before, 0, "the algorithms allocated {} times", after - before);
+
+    // The kinematics, on every frame and convention.
+    let mut kd = KinematicsData::new(&model);
+    let mut fext = fext.clone();
+    let before = allocations();
+    for f in 0..model.frames().len() {
+        sink += forward_kinematics(&model, &mut kd, &q)[f].trans.x;
+        for c in FrameConvention::ALL {
+            sink += frame_jacobian(&model, &mut kd, &q, f, c)[(0, 0)];
+            sink += frame_jacobian_dot(&model, &mut kd, &q, &qd, f, c).1[(0, 0)];
+            sink += frame_velocity(&model, &mut kd, &q, &qd, f, c).v.x;
+            sink += frame_acceleration(&model, &mut kd, &q, &qd, &qdd, f, c).w.y;
+            if let Some((b, w)) = wrench_at_frame(&model, &mut kd, &q, f, &fext[0], c) {
+                fext[b] += w;
+            }
+        }
+    }
+    let after = allocations();
+    assert!(sink.is_finite());
+    assert_eq!(after - before, 0, "the kinematics allocated {} times", after - before);
 
     // The counter works: Data::new allocates.
     let before = allocations();

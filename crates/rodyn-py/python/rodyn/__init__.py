@@ -17,6 +17,11 @@ model file ``FileNotFoundError``); loader warnings are ``rodyn.ModelWarning``.
 
 Names follow Pinocchio where they mean the same; the aliases ``inverse_dynamics`` (= ``rnea``),
 ``forward_dynamics`` (= ``aba``) and ``mass_matrix`` (= ``crba``) read like the maths.
+
+Frames (URDF links and joints, DH links and tool): ``frames(model)``, ``frame_id(model, name)``,
+``forward_kinematics(model, q[, frame])`` (4 × 4 world poses), ``frame_jacobian(model, q, frame,
+convention)`` (6 × n, rows vx, vy, vz, wx, wy, wz) and ``frame_jacobian_dot(model, q, qd, frame,
+convention)``, with ``convention`` ``"world-aligned"`` (default), ``"local"`` or ``"world"``.
 """
 
 from collections import namedtuple as _namedtuple
@@ -29,9 +34,16 @@ from ._rodyn import (
     SimulationError,
     __version__,
     aba,
+    aba_derivatives,
     coriolis_matrix,
     crba,
+    equations,
     forward_dynamics_cholesky,
+    forward_kinematics,
+    frame_id,
+    frame_jacobian,
+    frame_jacobian_dot,
+    frames,
     get_num_threads,
     gravity,
     kinetic_energy,
@@ -42,7 +54,19 @@ from ._rodyn import (
     nonlinear_effects,
     potential_energy,
     rnea,
+    rnea_derivatives,
     set_num_threads,
+)
+from ._rodyn import (  # the regressor and the inertial parameters
+    inertia_from_parameters,
+    parameters,
+    parameters_from_inertia,
+    parameters_from_pseudo_inertia,
+    physical_consistency,
+    pseudo_inertia,
+    pseudo_inertia_entries,
+    regressor,
+    with_parameters,
 )
 
 inverse_dynamics = rnea
@@ -119,10 +143,17 @@ __all__ = [
     "TrajectorySamples",
     "__version__",
     "aba",
+    "aba_derivatives",
     "coriolis_matrix",
     "crba",
+    "equations",
     "forward_dynamics",
     "forward_dynamics_cholesky",
+    "forward_kinematics",
+    "frame_id",
+    "frame_jacobian",
+    "frame_jacobian_dot",
+    "frames",
     "get_num_threads",
     "gravity",
     "inverse_dynamics",
@@ -135,7 +166,17 @@ __all__ = [
     "nonlinear_effects",
     "potential_energy",
     "rnea",
+    "rnea_derivatives",
     "set_num_threads",
+    "inertia_from_parameters",
+    "parameters",
+    "parameters_from_inertia",
+    "parameters_from_pseudo_inertia",
+    "physical_consistency",
+    "pseudo_inertia",
+    "pseudo_inertia_entries",
+    "regressor",
+    "with_parameters",
     "simulate",
     "trajectory",
 ]
