@@ -369,7 +369,8 @@ fn ignored_elements_do_not_change_the_model() {
     let extra = r#"<material name="blue"><color rgba="0 0 1 1"/></material>
         <transmission name="t"><joint name="j"/></transmission>
         <gazebo reference="a"><plugin name="p" filename="x.so"><a><b><c/></b></a></plugin></gazebo>"#;
-    let joint_extras = r#"<dynamics damping="0.1"/><calibration rising="0"/><safety_controller k_velocity="1"/>"#;
+    // <dynamics> is read (damping, friction): here with its defaults.
+    let joint_extras = r#"<dynamics/><calibration rising="0"/><safety_controller k_velocity="1"/>"#;
     let xml = urdf_with(
         r#"<origin xyz="0 0 1"/>"#,
         &format!(r#"<axis xyz="0 0 1"/>{joint_extras}"#),
