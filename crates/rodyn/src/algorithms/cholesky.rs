@@ -113,77 +113,50 @@ pub fn mass_matrix_inverse<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> 
     minv
 }
 
-/// The ancestors of every joint as runs of consecutive indices (one run for a chain, a few for
-/// a tree), built per call without allocating, so that the sums over ancestors are dot
-/// products of contiguous slices.
+/// The ancestors of every slot, nearest first, in one buffer: built per call in O(Σ depth)
+/// copies (each list is the parent followed by the parent's list), so that the loops over
+/// ancestors read independent indices instead of chasing parents.
 #[derive(Clone, Debug)]
 pub(crate) struct Ancestors {
-    /// Scratch: the ancestors of each joint, nearest first.
     list: Vec<usize>,
-    list_start: Vec<usize>,
-    /// Half-open ranges `lo..hi` of 0-based joint indices, ascending.
-    runs: Vec<(usize, usize)>,
-    /// The runs of joint i (0-based) are `runs[start[i]..start[i + 1]]`.
+    /// The ancestors of slot i are `list[start[i]..start[i + 1]]`.
     start: Vec<usize>,
 }
 
 impl Ancestors {
-    /// Room for a tree of `n` joints (at most n (n − 1) / 2 ancestors, and as many runs).
+    /// Room for a tree of `n` joints (at most n (n − 1) / 2 entries).
     pub(crate) fn new(n: usize) -> Ancestors {
-        let most = n * n.saturating_sub(1) / 2;
         Ancestors {
-            list: Vec::with_capacity(most),
-            list_start: vec![0; n + 2],
-            runs: Vec::with_capacity(most),
-            start: vec![0; n + 1],
+            list: Vec::with_capacity(n * n.saturating_sub(1) / 2),
+            start: vec![0; n + 2],
         }
     }
 
-    /// Fills the runs of `joints` (slot 0: the base). Each list is the parent followed by the
-    /// parent's list: O(Σ depth) copies.
+    /// Fills the lists of `joints` (slot 0: the base; no allocation).
     pub(crate) fn build(&mut self, joints: &[CanonicalJoint]) {
         let n = joints.len() - 1;
         self.list.clear();
-        self.runs.clear();
-        self.list_start[0] = 0;
-        self.list_start[1] = 0;
+        self.start[0] = 0;
+        self.start[1] = 0;
         for i in 1..=n {
             let p = joints[i].parent;
             if p != 0 {
                 self.list.push(p);
-                self.list.extend_from_within(self.list_start[p]..self.list_start[p + 1]);
+                self.list.extend_from_within(self.start[p]..self.start[p + 1]);
             }
-            self.list_start[i + 1] = self.list.len();
-            // Nearest first is descending: walk it backwards into ascending runs (0-based).
-            let first = self.runs.len();
-            self.start[i - 1] = first;
-            for &a in self.list[self.list_start[i]..self.list_start[i + 1]].iter().rev() {
-                let len = self.runs.len();
-                if len > first && self.runs[len - 1].1 == a - 1 {
-                    self.runs[len - 1].1 = a;
-                } else {
-                    self.runs.push((a - 1, a));
-                }
-            }
+            self.start[i + 1] = self.list.len();
         }
-        self.start[n] = self.runs.len();
     }
 
-    /// The ancestors of joint i (0-based), as ascending runs of 0-based indices.
+    /// The ancestors of slot i (joints, not the base), nearest first.
     #[inline(always)]
-    pub(crate) fn runs(&self, i: usize) -> &[(usize, usize)] {
-        &self.runs[self.start[i]..self.start[i + 1]]
+    pub(crate) fn of(&self, i: usize) -> &[usize] {
+        &self.list[self.start[i]..self.start[i + 1]]
     }
-}
-
-/// Σ a_k b_k.
-#[inline(always)]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
 /// M⁻¹ into `minv` from M (`m`, both triangles), by the column recursion of
-/// [`mass_matrix_inverse`]; `ldl` is scratch (left holding Lᵀ and D⁻¹ in its upper triangle).
+/// [`mass_matrix_inverse`]; `ldl` is scratch (left holding L and D⁻¹).
 pub(crate) fn inverse_from_mass_matrix(
     joints: &[CanonicalJoint],
     anc: &mut Ancestors,
@@ -194,35 +167,19 @@ pub(crate) fn inverse_from_mass_matrix(
     let n = m.nrows();
     anc.build(&joints[..=n]);
     ldl.copy_from(m);
-    // Column-major: column k of the upper triangle, f[k n .. k n + k], is row k of the lower
-    // one (F_kj, j < k, all 0-based), contiguous; F_kk is f[k n + k].
+    ltdl(joints, ldl);
+    // Column-major slices: entry (r, c) at [c n + r]; L_il (l < i) at [l n + i].
     let f = ldl.as_mut_slice();
-    // The LTDL factorization (module documentation), the ancestors j ⪯ i of an ancestor i of k
-    // being i and i's runs; D⁻¹ goes on the diagonal (L's is 1).
-    for k in (0..n).rev() {
-        let d_inv = 1.0 / f[k * n + k];
-        // Nearest ancestor first: F_kj of the farther ones is still unscaled when used.
-        for &(lo, hi) in anc.runs(k).iter().rev() {
-            for i in (lo..hi).rev() {
-                let a = f[k * n + i] * d_inv;
-                f[i * n + i] -= a * f[k * n + i];
-                for &(l0, l1) in anc.runs(i) {
-                    let (fk, fi) = (k * n, i * n);
-                    for j in l0..l1 {
-                        f[fi + j] -= a * f[fk + j];
-                    }
-                }
-                f[k * n + i] = a;
-            }
-        }
-        f[k * n + k] = d_inv;
+    for i in 0..n {
+        f[i * n + i] = 1.0 / f[i * n + i]; // D⁻¹ on the diagonal (L's is 1)
     }
     let x = minv.as_mut_slice();
     for c in 0..n {
         for i in c..n {
             let mut s = if i == c { f[c * n + c] } else { 0.0 };
-            for &(lo, hi) in anc.runs(i) {
-                s -= dot(&f[i * n + lo..i * n + hi], &x[c * n + lo..c * n + hi]);
+            // Farthest ancestor first: the x_l computed last (the nearest) enters last.
+            for &l in anc.of(i + 1).iter().rev() {
+                s -= f[(l - 1) * n + i] * x[c * n + l - 1];
             }
             x[c * n + i] = s;
             x[i * n + c] = s;
