@@ -45,6 +45,8 @@ pub enum Quantity {
     Coriolis,
     Gravity,
     Energy,
+    /// A frame's pose or Jacobian (`kinematics.rs`).
+    Frame(crate::kinematics::FrameQuantity),
     /// The analytical derivatives of inverse or forward dynamics (`derivatives.rs`).
     Derivatives(crate::derivatives::Dynamics),
 }
@@ -54,6 +56,7 @@ pub enum Quantity {
 pub struct Workspace {
     data: Data,
     le: Option<LeData<f64>>,
+    kin: Option<rodyn::kinematics::KinematicsData>,
 }
 
 impl Workspace {
@@ -62,6 +65,7 @@ impl Workspace {
         Workspace {
             data: Data::new(model),
             le: quantity.uses_lagrange_euler().then(|| LeData::new(model)),
+            kin: matches!(quantity, Quantity::Frame(_)).then(|| rodyn::kinematics::KinematicsData::new(model)),
         }
     }
 
@@ -100,6 +104,7 @@ impl Quantity {
             Quantity::Forward { .. } => &[Block::Q, Block::Qd, Block::Tau],
             Quantity::MassMatrix { .. } | Quantity::Gravity => &[Block::Q],
             Quantity::Coriolis | Quantity::Energy => &[Block::Q, Block::Qd],
+            Quantity::Frame(f) => f.inputs(),
             Quantity::Derivatives(d) => d.inputs(),
         }
     }
@@ -117,6 +122,7 @@ impl Quantity {
             Quantity::Inverse { .. } | Quantity::Forward { .. } | Quantity::Gravity => n,
             Quantity::MassMatrix { .. } | Quantity::Coriolis => n * n,
             Quantity::Energy => 2,
+            Quantity::Frame(f) => f.output_len(n),
             Quantity::Derivatives(d) => d.output_len(n),
         }
     }
@@ -129,7 +135,7 @@ impl Quantity {
             Quantity::MassMatrix { .. } => "m",
             Quantity::Coriolis => "c",
             Quantity::Gravity => "g",
-            Quantity::Energy | Quantity::Derivatives(_) => "",
+            Quantity::Energy | Quantity::Frame(_) | Quantity::Derivatives(_) => "",
         }
     }
 
@@ -144,6 +150,7 @@ impl Quantity {
                 .flat_map(|i| (1..=n).map(move |j| format!("{p}{i}_{j}")))
                 .collect(),
             Quantity::Energy => vec!["kinetic".into(), "potential".into()],
+            Quantity::Frame(f) => f.output_header(n),
             Quantity::Derivatives(d) => d.output_header(n),
         }
     }
@@ -197,6 +204,10 @@ impl Quantity {
                 out[0] = alg::kinetic_energy(model, &mut ws.data, block(0), block(1));
                 out[1] = alg::potential_energy(model, &mut ws.data, block(0));
                 finite("the energy", |k| ["kinetic", "potential"][k].to_string(), out)
+            }
+            Quantity::Frame(f) => {
+                let kd = ws.kin.as_mut().expect("a kinematics workspace for a frame quantity");
+                f.eval(model, kd, input, out)
             }
             Quantity::Derivatives(d) => d.eval(model, &mut ws.data, input, out),
         }

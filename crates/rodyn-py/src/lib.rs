@@ -10,10 +10,14 @@
 mod arrays;
 mod derivatives;
 mod dynamics;
+mod equations;
 mod errors;
 mod fastcall;
+mod kinematics;
 mod lagrange;
 mod model;
+mod regressor;
+mod simulation;
 mod threads;
 
 use pyo3::prelude::*;
@@ -38,7 +42,11 @@ fn _rodyn(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(dynamics::kinetic_energy, m)?)?;
     m.add_function(wrap_pyfunction!(dynamics::potential_energy, m)?)?;
     m.add_function(wrap_pyfunction!(lagrange::lagrange_euler_terms, m)?)?;
+    kinematics::register(m)?;
+    regressor::register(m)?;
+    m.add_function(wrap_pyfunction!(equations::equations, m)?)?;
     m.add_function(wrap_pyfunction!(threads::set_num_threads, m)?)?;
+    simulation::register(m)?;
     m.add_function(wrap_pyfunction!(threads::get_num_threads, m)?)?;
     derivatives::register(m)?;
     fastcall::install(m)?;

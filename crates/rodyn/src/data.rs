@@ -40,6 +40,9 @@ pub struct Data {
     pub dqdd_dq: DMatrix<f64>,
     /// ∂q̈/∂q̇, entry (i, j) = ∂q̈_i/∂q̇_j: [`aba_derivatives`](crate::algorithms::aba_derivatives).
     pub dqdd_dqd: DMatrix<f64>,
+    /// Joint-torque regressor Y (nv × 10·nv, τ = Y π): [`regressor`](crate::algorithms::regressor),
+    /// [`pseudo_inertia_regressor`](crate::algorithms::pseudo_inertia_regressor) (Y_J).
+    pub regressor: DMatrix<f64>,
 
     pub(crate) nv: usize,
     /// The id and name of the model this workspace was made for.
@@ -104,6 +107,7 @@ impl Data {
             dtau_dqd: zero_matrix(n),
             dqdd_dq: zero_matrix(n),
             dqdd_dqd: zero_matrix(n),
+            regressor: DMatrix::from_vec(n, 10 * n, vec![0.0; 10 * n * n]),
             nv: n,
             model_id: model.id(),
             model_name: model.name().to_string(),

@@ -6,7 +6,8 @@
 //!   [`spatial::SpatialInertia`]), in compact 3×3 form.
 //! * [`model`]: the immutable kinematic tree ([`Model`]) of revolute and prismatic joints, with
 //!   [`inertia`] (link mass properties, shapes, the parallel-axis theorem, pseudo-inertia); built
-//!   once per robot, including the canonical joint frames the algorithms run on.
+//!   once per robot, including the canonical joint frames the algorithms run on; [`parameters`]:
+//!   the inertial parameters π, the pseudo-inertia J and physical consistency (J ⪰ 0).
 //! * [`data`]: [`Data`], the reusable per-call buffers of the algorithms for one model.
 //! * [`algorithms`]: Featherstone's O(n) algorithms (RNEA, CRBA, ABA, Coriolis matrix, ...),
 //!   one file each; `jcalc.rs` is the joint calculation they share.
@@ -71,8 +72,10 @@ pub mod data;
 pub mod dh;
 pub mod error;
 pub mod inertia;
+pub mod kinematics;
 pub mod lagrange_euler;
 pub mod model;
+pub mod parameters;
 pub mod scalar;
 pub mod simulation;
 pub mod spatial;
@@ -86,6 +89,6 @@ pub mod urdf;
 pub use data::Data;
 pub use error::{Error, Result};
 pub use inertia::{Axis, Inertia, Shape};
-pub use model::{Findings, Joint, JointType, Model};
+pub use model::{Findings, Frame, FrameKind, Joint, JointType, Model};
 pub use scalar::Real;
 pub use spatial::Transform;

@@ -17,18 +17,33 @@ model file ``FileNotFoundError``); loader warnings are ``rodyn.ModelWarning``.
 
 Names follow Pinocchio where they mean the same; the aliases ``inverse_dynamics`` (= ``rnea``),
 ``forward_dynamics`` (= ``aba``) and ``mass_matrix`` (= ``crba``) read like the maths.
+
+Frames (URDF links and joints, DH links and tool): ``frames(model)``, ``frame_id(model, name)``,
+``forward_kinematics(model, q[, frame])`` (4 × 4 world poses), ``frame_jacobian(model, q, frame,
+convention)`` (6 × n, rows vx, vy, vz, wx, wy, wz) and ``frame_jacobian_dot(model, q, qd, frame,
+convention)``, with ``convention`` ``"world-aligned"`` (default), ``"local"`` or ``"world"``.
 """
 
+from collections import namedtuple as _namedtuple
+
+from . import _rodyn
 from ._rodyn import (
     LagrangeEulerTerms,
     Model,
     ModelWarning,
+    SimulationError,
     __version__,
     aba,
     aba_derivatives,
     coriolis_matrix,
     crba,
+    equations,
     forward_dynamics_cholesky,
+    forward_kinematics,
+    frame_id,
+    frame_jacobian,
+    frame_jacobian_dot,
+    frames,
     get_num_threads,
     gravity,
     kinetic_energy,
@@ -42,22 +57,68 @@ from ._rodyn import (
     rnea_derivatives,
     set_num_threads,
 )
+from ._rodyn import (  # the regressor and the inertial parameters
+    inertia_from_parameters,
+    parameters,
+    parameters_from_inertia,
+    parameters_from_pseudo_inertia,
+    physical_consistency,
+    pseudo_inertia,
+    pseudo_inertia_entries,
+    regressor,
+    with_parameters,
+)
 
 inverse_dynamics = rnea
 forward_dynamics = aba
 mass_matrix = crba
 
+#: A run of :func:`simulate`: t (N,) s; q, qd, qdd, tau (N, n); kinetic, potential (N,) J.
+SimulationResult = _namedtuple("SimulationResult", "t q qd qdd tau kinetic potential")
+#: A sampled trajectory of :func:`trajectory`: t (N,) s; q, qd, qdd (N, n).
+TrajectorySamples = _namedtuple("TrajectorySamples", "t q qd qdd")
+SimulationResult.__doc__ = (
+    "A run of rodyn.simulate: t (N,) in s; q, qd, qdd (N, n) in rad or m (per s, per s²); tau (N, n) in "
+    "N·m or N (the controller's, after saturation); kinetic, potential (N,) in J."
+)
+TrajectorySamples.__doc__ = "A sampled trajectory of rodyn.trajectory: t (N,) in s; q, qd, qdd (N, n)."
+
+
+def simulate(model, q0, qd0, duration, dt, integrator="rk4", controller=None, **options):
+    return SimulationResult(*_rodyn.simulate(model, q0, qd0, duration, dt, integrator, controller, **options))
+
+
+def trajectory(via, times=None, *, profile="quintic", rate):
+    return TrajectorySamples(*_rodyn.trajectory(via, times, profile=profile, rate=rate))
+
+
+simulate.__doc__ = _rodyn.simulate.__doc__.replace(
+    "Returns ``(t, q, qd, qdd, tau, kinetic, potential)``", "Returns a ``SimulationResult`` ``(t, q, qd, qdd, tau, kinetic, potential)``"
+)
+trajectory.__doc__ = _rodyn.trajectory.__doc__.replace(
+    "Returns ``(t, q, qd, qdd)``", "Returns a ``TrajectorySamples`` ``(t, q, qd, qdd)``"
+)
+
 __all__ = [
     "LagrangeEulerTerms",
     "Model",
     "ModelWarning",
+    "SimulationError",
+    "SimulationResult",
+    "TrajectorySamples",
     "__version__",
     "aba",
     "aba_derivatives",
     "coriolis_matrix",
     "crba",
+    "equations",
     "forward_dynamics",
     "forward_dynamics_cholesky",
+    "forward_kinematics",
+    "frame_id",
+    "frame_jacobian",
+    "frame_jacobian_dot",
+    "frames",
     "get_num_threads",
     "gravity",
     "inverse_dynamics",
@@ -72,4 +133,15 @@ __all__ = [
     "rnea",
     "rnea_derivatives",
     "set_num_threads",
+    "inertia_from_parameters",
+    "parameters",
+    "parameters_from_inertia",
+    "parameters_from_pseudo_inertia",
+    "physical_consistency",
+    "pseudo_inertia",
+    "pseudo_inertia_entries",
+    "regressor",
+    "with_parameters",
+    "simulate",
+    "trajectory",
 ]
