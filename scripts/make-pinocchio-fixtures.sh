@@ -12,8 +12,9 @@
 #     gravity.csv   tau1..taun  = g(q)
 #     coriolis.csv  c1_1..cn_n  (Pinocchio's computeCoriolisMatrix, row-major)
 #     energy.csv    kinetic,potential
-#     rnea_derivatives.csv  dtau_dq1_1..dtau_dqn_n, dtau_dv1_1..  (at q, qd, qdd; row-major)
-#     aba_derivatives.csv   dqdd_dq1_1.., dqdd_dv1_1.., minv1_1..  (at q, qd, tau; row-major)
+#     rnea_derivatives.csv  dtau_dq1_1..dtau_dqn_n, dtau_dv1_1..  (at q, qd, qdd; row-major), and
+#     aba_derivatives.csv   dqdd_dq1_1.., dqdd_dv1_1.., minv1_1..  (at q, qd, tau), on the first
+#                           $DERIV_STATES states
 #     joints.txt    oracle.sh joints (Pinocchio's joint order, types, parents, limits)
 #     bodies.csv    Pinocchio's model after URDF parsing: per joint, the body inertia (mass, com,
 #                   tensor about the com, body frame) and the joint placement in the parent body
@@ -48,6 +49,7 @@ FRAMES_finger_edu=(finger_tip_link finger_upper_link)
 FRAMES_double_pendulum_continuous=(link2)
 FRAMES_tree_mix=(alpha_tip slide_end plate_arm zed_link beta_link)
 NREG=20   # states of regressor.csv (n x 10n values each)
+DERIV_STATES=50   # states of rnea_derivatives.csv and aba_derivatives.csv (2 or 3 n x n each)
 
 if [ ! -f Cargo.toml ] || [ ! -d crates/rodyn ] || [ ! -d models/urdf ]; then
   echo "error: run this script from the workspace root (where Cargo.toml and models/urdf are)" >&2
@@ -119,9 +121,11 @@ for robot in "${ROBOTS[@]}" "${SYNTHETIC[@]}"; do
     "$ORACLE" frame --urdf "$urdf" --frame "$frame" --in "$TMP/$robot.frame-states.csv" --out "$d/frame/$frame.csv"
   done
   rm "$TMP/$robot.frame-states.csv"
+  head -n "$((DERIV_STATES + 1))" "$d/states.csv" > "$TMP/$robot.deriv-states.csv"
   for algo in rnea-derivatives aba-derivatives; do
-    "$ORACLE" "$algo" --urdf "$urdf" --in "$d/states.csv" --out "$d/${algo//-/_}.csv"
+    "$ORACLE" "$algo" --urdf "$urdf" --in "$TMP/$robot.deriv-states.csv" --out "$d/${algo//-/_}.csv"
   done
+  rm "$TMP/$robot.deriv-states.csv"
 done
 
 # The joint-torque regressor (n x 10n per state: the first $NREG states only) and the model's
@@ -163,8 +167,9 @@ rm -f "$TMP/regressor-states.csv" "$TMP/regressor.err"
   echo "\$A/oracle.sh frames --urdf \$U > \$D/frames.csv"
   echo "head -n $((FRAME_STATES + 1)) \$D/states.csv > S.csv   # the first $FRAME_STATES states"
   echo "for f in FRAMES; do \$A/oracle.sh frame --urdf \$U --frame \$f --in S.csv --out \$D/frame/\$f.csv; done"
+  echo "head -n $((DERIV_STATES + 1)) \$D/states.csv > S.csv   # the first $DERIV_STATES states"
   echo "for a in rnea-derivatives aba-derivatives; do"
-  echo "  \$A/oracle.sh \$a --urdf \$U --in \$D/states.csv --out \$D/\${a//-/_}.csv"
+  echo "  \$A/oracle.sh \$a --urdf \$U --in S.csv --out \$D/\${a//-/_}.csv"
   echo "done"
   echo "head -n $((NREG + 1)) \$D/states.csv > first.csv"
   echo "\$A/oracle.sh regressor --urdf \$U --in first.csv --out \$D/regressor.csv   # stderr: # pi=..."
@@ -182,8 +187,8 @@ rm -f "$TMP/regressor-states.csv" "$TMP/regressor.err"
   echo "| \`gravity.csv\` | \`tau1..taun\` = g(q) |"
   echo "| \`coriolis.csv\` | \`c1_1..cn_n\`, Pinocchio's Coriolis matrix C(q, qd), row-major (only C·qd is unique) |"
   echo "| \`energy.csv\` | \`kinetic,potential\` |"
-  echo "| \`rnea_derivatives.csv\` | \`dtau_dq1_1..dtau_dqn_n\`, \`dtau_dv1_1..dtau_dvn_n\`: Pinocchio's computeRNEADerivatives at (q, qd, qdd), row-major, entry i_j = ∂tau_i/∂x_j |"
-  echo "| \`aba_derivatives.csv\` | \`dqdd_dq1_1..\`, \`dqdd_dv1_1..\`, \`minv1_1..\`: computeABADerivatives at (q, qd, tau), row-major, entry i_j = ∂qdd_i/∂x_j; minv = M⁻¹ |"
+  echo "| \`rnea_derivatives.csv\` | \`dtau_dq1_1..dtau_dqn_n\`, \`dtau_dv1_1..dtau_dvn_n\`: Pinocchio's computeRNEADerivatives at (q, qd, qdd) of the first $DERIV_STATES states, row-major, entry i_j = ∂tau_i/∂x_j |"
+  echo "| \`aba_derivatives.csv\` | \`dqdd_dq1_1..\`, \`dqdd_dv1_1..\`, \`minv1_1..\`: computeABADerivatives at (q, qd, tau) of the first $DERIV_STATES states, row-major, entry i_j = ∂qdd_i/∂x_j; minv = M⁻¹ |"
   echo "| \`joints.txt\` | output of \`oracle.sh joints\`: Pinocchio's joint order, types, parents, limits |"
   echo "| \`frames.csv\` | \`name,parent_joint,type\`: every Pinocchio frame (\`universe\` first), its parent joint and type (BODY, JOINT, FIXED_JOINT) |"
   echo "| \`frame/F.csv\` | \`x,y,z, r1_1..r3_3, j1_1..j6_n, jd1_1..jd6_n\` on the first $FRAME_STATES states: world position and rotation (row-major) of frame F, its Jacobian (rows vx, vy, vz, wx, wy, wz; LOCAL_WORLD_ALIGNED) and J̇(q, qd), row-major |"

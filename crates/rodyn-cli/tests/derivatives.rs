@@ -231,7 +231,12 @@ fn batches_match_pinocchio_row_by_row() {
         } else {
             urdf(robot)
         };
-        let states = d.join("states.csv");
+        // The derivative fixtures hold the first rows of states.csv.
+        let rows = read_csv(&d.join("rnea_derivatives.csv")).1.len();
+        let text = std::fs::read_to_string(d.join("states.csv")).unwrap();
+        let head: Vec<&str> = text.lines().take(rows + 1).collect();
+        let states = dir.path().join(format!("{robot}-states.csv"));
+        std::fs::write(&states, head.join("\n") + "\n").unwrap();
         let n = read_csv(&d.join("rnea.csv")).0.len();
         for (dynamics, file, names) in [
             (

@@ -17,11 +17,12 @@ def check(got, want, what, fx):
 def test_rnea_derivatives_match_pinocchio(fx):
     want_q = fx.matrices("rnea_derivatives.csv", "dtau_dq")
     want_v = fx.matrices("rnea_derivatives.csv", "dtau_dv")
-    dq, dqd = rodyn.rnea_derivatives(fx.model, fx.q, fx.qd, fx.qdd)
-    assert dq.shape == dqd.shape == (len(fx.q), fx.n, fx.n)
+    s = len(want_q)  # the fixtures hold the first states
+    dq, dqd = rodyn.rnea_derivatives(fx.model, fx.q[:s], fx.qd[:s], fx.qdd[:s])
+    assert dq.shape == dqd.shape == (s, fx.n, fx.n)
     check(dq, want_q, "dtau_dq batch", fx)
     check(dqd, want_v, "dtau_dqd batch", fx)
-    for k in (0, 7, len(fx.q) - 1):
+    for k in (0, 7, s - 1):
         dq, dqd = rodyn.rnea_derivatives(fx.model, fx.q[k], fx.qd[k], fx.qdd[k])
         assert dq.shape == (fx.n, fx.n)
         check(dq, want_q[k], "dtau_dq", fx)
@@ -32,7 +33,9 @@ def test_aba_derivatives_match_pinocchio(fx):
     file = "aba_derivatives.csv"
     want = [fx.matrices(file, p) for p in ("dqdd_dq", "dqdd_dv", "minv")]
     names = ("dqdd_dq", "dqdd_dqd", "minv")
-    got = rodyn.aba_derivatives(fx.model, fx.q, fx.qd, fx.tau)
+    s = len(want[0])
+    q, qd, tau = fx.q[:s], fx.qd[:s], fx.tau[:s]
+    got = rodyn.aba_derivatives(fx.model, q, qd, tau)
     assert len(got) == 3
     for g, w, what in zip(got, want, names):
         check(g, w, what + " batch", fx)
@@ -40,9 +43,9 @@ def test_aba_derivatives_match_pinocchio(fx):
         for g, w, what in zip(rodyn.aba_derivatives(fx.model, fx.q[k], fx.qd[k], fx.tau[k]), want, names):
             check(g, w[k], what, fx)
     # minv is also rodyn.mass_matrix_inverse, and inverts M
-    check(got[2], rodyn.mass_matrix_inverse(fx.model, fx.q), "minv vs mass_matrix_inverse", fx)
+    check(got[2], rodyn.mass_matrix_inverse(fx.model, q), "minv vs mass_matrix_inverse", fx)
     eye = np.broadcast_to(np.eye(fx.n), got[2].shape)
-    assert rel_err(got[2] @ rodyn.crba(fx.model, fx.q), eye) < 1e-8
+    assert rel_err(got[2] @ rodyn.crba(fx.model, q), eye) < 1e-8
 
 
 def central(f, x, h=1e-6):

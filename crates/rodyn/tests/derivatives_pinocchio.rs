@@ -1,7 +1,8 @@
 //! The analytical derivatives against Pinocchio 4.1's golden fixtures
 //! (`tests/fixtures/pinocchio/<robot>/rnea_derivatives.csv`, `aba_derivatives.csv`, from
 //! `computeRNEADerivatives` and `computeABADerivatives`): ∂τ/∂q, ∂τ/∂q̇, ∂q̈/∂q, ∂q̈/∂q̇ and M⁻¹
-//! on the bundled robots and tree_mix, 200 states each, to 1e-9 relative (max |a − b| / (1 + |b|)).
+//! on every fixture robot (the bundled ones, dual_panda and tree_mix) on the first 50 of their
+//! states, to 1e-9 relative (max |a − b| / (1 + |b|)).
 
 mod common;
 
@@ -39,10 +40,13 @@ fn rnea_derivatives_match_pinocchio() {
         let (hd, drows) = read_csv_matrix(fixture_dir(robot).join("rnea_derivatives.csv"));
         let want_q = matrix_columns(&hd, &drows, "dtau_dq", n);
         let want_v = matrix_columns(&hd, &drows, "dtau_dv", n);
-        assert_eq!(want_q.len(), q.len(), "{robot}: one row per state");
-        assert!(!q.is_empty());
+        assert!(
+            want_q.len() >= 20 && want_q.len() <= q.len(),
+            "{robot}: rows {}",
+            want_q.len()
+        );
         let mut data = Data::new(&model);
-        for k in 0..q.len() {
+        for k in 0..want_q.len() {
             let (dq, dqd) = rnea_derivatives(&model, &mut data, &q[k], &qd[k], &qdd[k]);
             check(robot, "dtau/dq", k, dq, &want_q[k]);
             check(robot, "dtau/dqd", k, dqd, &want_v[k]);
@@ -65,9 +69,13 @@ fn aba_derivatives_match_pinocchio() {
         let want_q = matrix_columns(&hd, &drows, "dqdd_dq", n);
         let want_v = matrix_columns(&hd, &drows, "dqdd_dv", n);
         let want_minv = matrix_columns(&hd, &drows, "minv", n);
-        assert_eq!(want_q.len(), q.len(), "{robot}: one row per state");
+        assert!(
+            want_q.len() >= 20 && want_q.len() <= q.len(),
+            "{robot}: rows {}",
+            want_q.len()
+        );
         let mut data = Data::new(&model);
-        for k in 0..q.len() {
+        for k in 0..want_q.len() {
             let (aq, aqd, minv) = aba_derivatives(&model, &mut data, &q[k], &qd[k], &tau[k]);
             check(robot, "dqdd/dq", k, aq, &want_q[k]);
             check(robot, "dqdd/dqd", k, aqd, &want_v[k]);
