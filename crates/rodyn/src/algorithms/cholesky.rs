@@ -138,8 +138,8 @@ impl Ancestors {
         self.list.clear();
         self.start[0] = 0;
         self.start[1] = 0;
-        for i in 1..=n {
-            let p = joints[i].parent;
+        for (i, j) in joints.iter().enumerate().take(n + 1).skip(1) {
+            let p = j.parent;
             if p != 0 {
                 self.list.push(p);
                 self.list.extend_from_within(self.start[p]..self.start[p + 1]);
