@@ -43,7 +43,7 @@ TMP="$(mktemp -d)"
 trap 'rm -rf "$TMP"' EXIT
 
 report() {
-  echo "| model | params | wall (s) | CPU (s) | max RSS (MB) | printed terms of τ1..τ6 (nested included) |"
+  echo "| model | params | wall (s) | CPU (s) | max RSS (MB) | printed terms of all τ_i (nested included) |"
   echo "|---|---|---:|---:|---:|---:|"
   for spec in two-link finger-edu scara "$REPO/models/puma560.toml" "$REPO/models/puma560-akb.toml" panda; do
     name="$(basename "$spec" .toml)"

@@ -120,6 +120,11 @@ pub fn run(w: &mut dyn Write, a: &EquationsArgs) -> Result<()> {
             !a.steps,
             "--steps prints the derivation as text; it cannot be combined with --format rust|c"
         );
+    } else {
+        anyhow::ensure!(
+            a.form == CodeForm::Best,
+            "--form chooses how generated code is built: use it with --format rust|c"
+        );
     }
     let req = Request {
         params: mode,

@@ -259,6 +259,12 @@ fn bad_input_fails_cleanly() {
     let o = rodyn(&["equations", "two-link", "--format", "rust", "--what", "D"]);
     assert_eq!(o.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--what all"));
+    let o = rodyn(&["equations", "two-link", "--format", "rust", "--form", "fastest"]);
+    assert_eq!(o.status.code(), Some(2));
+    let o = rodyn(&["equations", "two-link", "--form", "newton-euler"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--format rust|c"));
+    assert!(o.stdout.is_empty());
     // A URDF with symbolic parameters keeps its numbers, and says so.
     let o = rodyn(&["equations", "double-pendulum", "--params", "symbolic"]);
     assert!(o.status.success());

@@ -147,3 +147,5 @@ def test_bad_input():
         rodyn.equations("two-link", fmt="c", what="D")
     with pytest.raises(ValueError, match="steps"):
         rodyn.equations("two-link", fmt="c", steps=True)
+    with pytest.raises(ValueError, match="use it with rust or c"):
+        rodyn.equations("two-link", form="newton-euler")

@@ -77,7 +77,7 @@ pub fn is_code(format: Format) -> bool {
 }
 
 /// Checks the combination: generated code uses the model's numbers, holds τ or everything, and
-/// has no steps.
+/// has no steps; a form other than [`Form::Best`] is for generated code only.
 pub fn check(req: &Request) -> Result<()> {
     if is_code(req.format) {
         let bad = |m: &str| Err(Error::input("equations", m.to_string()));
@@ -90,6 +90,11 @@ pub fn check(req: &Request) -> Result<()> {
         if req.steps {
             return bad("the steps of the derivation are text: they cannot be generated code");
         }
+    } else if req.form != Form::Best {
+        return Err(Error::input(
+            "equations",
+            "the form (closed, newton-euler) chooses how generated code (rust, c) is built: use it with rust or c",
+        ));
     }
     Ok(())
 }
