@@ -144,9 +144,9 @@ pub(super) fn newton_euler(g: &mut Dag, model: &Model, rates: bool, accel: Accel
     };
     for i in 0..n {
         let j = &tree.joints[i + 1];
-        for r in 0..3 {
-            for c in 0..3 {
-                rot[i][r][c] = rotation_entry(j.placement.rot[(r, c)]);
+        for (r, row) in rot[i].iter_mut().enumerate() {
+            for (c, x) in row.iter_mut().enumerate() {
+                *x = rotation_entry(j.placement.rot[(r, c)]);
             }
             origin[i][r] = number(j.placement.trans[r]);
         }
