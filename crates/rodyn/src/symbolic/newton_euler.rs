@@ -1,8 +1,8 @@
 //! A customized Newton–Euler code generator in the style of SYMORO (Khalil & Kleinfinger, 1987):
-//! the recursive Newton–Euler algorithm unrolled on the model's numbers into an expression graph
-//! ([`Dag`]) whose construction folds constants and drops every multiplication by 0 or ±1, so
-//! only the operations the model's zeros and ones leave are emitted; the graph's hash-consing
-//! shares repeated subexpressions and only the nodes an output needs are written out.
+//! the recursive Newton–Euler algorithm unrolled on the model's numbers into the code generator's
+//! hash-consed expression graph, whose construction folds constants and drops every multiplication
+//! by 0 or ±1, so only the operations the model's zeros and ones leave are emitted; the
+//! hash-consing shares repeated subexpressions and only the nodes an output needs are written out.
 //!
 //! It runs on the canonical joint frames ([`crate::model`]'s `CanonicalTree`: every joint moves
 //! about or along its own z axis), since joint-space quantities do not depend on the body frames.
