@@ -10,6 +10,9 @@
 //! * [`data`]: [`Data`], the reusable per-call buffers of the algorithms for one model.
 //! * [`algorithms`]: Featherstone's O(n) algorithms (RNEA, CRBA, ABA, Coriolis matrix, ...),
 //!   one file each; `jcalc.rs` is the joint calculation they share.
+//! * [`kinematics`]: world poses of the bodies and the model's frames ([`Frame`]: URDF links and
+//!   joints, DH links and tool), frame Jacobians and their time derivatives, frame velocities and
+//!   accelerations, wrenches at frames as external forces, in a [`kinematics::KinematicsData`].
 //! * [`lagrange_euler`]: the Lagrange–Euler formulation in the lecture's notation (U, J, D, h, C),
 //!   generic over the scalar ([`Real`]).
 //! * [`symbolic`]: closed-form equations of motion — the Lagrange–Euler engine run on exact

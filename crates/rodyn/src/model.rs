@@ -9,6 +9,10 @@
 //! body i's frame is the joint frame after that motion:
 //! ⁰T_i = ⁰T_parent · placement_i · motion_i(q_i). Body i's inertia is expressed in that frame.
 //!
+//! Named frames ([`Frame`], `model/frames.rs`) sit at constant placements in the body frames (or on
+//! the base): the URDF loader's links and joints, the DH loader's link frames and tool; a model
+//! built with [`Model::new`] has one per joint until [`Model::with_frames`] replaces them.
+//!
 //! Everything that depends on the robot alone is built here, once: [`Model::new`] also rewrites
 //! the tree in canonical joint frames (every joint about or along its own z axis; see
 //! `model/canonical.rs`), which is what the algorithms of [`crate::algorithms`] run on, so that

@@ -114,6 +114,14 @@ fn dh_tool_defaults_and_errors() {
             assert!(e.contains(n), "{tool}: `{n}` not in: {e}");
         }
     }
+    // The `[tool]` table form after the links.
+    let (text, _, _) = dh_text(&mut rng, "modified", 2, "");
+    let m = load_dh_str(&format!("{text}[tool]\nxyz = [0.0, 0.0, 0.2]\n"), "t.toml", "t").unwrap();
+    let tool = &m.frames()[m.frame_id("tool").unwrap()];
+    assert_eq!(
+        (tool.placement.trans.z, tool.kind, tool.parent),
+        (0.2, FrameKind::Tool, Some(1))
+    );
     // A link named `tool` or like another link's default frame name collides.
     let (text, _, _) = dh_text(&mut rng, "standard", 3, "tool = {}");
     let e = load_dh_str(&text.replace("\"elbow\"", "\"tool\""), "t.toml", "t")

@@ -85,8 +85,9 @@ impl KinematicsData {
     }
 
     /// The world pose of frame `f` computed by the last [`forward_kinematics`](super::forward_kinematics),
-    /// or by the last frame function called on frame `f` ([`frame_jacobian`](super::frame_jacobian),
-    /// ...: they update the poses along that frame's path only).
+    /// or by the last of [`frame_jacobian`](super::frame_jacobian), [`frame_jacobian_dot`](super::frame_jacobian_dot),
+    /// [`frame_velocity`](super::frame_velocity) and [`frame_acceleration`](super::frame_acceleration)
+    /// called on frame `f` (they compute the poses along that frame's path only).
     pub fn frame_pose(&self, f: usize) -> &Transform {
         &self.frame_poses[f]
     }

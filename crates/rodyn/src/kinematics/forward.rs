@@ -101,7 +101,8 @@ pub(crate) fn frame_pass<const VEL: bool, const ACC: bool>(
         frame_poses,
         ..
     } = kd;
-    sin_cos_all(q, sin, cos);
+    // Parents come before children: the path's joints are among the first `slot`.
+    sin_cos_all(&q[..c.slot], sin, cos);
     oxc[0] = Transform::identity();
     if VEL {
         ov[0] = Motion::zero();
