@@ -39,11 +39,21 @@ pub enum Algorithm {
     Kinematics,
     /// The Jacobian of the model's last frame, from q (world-aligned)
     Jacobian,
+    /// Inverse mass matrix M(q)⁻¹
+    Minv,
+    /// Analytical derivatives of inverse dynamics, ∂τ/∂q and ∂τ/∂q̇
+    #[value(alias = "rnea_derivatives")]
+    RneaDerivatives,
+    /// Analytical derivatives of forward dynamics, ∂q̈/∂q, ∂q̈/∂q̇ and M⁻¹
+    #[value(alias = "aba_derivatives")]
+    AbaDerivatives,
+    /// Joint-torque regressor Y(q, q̇, q̈) (τ = Y π)
+    Regressor,
 }
 
 impl Algorithm {
     /// Every algorithm, in the order of the report.
-    pub const ALL: [Algorithm; 10] = [
+    pub const ALL: [Algorithm; 14] = [
         Algorithm::Rnea,
         Algorithm::Crba,
         Algorithm::Aba,
@@ -54,6 +64,10 @@ impl Algorithm {
         Algorithm::LagrangeEuler,
         Algorithm::Kinematics,
         Algorithm::Jacobian,
+        Algorithm::Minv,
+        Algorithm::RneaDerivatives,
+        Algorithm::AbaDerivatives,
+        Algorithm::Regressor,
     ];
 
     /// The name in the report and the JSON key.
@@ -69,6 +83,10 @@ impl Algorithm {
             Algorithm::LagrangeEuler => "lagrange_euler",
             Algorithm::Kinematics => "kinematics",
             Algorithm::Jacobian => "jacobian",
+            Algorithm::Minv => "minv",
+            Algorithm::RneaDerivatives => "rnea_derivatives",
+            Algorithm::AbaDerivatives => "aba_derivatives",
+            Algorithm::Regressor => "regressor",
         }
     }
 }
@@ -262,6 +280,9 @@ pub fn run(w: &mut dyn Write, model: &Model, states: Option<&Path>, opts: &Optio
             Algorithm::Cholesky => t!(|q, qd, _, tau| {
                 black_box(alg::forward_dynamics_cholesky(model, d, q, qd, tau));
             }),
+            Algorithm::Regressor => t!(|q, qd, qdd, _| {
+                black_box(alg::regressor(model, d, q, qd, qdd));
+            }),
             Algorithm::LagrangeEuler => {
                 let led = led.as_mut().expect("built when Lagrange–Euler is timed");
                 t!(|q, qd, qdd, _| {
@@ -278,6 +299,15 @@ pub fn run(w: &mut dyn Write, model: &Model, states: Option<&Path>, opts: &Optio
                     black_box(rodyn::kinematics::frame_jacobian(model, &mut kd, q, f, wa));
                 })
             }
+            Algorithm::Minv => t!(|q, _, _, _| {
+                black_box(alg::mass_matrix_inverse(model, d, q));
+            }),
+            Algorithm::RneaDerivatives => t!(|q, qd, qdd, _| {
+                black_box(alg::rnea_derivatives(model, d, q, qd, qdd));
+            }),
+            Algorithm::AbaDerivatives => t!(|q, qd, _, tau| {
+                black_box(alg::aba_derivatives(model, d, q, qd, tau));
+            }),
         };
         let name = algo.key();
         if !json {

@@ -47,6 +47,8 @@ pub enum Quantity {
     Energy,
     /// A frame's pose or Jacobian (`kinematics.rs`).
     Frame(crate::kinematics::FrameQuantity),
+    /// The analytical derivatives of inverse or forward dynamics (`derivatives.rs`).
+    Derivatives(crate::derivatives::Dynamics),
 }
 
 /// Per-thread scratch space of the algorithms a command uses: the O(n) algorithms' [`Data`]
@@ -103,6 +105,7 @@ impl Quantity {
             Quantity::MassMatrix { .. } | Quantity::Gravity => &[Block::Q],
             Quantity::Coriolis | Quantity::Energy => &[Block::Q, Block::Qd],
             Quantity::Frame(f) => f.inputs(),
+            Quantity::Derivatives(d) => d.inputs(),
         }
     }
 
@@ -120,6 +123,7 @@ impl Quantity {
             Quantity::MassMatrix { .. } | Quantity::Coriolis => n * n,
             Quantity::Energy => 2,
             Quantity::Frame(f) => f.output_len(n),
+            Quantity::Derivatives(d) => d.output_len(n),
         }
     }
 
@@ -131,7 +135,7 @@ impl Quantity {
             Quantity::MassMatrix { .. } => "m",
             Quantity::Coriolis => "c",
             Quantity::Gravity => "g",
-            Quantity::Energy | Quantity::Frame(_) => "",
+            Quantity::Energy | Quantity::Frame(_) | Quantity::Derivatives(_) => "",
         }
     }
 
@@ -147,6 +151,7 @@ impl Quantity {
                 .collect(),
             Quantity::Energy => vec!["kinetic".into(), "potential".into()],
             Quantity::Frame(f) => f.output_header(n),
+            Quantity::Derivatives(d) => d.output_header(n),
         }
     }
 
@@ -204,6 +209,7 @@ impl Quantity {
                 let kd = ws.kin.as_mut().expect("a kinematics workspace for a frame quantity");
                 f.eval(model, kd, input, out)
             }
+            Quantity::Derivatives(d) => d.eval(model, &mut ws.data, input, out),
         }
     }
 }

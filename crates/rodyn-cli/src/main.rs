@@ -9,14 +9,18 @@ mod batch;
 mod bench;
 mod clock;
 mod compute;
+mod derivatives;
 mod equations;
 mod jacobian;
 mod kinematics;
 mod outfile;
 mod output;
+mod regressor;
+mod plot;
 mod simulate;
 mod text;
 mod trajectory;
+mod view;
 
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand, ValueEnum};
@@ -254,6 +258,9 @@ enum Command {
     },
     /// Closed-form equations of motion: D, h, C (gravity) and τ as expressions, simplified
     Equations(equations::EquationsArgs),
+    /// Analytical derivatives of inverse dynamics (--qdd: ∂τ/∂q, ∂τ/∂q̇) or forward dynamics
+    /// (--tau: ∂q̈/∂q, ∂q̈/∂q̇ and M⁻¹ = ∂q̈/∂τ); entry i,j = ∂out_i/∂in_j
+    Derivatives(derivatives::DerivativesArgs),
     /// Time every algorithm on the given (or 1000 random) states: median ns per call
     Bench {
         #[command(flatten)]
@@ -282,10 +289,17 @@ enum Command {
     Kinematics(kinematics::KinematicsArgs),
     /// The Jacobian J(q) of a frame, 6 × n (rows vx, vy, vz, wx, wy, wz), with --qd also dJ/dt
     Jacobian(jacobian::JacobianArgs),
+    /// Joint-torque regressor Y(q, q̇, q̈): τ = Y π, linear in the bodies' inertial parameters π
+    Regressor(regressor::RegressorArgs),
     /// Simulate the forward dynamics over time (passive or controlled) and write the run as CSV
     Simulate(simulate::SimulateArgs),
     /// A joint-space trajectory through way points, sampled as CSV (t, q, qd, qdd columns)
     Trajectory(trajectory::TrajectoryArgs),
+    /// Plot a CSV rodyn wrote (q, q̇, q̈, τ per joint against time, energies, tracking error) as PNG or SVG
+    Plot(plot::PlotArgs),
+    /// Write one self-contained HTML page (works offline) that shows the robot in 3D at a pose
+    /// or replays a run
+    View(view::ViewArgs),
 }
 
 /// A comma-separated list of joint values.
@@ -456,6 +470,7 @@ fn run(cli: Cli, w: &mut dyn Write) -> Result<()> {
             stdout_result(output::print_terms(w, &model, &input, &terms, m.json))?;
         }
         Command::Equations(a) => equations::run(w, &a)?,
+        Command::Derivatives(a) => derivatives::run(w, a)?,
         Command::Bench {
             m,
             states,
@@ -476,8 +491,11 @@ fn run(cli: Cli, w: &mut dyn Write) -> Result<()> {
         }
         Command::Kinematics(a) => kinematics::run(w, a)?,
         Command::Jacobian(a) => jacobian::run(w, a)?,
+        Command::Regressor(a) => regressor::run(w, a)?,
         Command::Simulate(a) => simulate::run(a)?,
         Command::Trajectory(a) => trajectory::run(a)?,
+        Command::Plot(a) => plot::run(a)?,
+        Command::View(a) => view::run(a)?,
     }
     Ok(())
 }

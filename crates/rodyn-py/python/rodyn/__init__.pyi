@@ -1,7 +1,7 @@
 """Type stubs of rodyn (the native module rodyn._rodyn, re-exported by rodyn/__init__.py)."""
 
 import os
-from typing import Optional, Union, overload
+from typing import Callable, Literal, NamedTuple, Optional, Tuple, Union, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -119,6 +119,15 @@ def crba(model: Model, q: ArrayLike, *, out: Optional[FloatArray] = None) -> Flo
 def mass_matrix_inverse(model: Model, q: ArrayLike, *, out: Optional[FloatArray] = None) -> FloatArray:
     """M(q)⁻¹. (n, n) or (N, n, n)."""
 
+def rnea_derivatives(model: Model, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> Tuple[FloatArray, FloatArray]:
+    """Analytical (dtau_dq, dtau_dqd) of inverse dynamics, [i, j] = ∂tau_i/∂x_j. (n, n) or (N, n, n) each."""
+
+def aba_derivatives(
+    model: Model, q: ArrayLike, qd: ArrayLike, tau: ArrayLike
+) -> Tuple[FloatArray, FloatArray, FloatArray]:
+    """Analytical (dqdd_dq, dqdd_dqd, minv) of forward dynamics, [i, j] = ∂qdd_i/∂x_j; minv = M(q)⁻¹ = ∂qdd/∂tau.
+    (n, n) or (N, n, n) each."""
+
 def coriolis_matrix(model: Model, q: ArrayLike, qd: ArrayLike, *, out: Optional[FloatArray] = None) -> FloatArray:
     """Coriolis matrix C(q, qd), Christoffel-consistent. (n, n) or (N, n, n)."""
 
@@ -174,7 +183,103 @@ def frame_jacobian_dot(
 ) -> FloatArray:
     """dJ/dt(q, qd) of a frame, (6, n) or (N, 6, n); world-aligned, dJ/dt @ qd + J @ qdd is the
     classical acceleration of the frame origin."""
+class SimulationError(RuntimeError):
+    """A run that stopped before its end: diverged or blew up (energy growth), a position limit
+    reached with limits="stop", or the adaptive step underflowed; the message names time and joint."""
+
+class SimulationResult(NamedTuple):
+    """A run of simulate: t (N,) s; q, qd, qdd, tau (N, n); kinetic, potential (N,) J."""
+
+    t: FloatArray
+    q: FloatArray
+    qd: FloatArray
+    qdd: FloatArray
+    tau: FloatArray
+    kinetic: FloatArray
+    potential: FloatArray
+
+class TrajectorySamples(NamedTuple):
+    """A sampled trajectory of trajectory: t (N,) s; q, qd, qdd (N, n)."""
+
+    t: FloatArray
+    q: FloatArray
+    qd: FloatArray
+    qdd: FloatArray
+
+#: None / "passive", ("constant", tau), ("torque", t, tau), ("pd", kp, kd, q_target),
+#: ("computed-torque", t, q, qd, qdd[, kp, kd]), or a callable controller(t, q, qd) -> tau.
+ControllerSpec = Union[None, str, tuple, Callable[[float, FloatArray, FloatArray], ArrayLike]]
+
+def simulate(
+    model: Model,
+    q0: ArrayLike,
+    qd0: Optional[ArrayLike],
+    duration: float,
+    dt: float,
+    integrator: str = "rk4",
+    controller: ControllerSpec = None,
+    *,
+    rtol: float = 1e-8,
+    atol: float = 1e-8,
+    friction: str = "model",
+    damping: Optional[ArrayLike] = None,
+    coulomb: Optional[ArrayLike] = None,
+    saturate: Union[None, bool, ArrayLike] = None,
+    limits: str = "ignore",
+    every: int = 1,
+) -> SimulationResult:
+    """Forward-dynamics run from (q0, qd0) for duration s, sampled every dt s (integrator
+    "semi-implicit-euler", "rk4" or "rk45"). friction "model"/"none", damping/coulomb (n,) override;
+    saturate True (model's effort limits) or (n,); limits "ignore"/"stop"/"clamp". Raises
+    SimulationError when the run diverges, blows up or (limits="stop") reaches a limit."""
+
+def trajectory(
+    via: ArrayLike, times: Optional[ArrayLike] = None, *, profile: str = "quintic", rate: float
+) -> TrajectorySamples:
+    """Way points via (K, n) reached at times (K,) (default 0, 1, ...), profile "cubic", "quintic" or
+    "trapezoidal", sampled at rate Hz (the last time always a sample)."""
+def equations(
+    model: PathLike,
+    params: Literal["numeric", "symbolic"] = "numeric",
+    fmt: Literal["text", "latex", "python", "rust", "c"] = "text",
+    what: Literal["tau", "D", "h", "C", "all"] = "tau",
+    *,
+    steps: bool = False,
+    form: Literal["best", "closed", "newton-euler"] = "best",
+) -> str:
+    """The closed-form equations of motion as ``rodyn equations`` prints them (same text)."""
 
 inverse_dynamics = rnea
 forward_dynamics = aba
 mass_matrix = crba
+
+# The joint-torque regressor and the inertial parameters (rodyn::parameters). Per body, params
+# "pinocchio": [m, m cx, m cy, m cz, Ixx, Ixy, Iyy, Ixz, Iyz, Izz] (body frame, I about its
+# origin); "pseudo-inertia": [J44, J14, J24, J34, J11, J12, J22, J13, J23, J33] of J = ∫ r rᵀ dm.
+
+def regressor(model: Model, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike, *, params: str = "pinocchio") -> FloatArray:
+    """Y(q, qd, qdd) with tau = Y @ parameters(model, params=params). (n, 10n) or (N, n, 10n)."""
+
+def parameters(model: Model, *, params: str = "pinocchio") -> FloatArray:
+    """The inertial parameters of every body, concatenated in joint order, (10n,)."""
+
+def with_parameters(model: Model, pi: ArrayLike, *, params: str = "pinocchio") -> Model:
+    """The same robot with the bodies of ``pi`` (10n values). ValueError naming body and parameter."""
+
+def parameters_from_inertia(mass: float, com: ArrayLike, inertia: ArrayLike) -> FloatArray:
+    """π (10,) of mass (kg), com (3,) m and inertia (3, 3) kg·m² about the com."""
+
+def inertia_from_parameters(pi: ArrayLike) -> tuple[float, FloatArray, FloatArray]:
+    """(mass, com (3,), inertia (3, 3) about the com) of π. ValueError if no body has it."""
+
+def pseudo_inertia(pi: ArrayLike) -> FloatArray:
+    """The pseudo-inertia J = ∫ r rᵀ dm, (4, 4), of π."""
+
+def parameters_from_pseudo_inertia(J: ArrayLike) -> FloatArray:
+    """π (10,) of a pseudo-inertia J (4, 4)."""
+
+def pseudo_inertia_entries(J: ArrayLike) -> FloatArray:
+    """[J44, J14, J24, J34, J11, J12, J22, J13, J23, J33] of J (4, 4)."""
+
+def physical_consistency(pi: ArrayLike) -> str:
+    """"proper" (J ≻ 0) or "degenerate" (J ⪰ 0, singular); ValueError when J is not ⪰ 0."""
