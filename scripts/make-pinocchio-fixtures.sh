@@ -47,6 +47,7 @@ FRAMES_kinova=(j2s6s200_end_effector j2s6s200_link_finger_tip_2)
 FRAMES_finger_edu=(finger_tip_link finger_upper_link)
 FRAMES_double_pendulum_continuous=(link2)
 FRAMES_tree_mix=(alpha_tip slide_end plate_arm zed_link beta_link)
+FRAMES_dual_panda=(left_panda_hand right_panda_hand_tcp left_panda_link0)
 NREG=20   # states of regressor.csv (n x 10n values each)
 
 if [ ! -f Cargo.toml ] || [ ! -d crates/rodyn ] || [ ! -d models/urdf ]; then
