@@ -61,9 +61,13 @@ where
         Some(c) => py
             .detach(|| {
                 threads::install(|| {
-                    rodyn::batch::for_each_state(c, &mut packed, stride, || Data::new(&m.model), |d, k, out| {
-                        fill(d, k, out)
-                    })
+                    rodyn::batch::for_each_state(
+                        c,
+                        &mut packed,
+                        stride,
+                        || Data::new(&m.model),
+                        |d, k, out| fill(d, k, out),
+                    )
                 })
             })
             .map_err(rodyn_err)?,

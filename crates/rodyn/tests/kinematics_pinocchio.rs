@@ -154,7 +154,10 @@ fn frame_poses_jacobians_and_their_derivatives_match_pinocchio() {
             }
         }
     }
-    assert!(checked == 21 * 40, "{checked} frame states checked (21 fixture frames, 40 states each)");
+    assert!(
+        checked == 21 * 40,
+        "{checked} frame states checked (21 fixture frames, 40 states each)"
+    );
 }
 
 /// The 6 × n matrix columns `{prefix}{i}_{j}` (i = 1..6, j = 1..n) of every row, row-major.
