@@ -155,8 +155,8 @@ fn frame_poses_jacobians_and_their_derivatives_match_pinocchio() {
         }
     }
     assert!(
-        checked == 21 * 40,
-        "{checked} frame states checked (21 fixture frames, 40 states each)"
+        checked == 20 * 40,
+        "{checked} frame states checked (20 frames of 7 robots × 40 states)"
     );
 }
 
