@@ -5,7 +5,7 @@
 #![allow(clippy::needless_range_loop)]
 
 use nalgebra::Vector3;
-use rodyn::algorithms::{aba, gravity, mass_matrix_inverse};
+use rodyn::algorithms::{aba, gravity, kinetic_energy, kinetic_energy_gradient, mass_matrix_inverse};
 use rodyn::bundled::load_model;
 use rodyn::inertia::Inertia;
 use rodyn::model::Joint;
@@ -89,7 +89,12 @@ fn passive_energy_drift_per_integrator() {
     for (model, q0) in robots() {
         let qd0 = vec![0.0; model.nv()];
         let o = Options::default();
-        for integrator in [Integrator::SemiImplicitEuler, Integrator::Rk4, RK45_10] {
+        for integrator in [
+            Integrator::SemiImplicitEuler,
+            Integrator::SymplecticEuler,
+            Integrator::Rk4,
+            RK45_10,
+        ] {
             let r = run(&model, &q0, &qd0, &mut Passive, integrator, 10.0, 1e-3, &o).unwrap();
             assert_eq!(r.t.len(), 10_001);
             assert_eq!(r.t[0], 0.0);
@@ -124,9 +129,183 @@ fn passive_energy_drift_per_integrator() {
                     println!("  largest rise above E0 {rise:.3e}");
                     assert!(rise < 0.02, "{rise}");
                 }
+                Integrator::SymplecticEuler => {
+                    // Symplectic for any M(q): an O(h) error that oscillates without drift.
+                    // (The chaotic motion explores its worst poses late: the 1 s windows vary.)
+                    let first_half = drift(&r, 0..5001);
+                    assert!(last <= 1.5 * first_half, "{first_half} {last}");
+                    assert!(total < SYMPLECTIC_BOUND, "{total}");
+                }
             }
         }
     }
+}
+
+/// The bound on symplectic Euler's relative energy error over 10 s at 1 ms on the passive
+/// two-link arm and UR5 (measured: see `passive_energy_drift_per_integrator`'s output).
+const SYMPLECTIC_BOUND: f64 = 0.02;
+
+/// Symplectic Euler over 100 s at 1 ms on the passive arms: the energy error of the last 10 s is
+/// no larger than that of the first 10 s (no drift), while the velocity form's keeps falling.
+#[test]
+fn symplectic_euler_energy_error_does_not_grow_over_100_s() {
+    for (model, q0) in robots() {
+        let qd0 = vec![0.0; model.nv()];
+        let o = Options {
+            every: 10,
+            ..Options::default()
+        };
+        let mut figures = Vec::new();
+        for integrator in [Integrator::SymplecticEuler, Integrator::SemiImplicitEuler] {
+            let r = run(&model, &q0, &qd0, &mut Passive, integrator, 100.0, 1e-3, &o).unwrap();
+            assert_eq!(r.t.len(), 10_001);
+            let (first, last, total) = (drift(&r, 0..1001), drift(&r, 9000..10_001), drift(&r, 0..10_001));
+            println!(
+                "{} {} 100 s: relative energy error first 10 s {first:.3e}, last 10 s {last:.3e}, overall {total:.3e}",
+                model.name(),
+                integrator.name()
+            );
+            figures.push((first, last, total));
+        }
+        let (sym, vel) = (figures[0], figures[1]);
+        assert!(sym.1 <= 1.5 * sym.0 && sym.2 < SYMPLECTIC_BOUND, "{sym:?}");
+        // The velocity form drifts: its error after 100 s is well beyond symplectic Euler's.
+        assert!(vel.2 > 3.0 * sym.2, "{vel:?} {sym:?}");
+    }
+}
+
+/// On the pendulum (constant M) symplectic Euler in (q, p) is the velocity form up to rounding
+/// (p = m l² q̇, ∂K/∂q = 0): the same bounded energy error.
+#[test]
+fn symplectic_euler_matches_the_velocity_form_on_a_pendulum() {
+    let model = pendulum();
+    let o = Options::default();
+    let a = run(
+        &model,
+        &[2.0],
+        &[0.0],
+        &mut Passive,
+        Integrator::SemiImplicitEuler,
+        20.0,
+        1e-3,
+        &o,
+    )
+    .unwrap();
+    let b = run(
+        &model,
+        &[2.0],
+        &[0.0],
+        &mut Passive,
+        Integrator::SymplecticEuler,
+        20.0,
+        1e-3,
+        &o,
+    )
+    .unwrap();
+    let worst = (0..a.t.len())
+        .map(|k| (a.q[k][0] - b.q[k][0]).abs().max((a.qd[k][0] - b.qd[k][0]).abs()))
+        .fold(0.0, f64::max);
+    let (da, db) = (drift(&a, 0..a.t.len()), drift(&b, 0..b.t.len()));
+    println!("pendulum 20 s: |Δx| max {worst:.2e}, energy error {da:.4e} (velocity form) {db:.4e} (symplectic)");
+    assert!(worst < 1e-9, "{worst}");
+    assert!(da > 1e-4 && (db / da - 1.0).abs() < 1e-6, "{da} {db}");
+}
+
+/// Symplectic Euler converges to the exact solution at first order: halving h halves the state
+/// error against RK4 at 0.1 ms after 1 s; and a step too large for the motion ends with
+/// `NotConverged` naming the time.
+#[test]
+fn symplectic_euler_is_first_order_and_reports_non_convergence() {
+    for (model, q0) in robots() {
+        let qd0: Vec<f64> = (0..model.nv()).map(|i| 0.3 - 0.1 * i as f64).collect();
+        let o = Options::default();
+        let reference = run(&model, &q0, &qd0, &mut Passive, Integrator::Rk4, 1.0, 1e-4, &o).unwrap();
+        let end = |r: &Run| {
+            let (k, kr) = (r.t.len() - 1, reference.t.len() - 1);
+            (0..model.nv())
+                .map(|i| (r.q[k][i] - reference.q[kr][i]).abs())
+                .fold(0.0, f64::max)
+        };
+        let sym = Integrator::SymplecticEuler;
+        let a = run(&model, &q0, &qd0, &mut Passive, sym, 1.0, 1e-3, &o).unwrap();
+        let b = run(&model, &q0, &qd0, &mut Passive, sym, 1.0, 5e-4, &o).unwrap();
+        let (ea, eb) = (end(&a), end(&b));
+        println!(
+            "{} symplectic Euler, q error at 1 s: {ea:.3e} at 1 ms, {eb:.3e} at 0.5 ms",
+            model.name()
+        );
+        assert!(ea < 1e-1 && (1.6..2.5).contains(&(ea / eb)), "{ea} {eb}");
+    }
+    let model = load_model("ur5").unwrap();
+    let err = simulate(
+        &model,
+        &[0.2, -1.0, 1.2, -0.4, 0.8, 0.3],
+        &[0.0, 40.0, -40.0, 30.0, 30.0, 30.0],
+        &mut Passive,
+        Integrator::SymplecticEuler,
+        1.0,
+        0.05,
+        &Options::default(),
+        |_| Ok(()),
+    )
+    .unwrap_err();
+    println!("{err}");
+    match err {
+        SimulationError::NotConverged { time, iterations, .. } => {
+            assert!((0.0..1.0).contains(&time) && iterations <= 20, "{time} {iterations}");
+            assert!(err.to_string().contains("did not converge"));
+        }
+        other => panic!("expected NotConverged, got {other}"),
+    }
+}
+
+/// ∂K/∂q of `kinetic_energy_gradient` against central differences of `kinetic_energy` at fixed
+/// q̇, on random trees (random parents, placements, oblique axes, revolute and prismatic joints).
+#[test]
+fn kinetic_energy_gradient_matches_central_differences() {
+    use rand::rngs::StdRng;
+    use rand::{Rng, SeedableRng};
+    let mut rng = StdRng::seed_from_u64(9);
+    let vec3 =
+        |rng: &mut StdRng, r: f64| Vector3::new(rng.gen_range(-r..r), rng.gen_range(-r..r), rng.gen_range(-r..r));
+    let mut worst = 0.0_f64;
+    for case in 0..200 {
+        let n = 1 + case % 9;
+        let (mut joints, mut bodies) = (Vec::new(), Vec::new());
+        for i in 0..n {
+            let parent = (i > 0 && rng.gen_bool(0.8)).then(|| rng.gen_range(0..i));
+            let axis = vec3(&mut rng, 1.0) + Vector3::new(0.0, 0.0, 0.05);
+            let rot = nalgebra::Rotation3::from_scaled_axis(vec3(&mut rng, 3.0)).into_inner();
+            let placement = Transform::new(rot, vec3(&mut rng, 0.5));
+            joints.push(if rng.gen_bool(0.75) {
+                Joint::revolute(format!("j{i}"), parent, placement, axis)
+            } else {
+                Joint::prismatic(format!("j{i}"), parent, placement, axis)
+            });
+            let (mass, r) = (rng.gen_range(0.1..5.0), vec3(&mut rng, 0.2));
+            let inertia = nalgebra::Matrix3::identity() * (0.01 + r.norm_squared()) * mass - r * r.transpose() * mass;
+            bodies.push(Inertia::new(mass, vec3(&mut rng, 0.3), inertia));
+        }
+        let model = Model::new("random", joints, bodies, Vector3::new(0.0, 0.0, -9.81)).unwrap();
+        let mut data = Data::new(&model);
+        let q: Vec<f64> = (0..n).map(|_| rng.gen_range(-2.0..2.0)).collect();
+        let qd: Vec<f64> = (0..n).map(|_| rng.gen_range(-2.0..2.0)).collect();
+        let mut grad = vec![0.0; n];
+        kinetic_energy_gradient(&model, &mut data, &q, &qd, &mut grad);
+        let eps = 1e-6;
+        for k in 0..n {
+            let mut qp = q.clone();
+            qp[k] += eps;
+            let kp = kinetic_energy(&model, &mut data, &qp, &qd);
+            qp[k] -= 2.0 * eps;
+            let km = kinetic_energy(&model, &mut data, &qp, &qd);
+            let fd = (kp - km) / (2.0 * eps);
+            let e = (grad[k] - fd).abs() / (1.0 + fd.abs());
+            worst = worst.max(e);
+            assert!(e < 1e-7, "case {case}, joint {k}: {} vs {fd}", grad[k]);
+        }
+    }
+    println!("kinetic_energy_gradient: worst relative difference to central differences {worst:.2e}");
 }
 
 /// With a constant mass matrix (a pendulum) semi-implicit Euler is symplectic: its energy error
@@ -565,7 +744,12 @@ fn no_allocation_per_step() {
         ..Options::default()
     };
     let (_, traj) = ur5_trajectory(Profile::Quintic);
-    for integrator in [Integrator::SemiImplicitEuler, Integrator::Rk4, RK45_10] {
+    for integrator in [
+        Integrator::SemiImplicitEuler,
+        Integrator::SymplecticEuler,
+        Integrator::Rk4,
+        RK45_10,
+    ] {
         // Coulomb friction's jump at q̇ = 0 makes the adaptive steps tiny: not with RK45.
         let o = Options {
             coulomb: if integrator == RK45_10 {

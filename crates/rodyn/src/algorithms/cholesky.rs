@@ -22,7 +22,7 @@ use crate::model::{CanonicalJoint, Model};
 use nalgebra::{DMatrix, DVector};
 
 /// Overwrites the lower triangle of `f` (a copy of M) with its LTDL factors.
-fn ltdl(joints: &[CanonicalJoint], f: &mut DMatrix<f64>) {
+pub(crate) fn ltdl(joints: &[CanonicalJoint], f: &mut DMatrix<f64>) {
     let n = f.nrows();
     for k in (1..=n).rev() {
         let fkk = f[(k - 1, k - 1)];
@@ -41,7 +41,7 @@ fn ltdl(joints: &[CanonicalJoint], f: &mut DMatrix<f64>) {
 }
 
 /// Solves M x = b in place (`x` holds b on entry) given the LTDL factors in `f`.
-fn ltdl_solve(joints: &[CanonicalJoint], f: &DMatrix<f64>, x: &mut [f64]) {
+pub(crate) fn ltdl_solve(joints: &[CanonicalJoint], f: &DMatrix<f64>, x: &mut [f64]) {
     let n = f.nrows();
     // Lᵀ y = b.
     for i in (1..=n).rev() {

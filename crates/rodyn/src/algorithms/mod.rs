@@ -16,6 +16,7 @@
 //! | [`rnea_derivatives`] ([`_with_forces`](rnea_derivatives_with_forces)) | ∂τ/∂q, ∂τ/∂q̇ (analytical; ∂τ/∂q̈ = M) | `data.dtau_dq`, `data.dtau_dqd` |
 //! | [`aba_derivatives`] ([`_with_forces`](aba_derivatives_with_forces)) | ∂q̈/∂q, ∂q̈/∂q̇, M⁻¹ = ∂q̈/∂τ | `data.dqdd_dq`, `data.dqdd_dqd`, `data.minv` |
 //! | [`kinetic_energy`], [`potential_energy`] | ½ q̇ᵀ M q̇, −Σ mᵢ gᵀ cᵢ | return value |
+//! | [`kinetic_energy_gradient`] | ∂K/∂q at fixed q̇ | `out` |
 //! | [`regressor`], [`pseudo_inertia_regressor`] | Y with τ = Y π ([`Model::parameters`](crate::Model::parameters)), Y_J with τ = Y_J vec(J) | `data.regressor` |
 //!
 //! **Inputs** q, q̇, q̈, τ are slices of length nv, in model joint order (rad or m, and their
@@ -49,6 +50,7 @@ mod crba;
 mod energy;
 mod gravity;
 pub(crate) mod jcalc;
+mod kinetic_energy_gradient;
 mod nle;
 mod regressor;
 mod rnea;
@@ -60,10 +62,12 @@ pub use crate::spatial::Force;
 pub use aba::aba;
 pub use aba_derivatives::{aba_derivatives, aba_derivatives_with_forces};
 pub use cholesky::{forward_dynamics_cholesky, mass_matrix_inverse};
+pub(crate) use cholesky::{ltdl, ltdl_solve};
 pub use coriolis::coriolis_matrix;
 pub use crba::crba;
 pub use energy::{kinetic_energy, potential_energy};
 pub use gravity::gravity;
+pub use kinetic_energy_gradient::kinetic_energy_gradient;
 pub use nle::nonlinear_effects;
 pub use regressor::{pseudo_inertia_regressor, regressor};
 pub use rnea::{rnea, rnea_with_forces};

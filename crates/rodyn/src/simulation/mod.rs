@@ -3,8 +3,8 @@
 //! initial state, with τ from a [`Controller`], and streams every sample (t, q, q̇, q̈, τ, K, P)
 //! to an observer.
 //!
-//! * Integrators ([`Integrator`]): semi-implicit (symplectic) Euler and classic RK4 with the
-//!   fixed step h; Dormand–Prince 5(4) with error control (rtol, atol), free steps, and its
+//! * Integrators ([`Integrator`]): semi-implicit Euler (velocity form), symplectic Euler in
+//!   (q, p = M q̇), and classic RK4 with the fixed step h; Dormand–Prince 5(4) with error control (rtol, atol), free steps, and its
 //!   dense output at the sample times k·h.
 //! * Controllers ([`controllers`]): [`Passive`], [`ConstantTorque`], [`TorqueProfile`] (τ(t)
 //!   interpolated between samples), [`PdGravity`] (PD with gravity compensation to a set point),
@@ -31,7 +31,10 @@ pub mod trajectory;
 pub use controllers::{ComputedTorque, ConstantTorque, Controller, Passive, PdGravity, TorqueProfile};
 pub use trajectory::{Profile, Reference, Sampled, Trajectory};
 
-use crate::algorithms::{aba, kinetic_energy, mass_matrix_inverse, potential_energy};
+use crate::algorithms::{
+    aba, crba, gravity, kinetic_energy, kinetic_energy_gradient, ltdl, ltdl_solve, mass_matrix_inverse,
+    potential_energy,
+};
 use crate::data::Data;
 use crate::model::{JointType, Model};
 use integrators::{combine, DpWork};
@@ -45,6 +48,16 @@ pub enum Integrator {
     /// order in h, drifts (on the passive two-link and UR5 at 1 ms: downwards, ~0.4 % of the
     /// largest K per second). Prefer RK4 or RK45 where energy matters.
     SemiImplicitEuler,
+    /// Symplectic Euler in the canonical coordinates (q, p = M(q) q̇), implicit in p:
+    /// pₖ₊₁ = pₖ + h (∂K/∂q(qₖ, q̇ₖ₊₁') − g(qₖ) + τₖ) with q̇ₖ₊₁' = M(qₖ)⁻¹ pₖ₊₁, then
+    /// qₖ₊₁ = qₖ + h q̇ₖ₊₁'; the sample's velocity is q̇ₖ₊₁ = M(qₖ₊₁)⁻¹ pₖ₊₁. τₖ (controller,
+    /// friction, limit torques) is taken at (tₖ, qₖ, q̇ₖ). Symplectic for any M(q): on a passive
+    /// system the energy error stays bounded, without drift. pₖ₊₁ by fixed-point iteration to
+    /// |Δp|∞ ≤ [`SYMPLECTIC_TOLERANCE`] (1 + |p|∞), at most [`SYMPLECTIC_MAX_ITERATIONS`]
+    /// ([`SimulationError::NotConverged`] otherwise). Per step: one ABA (the sample's q̈), one
+    /// CRBA with its LTDL factorization, one gravity, and per iteration one ∂K/∂q
+    /// ([`kinetic_energy_gradient`](crate::algorithms::kinetic_energy_gradient)) and one solve.
+    SymplecticEuler,
     /// Classic 4th-order Runge–Kutta. Four ABAs per step.
     Rk4,
     /// Adaptive Dormand–Prince 5(4) with local error ≤ atol + rtol |x| per component (RMS norm),
@@ -58,10 +71,11 @@ pub enum Integrator {
 }
 
 impl Integrator {
-    /// The CLI name: `semi-implicit-euler`, `rk4`, `rk45`.
+    /// The CLI name: `semi-implicit-euler`, `symplectic-euler`, `rk4`, `rk45`.
     pub fn name(&self) -> &'static str {
         match self {
             Integrator::SemiImplicitEuler => "semi-implicit-euler",
+            Integrator::SymplecticEuler => "symplectic-euler",
             Integrator::Rk4 => "rk4",
             Integrator::Rk45 { .. } => "rk45",
         }
@@ -91,6 +105,13 @@ pub enum Limits {
 
 /// The time constant T (s) of the [`Limits::Clamp`] spring-damper (at least 2 steps).
 pub const LIMIT_TIME_CONSTANT: f64 = 0.005;
+
+/// The convergence tolerance of [`Integrator::SymplecticEuler`]'s fixed-point iteration for
+/// pₖ₊₁: |Δp|∞ ≤ this × (1 + |p|∞) (p in kg·m²/s or kg·m/s).
+pub const SYMPLECTIC_TOLERANCE: f64 = 1e-14;
+
+/// The most fixed-point iterations of [`Integrator::SymplecticEuler`] per step.
+pub const SYMPLECTIC_MAX_ITERATIONS: usize = 20;
 
 /// The energy-growth criterion of [`SimulationError::EnergyGrowth`]: the run stops when the total
 /// energy exceeds the initial energy plus the work put in by more than this many times the run's
@@ -253,6 +274,23 @@ pub enum SimulationError {
         time: f64,
         /// The step (s).
         step: f64,
+    },
+    /// [`Integrator::SymplecticEuler`]'s fixed-point iteration for the momentum did not converge
+    /// (the step is too large for the speed of the motion).
+    #[error(
+        "the symplectic Euler step at t = {} s did not converge: |Δp| = {residual:e} after {iterations} iterations \
+         (tolerance {tolerance:e}); use a smaller step",
+        secs(*time)
+    )]
+    NotConverged {
+        /// Time (s) at the start of the step.
+        time: f64,
+        /// Iterations done.
+        iterations: usize,
+        /// The last change of p, max-norm.
+        residual: f64,
+        /// The tolerance it had to reach.
+        tolerance: f64,
     },
     /// The observer stopped the run.
     #[error("{0}")]
@@ -662,8 +700,9 @@ where
     let mut x: Vec<f64> = q0.iter().chain(qd0).copied().collect();
     let mut summary = Summary::default();
     match integrator {
-        Integrator::SemiImplicitEuler | Integrator::Rk4 => {
+        Integrator::SemiImplicitEuler | Integrator::SymplecticEuler | Integrator::Rk4 => {
             let len = 2 * n;
+            let mut sym = (integrator == Integrator::SymplecticEuler).then(|| SymplecticWork::new(&mut sys, &x));
             let mut k: [Vec<f64>; 4] = std::array::from_fn(|_| vec![0.0; len]);
             let mut tmp = vec![0.0; len];
             let mut prev = vec![0.0; len];
@@ -695,6 +734,8 @@ where
                         qd[i] += h * k1[n + i];
                         q[i] += h * qd[i];
                     }
+                } else if let Some(w) = &mut sym {
+                    w.step(&mut sys, t, h, &mut x)?;
                 } else {
                     combine(&mut tmp, &x, 0.5 * h, &[(1.0, k1)]);
                     sys.deriv(t + 0.5 * h, &tmp, k2)?;
@@ -733,6 +774,109 @@ where
     }
     summary.evaluations = sys.evaluations;
     Ok(summary)
+}
+
+/// The state of [`Integrator::SymplecticEuler`]: the momentum p = M(q) q̇, the LTDL factors of
+/// M at the current q, and the iteration's buffers.
+struct SymplecticWork {
+    p: Vec<f64>,
+    p_next: Vec<f64>,
+    /// p + h (−g + τ) of the step, the constant part of the iteration.
+    base: Vec<f64>,
+    qd: Vec<f64>,
+    grad: Vec<f64>,
+    ldl: nalgebra::DMatrix<f64>,
+}
+
+impl SymplecticWork {
+    /// p₀ = M(q₀) q̇₀ and the factors of M(q₀), for x = (q₀, q̇₀).
+    fn new<C: Controller + ?Sized>(sys: &mut System<'_, C>, x: &[f64]) -> SymplecticWork {
+        let n = sys.tau.len();
+        let (q, qd) = x.split_at(n);
+        let mut w = SymplecticWork {
+            p: vec![0.0; n],
+            p_next: vec![0.0; n],
+            base: vec![0.0; n],
+            qd: vec![0.0; n],
+            grad: vec![0.0; n],
+            ldl: nalgebra::DMatrix::zeros(n, n),
+        };
+        let m = crba(sys.model, &mut sys.data, q);
+        for (i, pi) in w.p.iter_mut().enumerate() {
+            *pi = (0..n).map(|j| m[(i, j)] * qd[j]).sum();
+        }
+        w.factor(sys, q);
+        w
+    }
+
+    /// The LTDL factors of M(q) into `self.ldl`.
+    fn factor<C: Controller + ?Sized>(&mut self, sys: &mut System<'_, C>, q: &[f64]) {
+        let m = crba(sys.model, &mut sys.data, q);
+        self.ldl.copy_from(m);
+        ltdl(&sys.model.tree().joints, &mut self.ldl);
+    }
+
+    /// One step of size h from x = (qₖ, q̇ₖ) at t (the factors of M(qₖ) in `self.ldl`), with
+    /// τₖ = `sys.total` of the evaluation at (t, x) just done.
+    fn step<C: Controller + ?Sized>(
+        &mut self,
+        sys: &mut System<'_, C>,
+        t: f64,
+        h: f64,
+        x: &mut [f64],
+    ) -> Result<(), SimulationError> {
+        let n = self.p.len();
+        let joints = &sys.model.tree().joints;
+        let (q, qd) = x.split_at_mut(n);
+        let g = gravity(sys.model, &mut sys.data, q);
+        for i in 0..n {
+            self.base[i] = self.p[i] + h * (sys.total[i] - g[i]);
+        }
+        // p⁰ from q̇ₖ, then pʲ⁺¹ = base + h ∂K/∂q(qₖ, M(qₖ)⁻¹ pʲ).
+        self.qd.copy_from_slice(qd);
+        let mut iterations = 0;
+        loop {
+            kinetic_energy_gradient(sys.model, &mut sys.data, q, &self.qd, &mut self.grad);
+            let (mut change, mut size) = (0.0_f64, 0.0_f64);
+            for i in 0..n {
+                let pi = self.base[i] + h * self.grad[i];
+                let d = (pi - self.p_next[i]).abs();
+                change = if d.is_nan() || change.is_nan() {
+                    f64::NAN
+                } else {
+                    change.max(d)
+                };
+                size = size.max(pi.abs());
+                self.p_next[i] = pi;
+            }
+            self.qd.copy_from_slice(&self.p_next);
+            ltdl_solve(joints, &self.ldl, &mut self.qd);
+            let tolerance = SYMPLECTIC_TOLERANCE * (1.0 + size);
+            if iterations > 0 && change <= tolerance {
+                break;
+            }
+            if !change.is_finite() || iterations >= SYMPLECTIC_MAX_ITERATIONS {
+                return Err(SimulationError::NotConverged {
+                    time: t,
+                    iterations,
+                    residual: change,
+                    tolerance,
+                });
+            }
+            iterations += 1;
+        }
+        // qₖ₊₁ = qₖ + h M(qₖ)⁻¹ pₖ₊₁, q̇ₖ₊₁ = M(qₖ₊₁)⁻¹ pₖ₊₁.
+        for i in 0..n {
+            q[i] += h * self.qd[i];
+        }
+        self.p.copy_from_slice(&self.p_next);
+        if q.iter().all(|v| v.is_finite()) {
+            self.factor(sys, q);
+        }
+        qd.copy_from_slice(&self.p);
+        ltdl_solve(joints, &self.ldl, qd);
+        Ok(())
+    }
 }
 
 /// Dormand–Prince 5(4): adaptive steps (Hairer's step-size control and initial step), FSAL,
