@@ -19,8 +19,10 @@ const CT_KD: f64 = 20.0;
 
 #[derive(Copy, Clone, ValueEnum, PartialEq, Eq, Debug)]
 pub enum IntegratorName {
-    /// Semi-implicit (symplectic) Euler, fixed step --dt
+    /// Semi-implicit Euler, velocity form (symplectic only for a constant mass matrix), fixed step --dt
     SemiImplicitEuler,
+    /// Symplectic Euler in (q, p = M q̇): bounded energy error for any M(q), fixed step --dt
+    SymplecticEuler,
     /// Classic 4th-order Runge–Kutta, fixed step --dt
     Rk4,
     /// Adaptive Dormand–Prince 5(4) (--rtol, --atol), samples every --dt by dense output
@@ -297,6 +299,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
     }
     let integrator = match a.integrator {
         IntegratorName::SemiImplicitEuler => Integrator::SemiImplicitEuler,
+        IntegratorName::SymplecticEuler => Integrator::SymplecticEuler,
         IntegratorName::Rk4 => Integrator::Rk4,
         IntegratorName::Rk45 => {
             for (flag, v) in [("--rtol", a.rtol), ("--atol", a.atol)] {

@@ -727,3 +727,45 @@ fn a_blow_up_stops_with_the_time_and_joint_and_no_nan_row() {
     ]);
     assert!(o.status.success());
 }
+
+/// `--integrator symplectic-euler`: the first row is the initial state, and the run follows the
+/// RK4 run of the same start to its first-order error (measured 1.1e-2 rad over 1 s at 1 ms), with a
+/// bounded energy error.
+#[test]
+fn symplectic_euler_through_the_binary() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |integrator: &str| {
+        let out = dir.path().join(format!("{integrator}.csv"));
+        ok(&[
+            "simulate",
+            "two-link",
+            "--duration",
+            "1",
+            "--dt",
+            "0.001",
+            "--q0",
+            "0.3,-0.5",
+            "--qd0",
+            "0.2,-0.1",
+            "--integrator",
+            integrator,
+            "--output",
+            out.to_str().unwrap(),
+        ]);
+        read_csv(&out)
+    };
+    let (head, rows) = run("symplectic-euler");
+    let (_, rk4) = run("rk4");
+    assert_eq!(head.join(","), "t,q1,q2,qd1,qd2,qdd1,qdd2,tau1,tau2,kinetic,potential");
+    assert_eq!(rows.len(), 1001);
+    assert_eq!(&rows[0][0..5], &[0.0, 0.3, -0.5, 0.2, -0.1]);
+    assert_eq!(rows[0], rk4[0]);
+    let worst = (0..rows.len())
+        .map(|k| (rows[k][1] - rk4[k][1]).abs().max((rows[k][2] - rk4[k][2]).abs()))
+        .fold(0.0, f64::max);
+    assert!(worst > 1e-6 && worst < 5e-2, "{worst}");
+    let e0 = rows[0][9] + rows[0][10];
+    let kmax = rows.iter().map(|r| r[9]).fold(0.0, f64::max);
+    let drift = rows.iter().map(|r| (r[9] + r[10] - e0).abs()).fold(0.0, f64::max) / kmax.max(e0.abs());
+    assert!(drift < 2e-2, "{drift}");
+}

@@ -296,7 +296,8 @@ fn run_error(e: RunError) -> PyErr {
 /// Simulates the forward dynamics from (q0, qd0) at t = 0 for ``duration`` s.
 ///
 /// Samples at t = k·dt, k = 0..=N with N·dt ≤ duration (one in ``every`` kept). ``dt`` (s) is
-/// also the step of the fixed-step integrators: ``integrator`` is ``"semi-implicit-euler"``,
+/// also the step of the fixed-step integrators: ``integrator`` is ``"semi-implicit-euler"``
+/// (velocity form), ``"symplectic-euler"`` (in (q, p = M q̇): bounded energy error for any M(q)),
 /// ``"rk4"`` (default) or ``"rk45"`` (adaptive Dormand–Prince 5(4) with ``rtol``, ``atol``,
 /// sampled by its dense output).
 ///
@@ -352,11 +353,12 @@ pub fn simulate<'py>(
     };
     let integrator = match integrator {
         "semi-implicit-euler" => Integrator::SemiImplicitEuler,
+        "symplectic-euler" => Integrator::SymplecticEuler,
         "rk4" => Integrator::Rk4,
         "rk45" => Integrator::Rk45 { rtol, atol },
         other => {
             return Err(value_error(format!(
-                "integrator: unknown `{other}`; expected \"semi-implicit-euler\", \"rk4\" or \"rk45\""
+                "integrator: unknown `{other}`; expected \"semi-implicit-euler\", \"symplectic-euler\", \"rk4\" or \"rk45\""
             )))
         }
     };
