@@ -161,7 +161,10 @@ fn vector(obj: &Bound<'_, PyAny>, name: &str, len: Option<usize>) -> PyResult<Ve
     };
     if !ok {
         let want = len.map_or("(k,)".to_string(), |l| format!("({l},)"));
-        return Err(value_error(format!("{name}: expected shape {want}, got {:?}", a.shape())));
+        return Err(value_error(format!(
+            "{name}: expected shape {want}, got {:?}",
+            a.shape()
+        )));
     }
     Ok(a.values().to_vec())
 }
@@ -175,7 +178,10 @@ fn ten(obj: &Bound<'_, PyAny>, name: &str) -> PyResult<[f64; 10]> {
 fn square(obj: &Bound<'_, PyAny>, name: &str, k: usize) -> PyResult<Vec<f64>> {
     let a = read(obj, name, false)?;
     if a.shape() != [k, k] {
-        return Err(value_error(format!("{name}: expected shape ({k}, {k}), got {:?}", a.shape())));
+        return Err(value_error(format!(
+            "{name}: expected shape ({k}, {k}), got {:?}",
+            a.shape()
+        )));
     }
     Ok(a.values().to_vec())
 }
