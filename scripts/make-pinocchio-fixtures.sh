@@ -12,9 +12,14 @@
 #     gravity.csv   tau1..taun  = g(q)
 #     coriolis.csv  c1_1..cn_n  (Pinocchio's computeCoriolisMatrix, row-major)
 #     energy.csv    kinetic,potential
+#     rnea_derivatives.csv  dtau_dq1_1..dtau_dqn_n, dtau_dv1_1..  (at q, qd, qdd; row-major)
+#     aba_derivatives.csv   dqdd_dq1_1.., dqdd_dv1_1.., minv1_1..  (at q, qd, tau; row-major)
 #     joints.txt    oracle.sh joints (Pinocchio's joint order, types, parents, limits)
 #     bodies.csv    Pinocchio's model after URDF parsing: per joint, the body inertia (mass, com,
 #                   tensor about the com, body frame) and the joint placement in the parent body
+#     frames.csv    oracle.sh frames (every frame: name, parent joint, Pinocchio type)
+#     frame/NAME.csv  oracle.sh frame --frame NAME on the first $FRAME_STATES states: world pose,
+#                   Jacobian (LOCAL_WORLD_ALIGNED) and its time derivative, for the frames FRAMES_<robot>
 #     regressor.csv y1_1..yn_10n = computeJointTorqueRegressor for the first 20 states (NREG)
 #     parameters.csv pi1..pi10n, the model's dynamic parameters (oracle.sh regressor's `# pi=` line)
 # and crates/rodyn/tests/fixtures/pinocchio/README.md (command, Pinocchio version).
@@ -32,6 +37,14 @@ ROBOTS=(ur5_robot panda kinova finger_edu double_pendulum_continuous)   # models
 SYNTHETIC=(tree_mix)                                                     # $OUT/urdf/R.urdf
 N=200
 SEED=7
+# Frames whose pose, Jacobian and J̇ are fixed (oracle.sh frame), on the first FRAME_STATES states.
+FRAME_STATES=40
+FRAMES_ur5_robot=(tool0 ee_fixed_joint wrist_2_link base)
+FRAMES_panda=(panda_hand panda_hand_tcp panda_leftfinger panda_rightfinger)
+FRAMES_kinova=(j2s6s200_end_effector j2s6s200_link_finger_tip_2)
+FRAMES_finger_edu=(finger_tip_link finger_upper_link)
+FRAMES_double_pendulum_continuous=(link2)
+FRAMES_tree_mix=(alpha_tip slide_end plate_arm zed_link beta_link)
 NREG=20   # states of regressor.csv (n x 10n values each)
 
 if [ ! -f Cargo.toml ] || [ ! -d crates/rodyn ] || [ ! -d models/urdf ]; then
@@ -87,12 +100,25 @@ for robot in "${ROBOTS[@]}" "${SYNTHETIC[@]}"; do
   fi
   d="$TMP/$robot"
   mkdir -p "$d"
-  echo "$robot: states, joints, bodies, rnea, aba, crba, gravity, coriolis, energy" >&2
+  echo "$robot: states, joints, bodies, rnea, aba, crba, gravity, coriolis, energy, derivatives" >&2
   "$ORACLE" random-states --urdf "$urdf" --n "$N" --seed "$SEED" --out "$d/states.csv"
   "$ORACLE" joints --urdf "$urdf" > "$d/joints.txt"
   dump_bodies "$urdf" > "$d/bodies.csv"
   for algo in rnea aba crba gravity coriolis energy; do
     "$ORACLE" "$algo" --urdf "$urdf" --in "$d/states.csv" --out "$d/$algo.csv"
+  done
+  # Frames: the list, then pose, Jacobian and J̇ of the chosen frames on the first states.
+  echo "$robot: frames" >&2
+  "$ORACLE" frames --urdf "$urdf" > "$d/frames.csv"
+  head -n "$((FRAME_STATES + 1))" "$d/states.csv" > "$TMP/$robot.frame-states.csv"
+  mkdir -p "$d/frame"
+  frames_var="FRAMES_${robot}[@]"
+  for frame in "${!frames_var}"; do
+    "$ORACLE" frame --urdf "$urdf" --frame "$frame" --in "$TMP/$robot.frame-states.csv" --out "$d/frame/$frame.csv"
+  done
+  rm "$TMP/$robot.frame-states.csv"
+  for algo in rnea-derivatives aba-derivatives; do
+    "$ORACLE" "$algo" --urdf "$urdf" --in "$d/states.csv" --out "$d/${algo//-/_}.csv"
   done
 done
 
@@ -131,6 +157,12 @@ rm -f "$TMP/regressor-states.csv" "$TMP/regressor.err"
   echo "for a in rnea aba crba gravity coriolis energy; do"
   echo "  \$A/oracle.sh \$a --urdf \$U --in \$D/states.csv --out \$D/\$a.csv"
   echo "done"
+  echo "\$A/oracle.sh frames --urdf \$U > \$D/frames.csv"
+  echo "head -n $((FRAME_STATES + 1)) \$D/states.csv > S.csv   # the first $FRAME_STATES states"
+  echo "for f in FRAMES; do \$A/oracle.sh frame --urdf \$U --frame \$f --in S.csv --out \$D/frame/\$f.csv; done"
+  echo "for a in rnea-derivatives aba-derivatives; do"
+  echo "  \$A/oracle.sh \$a --urdf \$U --in \$D/states.csv --out \$D/\${a//-/_}.csv"
+  echo "done"
   echo "head -n $((NREG + 1)) \$D/states.csv > first.csv"
   echo "\$A/oracle.sh regressor --urdf \$U --in first.csv --out \$D/regressor.csv   # stderr: # pi=..."
   echo '```'
@@ -147,19 +179,24 @@ rm -f "$TMP/regressor-states.csv" "$TMP/regressor.err"
   echo "| \`gravity.csv\` | \`tau1..taun\` = g(q) |"
   echo "| \`coriolis.csv\` | \`c1_1..cn_n\`, Pinocchio's Coriolis matrix C(q, qd), row-major (only C·qd is unique) |"
   echo "| \`energy.csv\` | \`kinetic,potential\` |"
+  echo "| \`rnea_derivatives.csv\` | \`dtau_dq1_1..dtau_dqn_n\`, \`dtau_dv1_1..dtau_dvn_n\`: Pinocchio's computeRNEADerivatives at (q, qd, qdd), row-major, entry i_j = ∂tau_i/∂x_j |"
+  echo "| \`aba_derivatives.csv\` | \`dqdd_dq1_1..\`, \`dqdd_dv1_1..\`, \`minv1_1..\`: computeABADerivatives at (q, qd, tau), row-major, entry i_j = ∂qdd_i/∂x_j; minv = M⁻¹ |"
   echo "| \`joints.txt\` | output of \`oracle.sh joints\`: Pinocchio's joint order, types, parents, limits |"
+  echo "| \`frames.csv\` | \`name,parent_joint,type\`: every Pinocchio frame (\`universe\` first), its parent joint and type (BODY, JOINT, FIXED_JOINT) |"
+  echo "| \`frame/F.csv\` | \`x,y,z, r1_1..r3_3, j1_1..j6_n, jd1_1..jd6_n\` on the first $FRAME_STATES states: world position and rotation (row-major) of frame F, its Jacobian (rows vx, vy, vz, wx, wy, wz; LOCAL_WORLD_ALIGNED) and J̇(q, qd), row-major |"
   echo "| \`regressor.csv\` | \`y1_1..yn_10n\`, computeJointTorqueRegressor Y(q, qd, qdd), row-major n x 10n (body b's parameters at columns 10(b-1)+1..10b), first $NREG states of \`states.csv\` |"
   echo "| \`parameters.csv\` | \`pi1..pi10n\`: the dynamic parameters [m, m cx, m cy, m cz, Ixx, Ixy, Iyy, Ixz, Iyz, Izz] of each body (body frame, tensor about its origin), tau = Y pi |"
   echo "| \`bodies.csv\` | \`joint, mass, cx..cz, ixx, iyy, izz, ixy, iyz, ixz, px..pz, r11..r33\`: per joint, Pinocchio's body inertia (com and tensor about the com, in the body frame) and the joint placement in the parent body frame |"
   echo
   echo "Values are printed with \`%.17g\` (exact f64 round trip). Robots and sizes:"
   echo
-  echo "| robot | n (nv) | sha256 of the URDF |"
-  echo "|---|---:|---|"
+  echo "| robot | n (nv) | sha256 of the URDF | frames with \`frame/\` fixtures |"
+  echo "|---|---:|---|---|"
   for robot in "${ROBOTS[@]}" "${SYNTHETIC[@]}"; do
     nv="$(sed -n 's/.* nv=\([0-9]*\) .*/\1/p' "$TMP/$robot/joints.txt")"
     sha="$(sha256sum "$(urdf_of "$robot")" | cut -d' ' -f1)"
-    echo "| $robot | $nv | $sha |"
+    frames_var="FRAMES_${robot}[@]"
+    echo "| $robot | $nv | $sha | ${!frames_var} |"
   done
 } > "$TMP/README.md"
 

@@ -16,8 +16,11 @@
 //! its `Data` records; clones keep it.
 
 mod canonical;
+mod frames;
 
 pub(crate) use canonical::{CanonicalJoint, CanonicalTree};
+pub use frames::{Frame, FrameKind};
+pub(crate) use frames::{FrameSource, FrameTable};
 
 use crate::error::{Error, Result};
 use crate::inertia::Inertia;
@@ -66,6 +69,19 @@ pub struct Joint {
     pub continuous: bool,
     /// The joint this one mimics in the URDF; rodyn (like Pinocchio) treats it as independent.
     pub mimic: Option<String>,
+    /// Viscous damping b (N·m·s/rad revolute, N·s/m prismatic; finite, ≥ 0; default 0): the
+    /// simulation applies τ_b = −b q̇ (URDF `<dynamics damping>`, DH `damping`).
+    pub damping: f64,
+    /// Coulomb friction c (N·m or N; finite, ≥ 0; default 0): the simulation applies
+    /// τ_c = −c sign(q̇) (URDF `<dynamics friction>`, DH `friction`).
+    pub friction: f64,
+    /// Effort limit e (N·m or N; finite, ≥ 0), when the model gives one (URDF `<limit effort>`,
+    /// DH `effort`): the largest |τ| the actuator delivers; the simulation saturates τ at ±e on
+    /// request.
+    pub effort: Option<f64>,
+    /// Velocity limit (rad/s or m/s; finite, ≥ 0), when the model gives one (URDF
+    /// `<limit velocity>`); recorded and shown, not enforced.
+    pub velocity: Option<f64>,
 }
 
 impl Joint {
@@ -102,7 +118,31 @@ impl Joint {
             limits: None,
             continuous: false,
             mimic: None,
+            damping: 0.0,
+            friction: 0.0,
+            effort: None,
+            velocity: None,
         }
+    }
+
+    /// The same joint with viscous damping b (N·m·s/rad or N·s/m) and Coulomb friction c (N·m
+    /// or N), both finite and ≥ 0 (checked by [`Model::new`]).
+    pub fn with_dynamics(mut self, damping: f64, friction: f64) -> Joint {
+        self.damping = damping;
+        self.friction = friction;
+        self
+    }
+
+    /// The same joint with an effort limit (N·m or N, finite, ≥ 0; checked by [`Model::new`]).
+    pub fn with_effort(mut self, effort: f64) -> Joint {
+        self.effort = Some(effort);
+        self
+    }
+
+    /// The same joint with a velocity limit (rad/s or m/s, finite, ≥ 0; checked by [`Model::new`]).
+    pub fn with_velocity(mut self, velocity: f64) -> Joint {
+        self.velocity = Some(velocity);
+        self
     }
 
     /// The same joint with position limits `lower ≤ q ≤ upper` (rad or m).
@@ -158,6 +198,8 @@ pub struct Model {
     id: u64,
     /// The canonical joint frames the algorithms run on.
     tree: CanonicalTree,
+    /// Named frames on the bodies (see [`Frame`]), with their canonical placements.
+    frames: FrameTable,
 }
 
 impl Model {
@@ -230,6 +272,7 @@ impl Model {
             if let Some((lo, hi)) = j.limits {
                 checked_limits(&loc, "limits", lo, hi)?;
             }
+            check_joint_dynamics(&loc, j)?;
             children[j.parent.unwrap_or(n)].push(i);
         }
         for (b, j) in bodies.iter().zip(&joints) {
@@ -238,6 +281,14 @@ impl Model {
             }
         }
         let tree = CanonicalTree::new(&joints, &bodies);
+        // One Body frame per joint, named after the joint; loaders replace them (with_frames).
+        // Joint names may repeat in a model built by hand: the first one keeps the name.
+        let frames: Vec<Frame> = joints
+            .iter()
+            .enumerate()
+            .map(|(i, j)| Frame::new(j.name.clone(), FrameKind::Body, Some(i), Transform::identity()))
+            .collect();
+        let frames = FrameTable::unchecked(&tree, frames);
         Ok(Model {
             name: model_name,
             joints,
@@ -248,7 +299,40 @@ impl Model {
             notes,
             id: NEXT_MODEL_ID.fetch_add(1, Ordering::Relaxed),
             tree,
+            frames,
         })
+    }
+
+    /// The named frames (see [`Frame`]): those of the loader (URDF links and joints, DH links and
+    /// tool), or one [`FrameKind::Body`] frame per joint, named after the joint, for a model built
+    /// with [`Model::new`] and no [`Model::with_frames`].
+    pub fn frames(&self) -> &[Frame] {
+        &self.frames.frames
+    }
+
+    /// The index in [`Model::frames`] of the frame called `name`.
+    pub fn frame_id(&self, name: &str) -> Option<usize> {
+        self.frames.index.get(name).copied()
+    }
+
+    /// The same model with `frames` instead of its frames. Checks that the names are non-empty
+    /// and unique, the parents are bodies of the model and the placements are finite, with a
+    /// rotation matrix (to 1e-9); errors name the model and the frame.
+    pub fn with_frames(self, frames: Vec<Frame>) -> Result<Model> {
+        let location = self.name.clone();
+        self.with_frames_at(&location, frames)
+    }
+
+    /// [`Model::with_frames`] with messages naming `location` (a loader's file).
+    pub(crate) fn with_frames_at(mut self, location: &str, frames: Vec<Frame>) -> Result<Model> {
+        self.frames = FrameTable::new(location, &self.tree, frames)?;
+        Ok(self)
+    }
+
+    /// The frames with their canonical placements (see `model/frames.rs`).
+    #[inline(always)]
+    pub(crate) fn frame_table(&self) -> &FrameTable {
+        &self.frames
     }
 
     /// Number of degrees of freedom.
@@ -369,6 +453,32 @@ impl Model {
         }
         out
     }
+}
+
+/// Checks a joint's damping, friction, effort and velocity limits: each finite and ≥ 0.
+fn check_joint_dynamics(location: &str, j: &Joint) -> Result<()> {
+    let optional = [("effort", j.effort), ("velocity", j.velocity)];
+    for (field, v) in [("damping", Some(j.damping)), ("friction", Some(j.friction))]
+        .into_iter()
+        .chain(optional)
+    {
+        if let Some(v) = v {
+            checked_nonneg(location, field, v)?;
+        }
+    }
+    Ok(())
+}
+
+/// Checks a joint-dynamics value (damping, friction, effort or velocity limit): finite and ≥ 0.
+pub(crate) fn checked_nonneg(location: &str, field: &str, value: f64) -> Result<f64> {
+    if !(value.is_finite() && value >= 0.0) {
+        return Err(Error::invalid(
+            location,
+            field,
+            format!("must be finite and ≥ 0, got {value}"),
+        ));
+    }
+    Ok(value)
 }
 
 // The checks of a model's numbers, one function each; `Model::new` and every loader call them
@@ -503,6 +613,19 @@ mod check_tests {
         let limited = joint(Vector3::z()).with_limits(1.0, -1.0);
         let e = Model::new("m", vec![limited], vec![Inertia::zero()], Vector3::zeros()).unwrap_err();
         assert!(e.to_string().contains("field `limits`: lower 1"), "{e}");
+        for (joint, field) in [
+            (joint(Vector3::z()).with_dynamics(-0.1, 0.0), "damping"),
+            (joint(Vector3::z()).with_dynamics(0.0, f64::NAN), "friction"),
+            (joint(Vector3::z()).with_effort(f64::INFINITY), "effort"),
+            (joint(Vector3::z()).with_velocity(-1.0), "velocity"),
+        ] {
+            let e = Model::new("m", vec![joint], vec![Inertia::zero()], Vector3::zeros()).unwrap_err();
+            let e = e.to_string();
+            assert!(
+                e.starts_with(&format!("m: joint `j`: field `{field}`: must be finite and ≥ 0")),
+                "{e}"
+            );
+        }
         let e = Model::new("m", vec![], vec![], Vector3::new(f64::NAN, 0.0, 0.0)).unwrap_err();
         assert!(e.to_string().contains("gravity"), "{e}");
         let e = Model::new("m", vec![], vec![], Vector3::zeros())
@@ -531,7 +654,16 @@ mod tests {
                 limits: Some((-1.0, 2.0)),
                 continuous: false,
                 mimic: None,
+                damping: 0.0,
+                friction: 0.0,
+                effort: None,
+                velocity: None,
             }
+        );
+        let d = j.clone().with_dynamics(0.5, 1.5).with_effort(20.0).with_velocity(3.0);
+        assert_eq!(
+            (d.damping, d.friction, d.effort, d.velocity),
+            (0.5, 1.5, Some(20.0), Some(3.0))
         );
         let c = j.clone().with_continuous().with_mimic("b");
         assert!(c.continuous && c.limits.is_none());
@@ -561,6 +693,37 @@ mod tests {
         );
         let plain = Model::new("p", joints, vec![Inertia::zero()], Vector3::zeros()).unwrap();
         assert!(plain.warnings().is_empty() && plain.notes().is_empty());
+    }
+
+    #[test]
+    fn default_frames_and_with_frames() {
+        let t = Transform::translation(0.0, 0.0, 0.5);
+        let joints = vec![
+            Joint::revolute("a", None, t, Vector3::z()),
+            Joint::revolute("b", Some(0), t, Vector3::x()),
+        ];
+        let m = Model::new("m", joints, vec![Inertia::zero(); 2], Vector3::zeros()).unwrap();
+        let names: Vec<&str> = m.frames().iter().map(|f| f.name.as_str()).collect();
+        assert_eq!(names, ["a", "b"]);
+        assert!(m
+            .frames()
+            .iter()
+            .all(|f| f.kind == FrameKind::Body && f.placement == Transform::identity()));
+        assert_eq!(
+            (m.frames()[1].parent, m.frame_id("b"), m.frame_id("c")),
+            (Some(1), Some(1), None)
+        );
+        let tool = Frame::new("tool", FrameKind::Tool, Some(1), t);
+        let m = m.with_frames(vec![tool.clone()]).unwrap();
+        assert_eq!(
+            (m.frames(), m.frame_id("tool"), m.frame_id("a")),
+            (&[tool][..], Some(0), None)
+        );
+        let e = m
+            .with_frames(vec![Frame::new("x", FrameKind::Body, Some(2), t)])
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("m: frame `x`: field `parent`"), "{e}");
     }
 
     /// A tree: 0 on the base, 1 and 2 on 0, 3 on 2.

@@ -20,6 +20,10 @@
 //!   unbounded from URDF 1.2 on; `lower = upper` is a locked range); continuous joints have
 //!   none (a `<limit>` on them is ignored). A revolute or prismatic joint without `<limit>`
 //!   loads without limits, with a warning.
+//! * **Joint dynamics**: `<dynamics damping friction>` (viscous N·m·s/rad or N·s/m, Coulomb N·m
+//!   or N; absent: 0) and `<limit effort velocity>` (N·m or N, rad/s or m/s) of revolute,
+//!   continuous and prismatic joints go to [`Joint::damping`], [`Joint::friction`],
+//!   [`Joint::effort`] and [`Joint::velocity`]; each must be finite and ≥ 0.
 //! * **`<mimic>`** is ignored, as Pinocchio does by default: the joint is an independent degree
 //!   of freedom; [`Joint::mimic`] records the mimicked joint and the model gets a note.
 //! * **Inertia**: `<inertial>` with its `<origin>` (the tensor is about the centre of mass,
@@ -37,7 +41,7 @@ mod xml;
 
 use crate::error::{Error, Result};
 use crate::inertia::Inertia;
-use crate::model::{Findings, Joint, Model};
+use crate::model::{Findings, Frame, FrameKind, Joint, Model};
 use crate::spatial::Transform;
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use std::collections::HashMap;
@@ -87,8 +91,9 @@ fn build(robot: &Robot, location: &str) -> Result<Model> {
             ),
         ));
     }
-    let (joints, bodies, mut findings) = merge(robot, &tree, root, &order, location)?;
+    let (joints, bodies, mut findings, attach) = merge(robot, &tree, root, &order, location)?;
     findings.warnings.splice(0..0, robot.warnings.iter().cloned());
+    let frames = frames(robot, &tree, root, &order, &attach, &mut findings);
     let name = if robot.name.is_empty() { location } else { &robot.name };
     Model::with_findings_at(
         name.to_string(),
@@ -97,7 +102,51 @@ fn build(robot: &Robot, location: &str) -> Result<Model> {
         bodies,
         Vector3::from(GRAVITY),
         findings,
-    )
+    )?
+    .with_frames_at(location, frames)
+}
+
+/// Pinocchio's frames of a URDF: the root link, then for each joint in `order` its joint frame
+/// and its child link's frame, both at the child link (a [`FrameKind::Body`] for a link moved by
+/// its joint, [`FrameKind::Fixed`] for a welded one). A joint frame whose name is also a link's
+/// is left out (it coincides with its child link's frame), with a note.
+fn frames(
+    robot: &Robot,
+    tree: &Tree,
+    root: usize,
+    order: &[usize],
+    attach: &[Option<Attachment>],
+    findings: &mut Findings,
+) -> Vec<Frame> {
+    let link_names: std::collections::HashSet<&str> = robot.links.iter().map(|l| l.name.as_str()).collect();
+    let mut frames = Vec::with_capacity(1 + 2 * order.len());
+    frames.push(Frame::new(
+        &robot.links[root].name,
+        FrameKind::Fixed,
+        None,
+        Transform::identity(),
+    ));
+    for &ji in order {
+        let j = &robot.joints[ji];
+        let child = tree.ends[ji].1;
+        // `merge` attached every link the order reaches.
+        let Some(at) = attach[child] else { continue };
+        if link_names.contains(j.name.as_str()) {
+            findings.notes.push(format!(
+                "joint `{}` has the name of a link: the frame of that name is the link's",
+                short(&j.name)
+            ));
+        } else {
+            frames.push(Frame::new(&j.name, FrameKind::Joint, at.body, at.pose));
+        }
+        let kind = if j.kind == Kind::Fixed {
+            FrameKind::Fixed
+        } else {
+            FrameKind::Body
+        };
+        frames.push(Frame::new(&robot.links[child].name, kind, at.body, at.pose));
+    }
+    frames
 }
 
 /// The links and joints of a robot as a tree, by index.
@@ -245,15 +294,12 @@ struct Attachment {
     pose: Transform,
 }
 
+/// What [`merge`] gives: the joints, their bodies, the findings and where each link ended up.
+type Merged = (Vec<Joint>, Vec<Inertia>, Findings, Vec<Option<Attachment>>);
+
 /// The joints and bodies, visiting the joints in `order`: a moving joint starts a body, a fixed
 /// joint welds its child link into the body it hangs on (or drops it with the fixed base).
-fn merge(
-    robot: &Robot,
-    tree: &Tree,
-    root: usize,
-    order: &[usize],
-    location: &str,
-) -> Result<(Vec<Joint>, Vec<Inertia>, Findings)> {
+fn merge(robot: &Robot, tree: &Tree, root: usize, order: &[usize], location: &str) -> Result<Merged> {
     let mut attach: Vec<Option<Attachment>> = vec![None; robot.links.len()];
     attach[root] = Some(Attachment {
         body: None,
@@ -287,7 +333,7 @@ fn merge(
         }
         attach[child] = Some(here);
     }
-    Ok((joints, bodies, findings))
+    Ok((joints, bodies, findings, attach))
 }
 
 /// A revolute, continuous or prismatic joint, with its limits and mimic findings.
@@ -315,6 +361,7 @@ fn moving_joint(
             }
         }
     }
+    joint = joint_dynamics(j, joint, loc)?;
     if let Some(m) = &j.mimic {
         let mut how = Vec::new();
         if let Some(k) = m.multiplier {
@@ -336,6 +383,19 @@ fn moving_joint(
         ));
         joint = joint.with_mimic(&m.joint);
     }
+    Ok(joint)
+}
+
+/// `<dynamics damping friction>` and `<limit effort velocity>`, each checked finite and ≥ 0.
+fn joint_dynamics(j: &xml::Joint, mut joint: Joint, loc: &str) -> Result<Joint> {
+    use crate::model::checked_nonneg;
+    joint.damping = checked_nonneg(loc, "dynamics damping", j.damping.unwrap_or(0.0))?;
+    joint.friction = checked_nonneg(loc, "dynamics friction", j.friction.unwrap_or(0.0))?;
+    joint.effort = j.effort.map(|e| checked_nonneg(loc, "limit effort", e)).transpose()?;
+    joint.velocity = j
+        .velocity
+        .map(|v| checked_nonneg(loc, "limit velocity", v))
+        .transpose()?;
     Ok(joint)
 }
 
@@ -765,6 +825,93 @@ mod tests {
             m.warnings().iter().any(|w| w.contains("`t`") && w.contains("<limit>")),
             "{:?}",
             m.warnings()
+        );
+    }
+
+    #[test]
+    fn joint_dynamics_and_effort_velocity_limits() {
+        let xml = robot(&[
+            link("base"),
+            link("a"),
+            link("b"),
+            link("c"),
+            joint("r", "revolute", "base", "a").replace(
+                r#"effort="1" velocity="1"/>"#,
+                r#"effort="87.5" velocity="2.175"/><dynamics damping="0.25" friction="1.5"/>"#,
+            ),
+            joint("s", "continuous", "base", "b").replace("<axis", r#"<dynamics damping="0.1"/><axis"#),
+            r#"<joint name="t" type="prismatic"><parent link="base"/><child link="c"/>
+               <limit lower="0" upper="1"/><dynamics friction="3"/></joint>"#
+                .to_string(),
+        ]);
+        let m = load_urdf_str(&xml, "inline").unwrap();
+        assert_eq!(names(&m), ["r", "s", "t"]);
+        let d: Vec<_> = m
+            .joints()
+            .iter()
+            .map(|j| (j.damping, j.friction, j.effort, j.velocity))
+            .collect();
+        assert_eq!(
+            d,
+            [
+                (0.25, 1.5, Some(87.5), Some(2.175)),
+                // A continuous joint keeps its effort and velocity limits (not its bounds).
+                (0.1, 0.0, Some(1.0), Some(1.0)),
+                (0.0, 3.0, None, None),
+            ]
+        );
+        // The bundled UR5 and Panda carry theirs.
+        let ur5 = crate::urdf::load_urdf_str(include_str!("../models/urdf/ur5_robot.urdf"), "ur5_robot.urdf").unwrap();
+        assert!(ur5.joints().iter().all(|j| j.effort.is_some() && j.damping == 0.0));
+        assert_eq!(ur5.joints()[0].effort, Some(150.0));
+        assert_eq!(ur5.joints()[0].velocity, Some(3.15));
+        for (attr, field, value) in [
+            (r#"<dynamics damping="-0.5"/>"#, "dynamics damping", "-0.5"),
+            (r#"<dynamics friction="nan"/>"#, "dynamics friction", "NaN"),
+            (r#"<dynamics damping="inf"/>"#, "dynamics damping", "inf"),
+        ] {
+            let bad = robot(&[
+                link("base"),
+                link("a"),
+                joint("jd", "revolute", "base", "a").replace("<axis", &format!("{attr}<axis")),
+            ]);
+            let e = load_urdf_str(&bad, "bad.urdf").unwrap_err().to_string();
+            assert!(
+                e.starts_with(&format!(
+                    "bad.urdf: joint `jd`: field `{field}`: must be finite and ≥ 0, got {value}"
+                )),
+                "{e}"
+            );
+        }
+        for (from, to, field) in [
+            (
+                r#"effort="1""#,
+                r#"effort="-1""#,
+                "field `limit effort`: must be finite and ≥ 0, got -1",
+            ),
+            (
+                r#"velocity="1""#,
+                r#"velocity="inf""#,
+                "field `limit velocity`: must be finite and ≥ 0, got inf",
+            ),
+        ] {
+            let bad = robot(&[
+                link("base"),
+                link("a"),
+                joint("jl", "revolute", "base", "a").replace(from, to),
+            ]);
+            let e = load_urdf_str(&bad, "bad.urdf").unwrap_err().to_string();
+            assert!(e.starts_with("bad.urdf: joint `jl`: ") && e.contains(field), "{e}");
+        }
+        let bad = robot(&[
+            link("base"),
+            link("a"),
+            joint("jn", "revolute", "base", "a").replace("<axis", r#"<dynamics damping="much"/><axis"#),
+        ]);
+        let e = load_urdf_str(&bad, "bad.urdf").unwrap_err().to_string();
+        assert!(
+            e.contains("joint `jn`") && e.contains("<dynamics> damping=\"much\": not a number"),
+            "{e}"
         );
     }
 

@@ -1,7 +1,7 @@
 """Type stubs of rodyn (the native module rodyn._rodyn, re-exported by rodyn/__init__.py)."""
 
 import os
-from typing import Optional, Union, overload
+from typing import Callable, NamedTuple, Optional, Tuple, Union, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -119,6 +119,15 @@ def crba(model: Model, q: ArrayLike, *, out: Optional[FloatArray] = None) -> Flo
 def mass_matrix_inverse(model: Model, q: ArrayLike, *, out: Optional[FloatArray] = None) -> FloatArray:
     """M(q)⁻¹. (n, n) or (N, n, n)."""
 
+def rnea_derivatives(model: Model, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> Tuple[FloatArray, FloatArray]:
+    """Analytical (dtau_dq, dtau_dqd) of inverse dynamics, [i, j] = ∂tau_i/∂x_j. (n, n) or (N, n, n) each."""
+
+def aba_derivatives(
+    model: Model, q: ArrayLike, qd: ArrayLike, tau: ArrayLike
+) -> Tuple[FloatArray, FloatArray, FloatArray]:
+    """Analytical (dqdd_dq, dqdd_dqd, minv) of forward dynamics, [i, j] = ∂qdd_i/∂x_j; minv = M(q)⁻¹ = ∂qdd/∂tau.
+    (n, n) or (N, n, n) each."""
+
 def coriolis_matrix(model: Model, q: ArrayLike, qd: ArrayLike, *, out: Optional[FloatArray] = None) -> FloatArray:
     """Coriolis matrix C(q, qd), Christoffel-consistent. (n, n) or (N, n, n)."""
 
@@ -146,6 +155,89 @@ def lagrange_euler_terms(
     model: Model, q: ArrayLike, qd: ArrayLike, qdd: Optional[ArrayLike] = None, *, h_icd: bool = False
 ) -> LagrangeEulerTerms:
     """The lecture's Lagrange–Euler terms D, h, C, tau, K, P (and h_icd on request)."""
+
+# ---- frames and kinematics
+
+#: A frame: its index in ``frames(model)`` or its name.
+FrameRef = Union[int, str]
+#: ``"world-aligned"`` (Pinocchio's LOCAL_WORLD_ALIGNED), ``"local"`` (LOCAL) or ``"world"`` (WORLD).
+Convention = str
+
+def frames(model: Model) -> list[dict]:
+    """The model's frames, in order: dicts with ``name``, ``kind`` ("body", "joint", "fixed",
+    "tool"), ``parent`` (joint index carrying the frame, None: the base) and ``placement`` (4 × 4
+    pose in that body's frame, m)."""
+
+def frame_id(model: Model, name: str) -> int:
+    """The index of the frame called ``name``; ValueError (listing some frames) if none."""
+
+def forward_kinematics(model: Model, q: ArrayLike, frame: Optional[FrameRef] = None) -> FloatArray:
+    """World poses as 4 × 4 homogeneous matrices: every frame, (F, 4, 4) or (N, F, 4, 4); or one
+    frame, (4, 4) or (N, 4, 4)."""
+
+def frame_jacobian(model: Model, q: ArrayLike, frame: FrameRef, convention: Convention = "world-aligned") -> FloatArray:
+    """J(q) of a frame, (6, n) or (N, 6, n), rows vx, vy, vz, wx, wy, wz."""
+
+def frame_jacobian_dot(
+    model: Model, q: ArrayLike, qd: ArrayLike, frame: FrameRef, convention: Convention = "world-aligned"
+) -> FloatArray:
+    """dJ/dt(q, qd) of a frame, (6, n) or (N, 6, n); world-aligned, dJ/dt @ qd + J @ qdd is the
+    classical acceleration of the frame origin."""
+class SimulationError(RuntimeError):
+    """A run that stopped before its end: diverged or blew up (energy growth), a position limit
+    reached with limits="stop", or the adaptive step underflowed; the message names time and joint."""
+
+class SimulationResult(NamedTuple):
+    """A run of simulate: t (N,) s; q, qd, qdd, tau (N, n); kinetic, potential (N,) J."""
+
+    t: FloatArray
+    q: FloatArray
+    qd: FloatArray
+    qdd: FloatArray
+    tau: FloatArray
+    kinetic: FloatArray
+    potential: FloatArray
+
+class TrajectorySamples(NamedTuple):
+    """A sampled trajectory of trajectory: t (N,) s; q, qd, qdd (N, n)."""
+
+    t: FloatArray
+    q: FloatArray
+    qd: FloatArray
+    qdd: FloatArray
+
+#: None / "passive", ("constant", tau), ("torque", t, tau), ("pd", kp, kd, q_target),
+#: ("computed-torque", t, q, qd, qdd[, kp, kd]), or a callable controller(t, q, qd) -> tau.
+ControllerSpec = Union[None, str, tuple, Callable[[float, FloatArray, FloatArray], ArrayLike]]
+
+def simulate(
+    model: Model,
+    q0: ArrayLike,
+    qd0: Optional[ArrayLike],
+    duration: float,
+    dt: float,
+    integrator: str = "rk4",
+    controller: ControllerSpec = None,
+    *,
+    rtol: float = 1e-8,
+    atol: float = 1e-8,
+    friction: str = "model",
+    damping: Optional[ArrayLike] = None,
+    coulomb: Optional[ArrayLike] = None,
+    saturate: Union[None, bool, ArrayLike] = None,
+    limits: str = "ignore",
+    every: int = 1,
+) -> SimulationResult:
+    """Forward-dynamics run from (q0, qd0) for duration s, sampled every dt s (integrator
+    "semi-implicit-euler", "rk4" or "rk45"). friction "model"/"none", damping/coulomb (n,) override;
+    saturate True (model's effort limits) or (n,); limits "ignore"/"stop"/"clamp". Raises
+    SimulationError when the run diverges, blows up or (limits="stop") reaches a limit."""
+
+def trajectory(
+    via: ArrayLike, times: Optional[ArrayLike] = None, *, profile: str = "quintic", rate: float
+) -> TrajectorySamples:
+    """Way points via (K, n) reached at times (K,) (default 0, 1, ...), profile "cubic", "quintic" or
+    "trapezoidal", sampled at rate Hz (the last time always a sample)."""
 
 inverse_dynamics = rnea
 forward_dynamics = aba
