@@ -6,11 +6,11 @@ use rodyn::algorithms::{
     kinetic_energy, mass_matrix_inverse, nonlinear_effects, potential_energy, rnea, rnea_derivatives,
     rnea_derivatives_with_forces, rnea_with_forces,
 };
+use rodyn::algorithms::{pseudo_inertia_regressor, regressor};
 use rodyn::kinematics::{
     forward_kinematics, frame_acceleration, frame_jacobian, frame_jacobian_dot, frame_velocity, wrench_at_frame,
     FrameConvention, KinematicsData,
 };
-use rodyn::algorithms::{pseudo_inertia_regressor, regressor};
 use rodyn::spatial::Force;
 use rodyn::{Data, Inertia, Joint, JointType, Model, Transform};
 
