@@ -10,6 +10,7 @@
 mod arrays;
 mod derivatives;
 mod dynamics;
+mod equations;
 mod errors;
 mod fastcall;
 mod kinematics;
@@ -43,6 +44,7 @@ fn _rodyn(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(lagrange::lagrange_euler_terms, m)?)?;
     kinematics::register(m)?;
     regressor::register(m)?;
+    m.add_function(wrap_pyfunction!(equations::equations, m)?)?;
     m.add_function(wrap_pyfunction!(threads::set_num_threads, m)?)?;
     simulation::register(m)?;
     m.add_function(wrap_pyfunction!(threads::get_num_threads, m)?)?;
