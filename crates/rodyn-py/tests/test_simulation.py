@@ -198,3 +198,38 @@ def test_trajectory_bad_input():
         rodyn.trajectory([[0.0], [1.0]], rate=0.0)
     with pytest.raises(ValueError, match="profile: unknown"):
         rodyn.trajectory([[0.0], [1.0]], rate=1.0, profile="spline")
+
+
+def numpy_symplectic_euler(model, q, qd, dt, steps):
+    """Symplectic Euler in (q, p = M q̇), implicit in p, written out in NumPy: M and g from
+    rodyn.crba and rodyn.gravity, ∂K/∂q by central differences of rodyn.kinetic_energy."""
+    n = model.nv
+
+    def dk_dq(q, qd, eps=1e-6):
+        e = np.eye(n) * eps
+        return np.array([(rodyn.kinetic_energy(model, q + e[k], qd) - rodyn.kinetic_energy(model, q - e[k], qd))
+                         / (2 * eps) for k in range(n)])
+
+    q, qd = np.array(q, float), np.array(qd, float)
+    p = rodyn.crba(model, q) @ qd
+    out = [np.concatenate([q, qd])]
+    for _ in range(steps):
+        m, g = rodyn.crba(model, q), rodyn.gravity(model, q)
+        v = qd.copy()
+        for _ in range(30):
+            p_next = p + dt * (dk_dq(q, v) - g)
+            v = np.linalg.solve(m, p_next)
+        q = q + dt * v
+        p = p_next
+        qd = np.linalg.solve(rodyn.crba(model, q), p)
+        out.append(np.concatenate([q, qd]))
+    return np.array(out)
+
+
+def test_symplectic_euler_against_numpy():
+    model = rodyn.load("two-link")
+    run = rodyn.simulate(model, [0.3, -0.5], [0.2, -0.1], 0.2, 1e-3, "symplectic-euler")
+    ref = numpy_symplectic_euler(model, [0.3, -0.5], [0.2, -0.1], 1e-3, 200)
+    t, q, qd = run[0], run[1], run[2]
+    assert len(t) == 201 and q[0].tolist() == [0.3, -0.5] and qd[0].tolist() == [0.2, -0.1]
+    assert np.abs(np.hstack([q, qd]) - ref).max() < 1e-7

@@ -46,7 +46,8 @@ pub enum Integrator {
     /// per step. Symplectic for a constant mass matrix (its energy error then stays bounded); for
     /// a configuration-dependent M(q) this velocity form is not, and the energy error, first
     /// order in h, drifts (on the passive two-link and UR5 at 1 ms: downwards, ~0.4 % of the
-    /// largest K per second). Prefer RK4 or RK45 where energy matters.
+    /// largest K per second). Prefer [`SymplecticEuler`](Integrator::SymplecticEuler), RK4 or RK45 where
+    /// energy matters.
     SemiImplicitEuler,
     /// Symplectic Euler in the canonical coordinates (q, p = M(q) q̇), implicit in p:
     /// pₖ₊₁ = pₖ + h (∂K/∂q(qₖ, q̇ₖ₊₁') − g(qₖ) + τₖ) with q̇ₖ₊₁' = M(qₖ)⁻¹ pₖ₊₁, then
