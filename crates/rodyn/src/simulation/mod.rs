@@ -867,8 +867,8 @@ impl SymplecticWork {
             iterations += 1;
         }
         // qₖ₊₁ = qₖ + h M(qₖ)⁻¹ pₖ₊₁, q̇ₖ₊₁ = M(qₖ₊₁)⁻¹ pₖ₊₁.
-        for i in 0..n {
-            q[i] += h * self.qd[i];
+        for (qi, vi) in q.iter_mut().zip(&self.qd) {
+            *qi += h * vi;
         }
         self.p.copy_from_slice(&self.p_next);
         if q.iter().all(|v| v.is_finite()) {
