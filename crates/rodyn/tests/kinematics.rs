@@ -10,7 +10,7 @@
 //!   second differences of the frame origin along q(t) = q + t q̇ + t²/2 q̈;
 //! * a wrench at a frame: rnea with it = rnea − Jᵀ w, in the three conventions.
 
-use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, Unit, Vector3, Vector6};
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3, Vector6};
 use proptest::prelude::*;
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
@@ -22,22 +22,9 @@ use rodyn::kinematics::{
 use rodyn::spatial::{Force, Motion};
 use rodyn::{Data, Frame, FrameKind, Inertia, Joint, JointType, Model, Transform};
 
-fn unit(rng: &mut StdRng) -> Vector3<f64> {
-    loop {
-        let v = Vector3::new(
-            rng.gen_range(-1.0..1.0),
-            rng.gen_range(-1.0..1.0),
-            rng.gen_range(-1.0..1.0),
-        );
-        if v.norm() > 0.1 && v.norm() <= 1.0 {
-            return v.normalize();
-        }
-    }
-}
-
-fn rotation(rng: &mut StdRng) -> Matrix3<f64> {
-    *Rotation3::from_axis_angle(&Unit::new_normalize(unit(rng)), rng.gen_range(-3.2..3.2)).matrix()
-}
+#[path = "support/random_tree.rs"]
+mod random_tree;
+use random_tree::{rotation, unit};
 
 fn random_placement(rng: &mut StdRng) -> Transform {
     let rot = if rng.gen_bool(0.3) {

@@ -14,18 +14,9 @@ use rodyn::{Data, Inertia, Joint, JointType, Model, Transform};
 
 const TOL: f64 = 1e-10;
 
-fn unit(rng: &mut StdRng) -> Vector3<f64> {
-    loop {
-        let v = Vector3::new(
-            rng.gen_range(-1.0..1.0),
-            rng.gen_range(-1.0..1.0),
-            rng.gen_range(-1.0..1.0),
-        );
-        if v.norm() > 0.1 && v.norm() <= 1.0 {
-            return v.normalize();
-        }
-    }
-}
+#[path = "support/random_tree.rs"]
+mod random_tree;
+use random_tree::unit;
 
 fn random_inertia(rng: &mut StdRng) -> Inertia {
     if rng.gen_bool(0.15) {
