@@ -5,26 +5,12 @@
 
 use serde_json::Value;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Command;
+#[path = "support/run.rs"]
+mod run;
+use run::{json, ok, rodyn, stderr};
 
 const TOL: f64 = 1e-9;
-
-fn rodyn(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rodyn"))
-        .args(args)
-        .output()
-        .expect("run rodyn")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn ok(args: &[&str]) -> String {
-    let o = rodyn(args);
-    assert!(o.status.success(), "rodyn {args:?} failed: {}", stderr(&o));
-    String::from_utf8(o.stdout).expect("utf-8")
-}
 
 /// Expects exit 1 (or 2 from the argument parser), no panic, and every needle in the message.
 fn fails(args: &[&str], needles: &[&str]) {
@@ -42,10 +28,6 @@ fn fails(args: &[&str], needles: &[&str]) {
         );
     }
     assert!(o.stdout.is_empty(), "rodyn {args:?} printed a partial result");
-}
-
-fn json(args: &[&str]) -> Value {
-    serde_json::from_str(&ok(args)).expect("valid JSON")
 }
 
 fn fixtures(robot: &str) -> PathBuf {

@@ -7,24 +7,10 @@
 
 use serde_json::Value;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn rodyn(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rodyn"))
-        .args(args)
-        .output()
-        .expect("run rodyn")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn ok(args: &[&str]) -> String {
-    let o = rodyn(args);
-    assert!(o.status.success(), "rodyn {args:?} failed: {}", stderr(&o));
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
+use std::process::Command;
+#[path = "support/run.rs"]
+mod run;
+use run::{floats, json, ok, rodyn, stderr};
 
 /// Expects exit status `code`, no panic, and every needle in the message.
 fn fails(args: &[&str], code: i32, needles: &[&str]) -> String {
@@ -36,18 +22,6 @@ fn fails(args: &[&str], code: i32, needles: &[&str]) -> String {
         assert!(err.contains(n), "rodyn {args:?}: `{n}` not in: {err}");
     }
     err
-}
-
-fn json(args: &[&str]) -> Value {
-    serde_json::from_str(&ok(args)).expect("valid JSON")
-}
-
-fn floats(v: &Value) -> Vec<f64> {
-    v.as_array()
-        .unwrap_or_else(|| panic!("not an array: {v}"))
-        .iter()
-        .map(|x| x.as_f64().unwrap())
-        .collect()
 }
 
 /// A JSON array of rows, flattened row-major.

@@ -2,26 +2,11 @@
 //! fixtures/pinocchio), Y π and Y_J vec(J) against `rodyn inverse`, batches, and bad input
 //! (clear message, non-zero exit, no output file left behind, no panic).
 
-use serde_json::Value;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn rodyn(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_rodyn"))
-        .args(args)
-        .output()
-        .expect("run rodyn")
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn ok(args: &[&str]) -> String {
-    let o = rodyn(args);
-    assert!(o.status.success(), "rodyn {args:?} failed: {}", stderr(&o));
-    String::from_utf8(o.stdout).unwrap()
-}
+use std::process::Command;
+#[path = "support/run.rs"]
+mod run;
+use run::{floats, json, ok, rodyn, stderr};
 
 fn fails(args: &[&str], needles: &[&str]) -> String {
     let o = rodyn(args);
@@ -38,14 +23,6 @@ fn fails(args: &[&str], needles: &[&str]) -> String {
         );
     }
     err
-}
-
-fn json(args: &[&str]) -> Value {
-    serde_json::from_str(&ok(args)).expect("valid JSON")
-}
-
-fn floats(v: &Value) -> Vec<f64> {
-    v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
 }
 
 fn s(p: &Path) -> &str {
