@@ -24,11 +24,11 @@
 //! (F_i: with a_l = a⁰_l + α_l and α_l = α_λ(i) + Σ_{i ⪯ j ⪯ l} S_j q̈_j for l ⪰ i,
 //! Σ_{l ⪰ i} I_l α_l = I^c_i α_λ(i) + Σ_{j ⪰ i} I^c_j S_j q̈_j.)
 
-use super::cholesky::inverse_from_mass_matrix;
+use super::cholesky::{inverse_from_mass_matrix, neg_combination, Ancestors};
 use super::rnea_derivatives::{entries, forward_pass, DerivativeBuffers};
 use super::sincos::sin_cos_all;
 use crate::data::Data;
-use crate::model::Model;
+use crate::model::{CanonicalTree, Model};
 use crate::spatial::{Force, Motion};
 use nalgebra::DMatrix;
 
@@ -170,24 +170,34 @@ fn aba_derivatives_pass(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], t
         }
     }
 
-    neg_product(minv, dtau_dq, dqdd_dq);
-    neg_product(minv, dtau_dqd, dqdd_dqd);
+    neg_products(tree, anc, minv, [dtau_dq, dtau_dqd], [dqdd_dq, dqdd_dqd]);
 }
 
-/// `out = −a b` for n × n matrices, column by column (column-major axpys; unlike nalgebra's
-/// `gemm`, which packs into heap buffers for dynamic sizes, nothing allocates).
-fn neg_product(a: &DMatrix<f64>, b: &DMatrix<f64>, out: &mut DMatrix<f64>) {
-    let n = a.nrows();
-    if n == 0 {
-        return;
-    }
-    let (a, b) = (a.as_slice(), b.as_slice());
-    for (oc, bc) in out.as_mut_slice().chunks_exact_mut(n).zip(b.chunks_exact(n)) {
-        oc.fill(0.0);
-        for (ac, &bk) in a.chunks_exact(n).zip(bc) {
-            for (o, &x) in oc.iter_mut().zip(ac) {
-                *o -= x * bk;
-            }
-        }
+/// `out[o] = −M⁻¹ b[o]` for the n × n matrices ∂τ/∂q, ∂τ/∂q̇ (`b`), which have the sparsity of
+/// M: column k is zero but in the rows of k's ancestors and of k's subtree (the entries of
+/// [`entries`] and their transposes), so column k of the product is the combination of those
+/// columns of M⁻¹ only. Both products in one sweep over M⁻¹ (column-major; nothing allocates).
+fn neg_products(
+    tree: &CanonicalTree,
+    anc: &Ancestors,
+    minv: &DMatrix<f64>,
+    b: [&DMatrix<f64>; 2],
+    out: [&mut DMatrix<f64>; 2],
+) {
+    let n = minv.nrows();
+    let x = minv.as_slice();
+    let (b0, b1) = (b[0].as_slice(), b[1].as_slice());
+    let [o0, o1] = out;
+    let (o0, o1) = (o0.as_mut_slice(), o1.as_mut_slice());
+    for k in 1..=n {
+        let col = (k - 1) * n..k * n;
+        neg_combination(
+            x,
+            n,
+            0..n,
+            &[anc.of(k), tree.subtree(k)],
+            [&b0[col.clone()], &b1[col.clone()]],
+            [&mut o0[col.clone()], &mut o1[col]],
+        );
     }
 }

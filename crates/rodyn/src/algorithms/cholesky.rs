@@ -21,48 +21,84 @@ use crate::data::Data;
 use crate::model::{CanonicalJoint, Model};
 use nalgebra::{DMatrix, DVector};
 
-/// Overwrites the lower triangle of `f` (a copy of M) with its LTDL factors.
+/// Overwrites the upper triangle of `f` (a copy of M, both triangles) with its LTDL factors:
+/// D_i at (i, i) and L_ij (j an ancestor of i) at (j, i), so that row i of L is column i of `f`
+/// (contiguous). The lower triangle keeps M.
 pub(crate) fn ltdl(joints: &[CanonicalJoint], f: &mut DMatrix<f64>) {
     let n = f.nrows();
+    ltdl_by(f.as_mut_slice(), n, |i| ParentWalk {
+        joints,
+        next: joints[i].parent,
+    });
+}
+
+/// The ancestors of a slot, nearest first, by walking the parents.
+struct ParentWalk<'a> {
+    joints: &'a [CanonicalJoint],
+    next: usize,
+}
+
+impl Iterator for ParentWalk<'_> {
+    type Item = usize;
+    #[inline(always)]
+    fn next(&mut self) -> Option<usize> {
+        let i = self.next;
+        (i != 0).then(|| {
+            self.next = self.joints[i].parent;
+            i
+        })
+    }
+}
+
+/// The factorization of [`ltdl`] on the column-major n × n slice `f`, with `ancestors(i)` the
+/// slots of the ancestors of slot i, nearest first (F_ij of the module documentation at
+/// `f[(i − 1) n + j − 1]`, j ⪯ i).
+#[inline(always)]
+fn ltdl_by<I: Iterator<Item = usize>>(f: &mut [f64], n: usize, ancestors: impl Fn(usize) -> I) {
     for k in (1..=n).rev() {
-        let fkk = f[(k - 1, k - 1)];
-        let mut i = joints[k].parent;
-        while i != 0 {
-            let a = f[(k - 1, i - 1)] / fkk;
-            let mut j = i;
-            while j != 0 {
-                f[(i - 1, j - 1)] -= a * f[(k - 1, j - 1)];
-                j = joints[j].parent;
+        let (before, rest) = f.split_at_mut((k - 1) * n);
+        let fk = &mut rest[..n]; // F_kj, j ⪯ k
+        let fkk = fk[k - 1];
+        for i in ancestors(k) {
+            let a = fk[i - 1] / fkk;
+            let fi = &mut before[(i - 1) * n..i * n]; // F_ij, j ⪯ i
+            fi[i - 1] -= a * fk[i - 1];
+            for j in ancestors(i) {
+                fi[j - 1] -= a * fk[j - 1];
             }
-            f[(k - 1, i - 1)] = a;
-            i = joints[i].parent;
+            fk[i - 1] = a;
         }
     }
 }
 
-/// Solves M x = b in place (`x` holds b on entry) given the LTDL factors in `f`.
+/// Solves M x = b in place (`x` holds b on entry) given the LTDL factors in `f` (see [`ltdl`]).
 pub(crate) fn ltdl_solve(joints: &[CanonicalJoint], f: &DMatrix<f64>, x: &mut [f64]) {
     let n = f.nrows();
+    let f = f.as_slice();
     // Lᵀ y = b.
     for i in (1..=n).rev() {
+        let li = &f[(i - 1) * n..i * n];
         let xi = x[i - 1];
-        let mut j = joints[i].parent;
-        while j != 0 {
-            x[j - 1] -= f[(i - 1, j - 1)] * xi;
-            j = joints[j].parent;
+        for j in (ParentWalk {
+            joints,
+            next: joints[i].parent,
+        }) {
+            x[j - 1] -= li[j - 1] * xi;
         }
     }
     // D z = y.
-    for i in 0..n {
-        x[i] /= f[(i, i)];
+    for (i, xi) in x.iter_mut().enumerate().take(n) {
+        *xi /= f[i * n + i];
     }
     // L x = z.
     for i in 1..=n {
-        let mut j = joints[i].parent;
+        let li = &f[(i - 1) * n..i * n];
         let mut s = x[i - 1];
-        while j != 0 {
-            s -= f[(i - 1, j - 1)] * x[j - 1];
-            j = joints[j].parent;
+        for j in (ParentWalk {
+            joints,
+            next: joints[i].parent,
+        }) {
+            s -= li[j - 1] * x[j - 1];
         }
         x[i - 1] = s;
     }
@@ -85,7 +121,7 @@ pub fn forward_dynamics_cholesky<'a>(
     nonlinear_effects(model, data, q, qd);
     let joints = &model.tree().joints;
     let Data { m, nle, ldl, qdd, .. } = data;
-    ldl.copy_from(m);
+    ldl.as_mut_slice().copy_from_slice(m.as_slice());
     ltdl(joints, ldl);
     for (k, x) in qdd.iter_mut().enumerate() {
         *x = tau[k] - nle[k];
@@ -155,8 +191,9 @@ impl Ancestors {
     }
 }
 
-/// M⁻¹ into `minv` from M (`m`, both triangles), by the column recursion of
-/// [`mass_matrix_inverse`]; `ldl` is scratch (left holding L and D⁻¹).
+/// M⁻¹ into `minv` from M (`m`, both triangles), by the row recursion of
+/// [`mass_matrix_inverse`]; `ldl` is scratch (left holding L and D⁻¹ in its upper triangle, see
+/// [`ltdl`]).
 pub(crate) fn inverse_from_mass_matrix(
     joints: &[CanonicalJoint],
     anc: &mut Ancestors,
@@ -166,23 +203,90 @@ pub(crate) fn inverse_from_mass_matrix(
 ) {
     let n = m.nrows();
     anc.build(&joints[..=n]);
-    ldl.copy_from(m);
-    ltdl(joints, ldl);
-    // Column-major slices: entry (r, c) at [c n + r]; L_il (l < i) at [l n + i].
     let f = ldl.as_mut_slice();
+    f.copy_from_slice(m.as_slice());
+    ltdl_by(f, n, |i| anc.of(i).iter().copied());
+    // Column-major slices: entry (r, c) at [c n + r]. Column i of `f`: D⁻¹_i on the diagonal
+    // and L_il at row l for every ancestor l of i, the weights of row i's recursion.
     for i in 0..n {
-        f[i * n + i] = 1.0 / f[i * n + i]; // D⁻¹ on the diagonal (L's is 1)
+        f[i * n + i] = 1.0 / f[i * n + i];
     }
     let x = minv.as_mut_slice();
-    for c in 0..n {
-        for i in c..n {
-            let mut s = if i == c { f[c * n + c] } else { 0.0 };
-            // Farthest ancestor first: the x_l computed last (the nearest) enters last.
-            for &l in anc.of(i + 1).iter().rev() {
-                s -= f[(l - 1) * n + i] * x[c * n + l - 1];
-            }
-            x[c * n + i] = s;
-            x[i * n + c] = s;
+    for i in 0..n {
+        let (done, rest) = x.split_at_mut(i * n);
+        let (col, w) = (&mut rest[..n], &f[i * n..(i + 1) * n]);
+        let ancestors = anc.of(i + 1);
+        // M⁻¹_ri = −Σ_l L_il M⁻¹_rl for r < i: columns l < i of M⁻¹ are complete (both triangles).
+        neg_combination(done, n, 0..i, &[ancestors], [w], [col]);
+        let mut d = w[i];
+        for &l in ancestors {
+            d -= w[l - 1] * col[l - 1];
         }
+        col[i] = d;
+        // Row i from column i (symmetry).
+        for c in 0..i {
+            done[c * n + i] = col[c];
+        }
+    }
+}
+
+/// The tree-sparse linear combinations of columns behind M⁻¹ and −M⁻¹ ∂τ/∂x: for each of the
+/// K outputs, `out[o][r] = −Σ_{s in lists} weights[o][s − 1] · src[(s − 1) n + r]` for the rows r
+/// in `rows` (slots s, 1-based, of the lists index the columns s − 1 of the column-major `src`,
+/// n rows each). Rows go in blocks of 8, then 4, 2, 1, with the K × block accumulators in
+/// registers (each column of `src` is loaded once for all K outputs).
+#[inline(always)]
+pub(crate) fn neg_combination<const K: usize>(
+    src: &[f64],
+    n: usize,
+    rows: std::ops::Range<usize>,
+    lists: &[&[usize]],
+    weights: [&[f64]; K],
+    out: [&mut [f64]; K],
+) {
+    let mut out = out;
+    let mut r = rows.start;
+    while r + 8 <= rows.end {
+        block::<8, K>(src, n, r, lists, &weights, &mut out);
+        r += 8;
+    }
+    if r + 4 <= rows.end {
+        block::<4, K>(src, n, r, lists, &weights, &mut out);
+        r += 4;
+    }
+    if r + 2 <= rows.end {
+        block::<2, K>(src, n, r, lists, &weights, &mut out);
+        r += 2;
+    }
+    if r < rows.end {
+        block::<1, K>(src, n, r, lists, &weights, &mut out);
+    }
+}
+
+/// Rows r0 .. r0 + W of [`neg_combination`].
+#[inline(always)]
+fn block<const W: usize, const K: usize>(
+    src: &[f64],
+    n: usize,
+    r0: usize,
+    lists: &[&[usize]],
+    weights: &[&[f64]; K],
+    out: &mut [&mut [f64]; K],
+) {
+    let mut acc = [[0.0f64; W]; K];
+    for list in lists {
+        for &s in *list {
+            let c = s - 1;
+            let col: &[f64; W] = src[c * n + r0..c * n + r0 + W].try_into().unwrap();
+            for (a, w) in acc.iter_mut().zip(weights) {
+                let wc = w[c];
+                for (y, &x) in a.iter_mut().zip(col) {
+                    *y -= wc * x;
+                }
+            }
+        }
+    }
+    for (o, a) in out.iter_mut().zip(&acc) {
+        o[r0..r0 + W].copy_from_slice(a);
     }
 }
