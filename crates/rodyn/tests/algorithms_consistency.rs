@@ -7,8 +7,8 @@ use proptest::prelude::*;
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 use rodyn::algorithms::{
-    aba, coriolis_matrix, crba, forward_dynamics_cholesky, gravity, kinetic_energy, mass_matrix_inverse,
-    nonlinear_effects, potential_energy, rnea, rnea_with_forces,
+    aba, aba_with_forces, coriolis_matrix, crba, forward_dynamics_cholesky, gravity, kinetic_energy,
+    mass_matrix_inverse, nonlinear_effects, potential_energy, rnea, rnea_with_forces,
 };
 use rodyn::spatial::Force;
 use rodyn::{Data, Inertia, Joint, Model, Transform};
@@ -174,6 +174,23 @@ fn check_model(model: &Model, rng: &mut StdRng) -> Result<(), TestCaseError> {
         // Linear in the forces, and zero forces change nothing.
         let tau_0 = rnea_with_forces(model, &mut data, &q, &qd, &qdd, &vec![Force::zero(); n]).clone();
         close("rnea_with_forces(0) = rnea", tau_0.as_slice(), tau.as_slice(), TOL)?;
+        // Forward dynamics with the same forces inverts it, and equals plain forward dynamics
+        // with τ + Σ_b J_bᵀ f_b.
+        let qdd_f = aba_with_forces(model, &mut data, &q, &qd, tau_f.as_slice(), &fext).clone();
+        close(
+            "aba_with_forces(rnea_with_forces) = qdd",
+            qdd_f.as_slice(),
+            &qdd,
+            FD_TOL,
+        )?;
+        let tau_jt: Vec<f64> = tau_f.iter().zip(&jt_f).map(|(t, j)| t + j).collect();
+        let qdd_jt = aba(model, &mut data, &q, &qd, &tau_jt).clone();
+        close(
+            "aba_with_forces = aba(tau + sum J^T f)",
+            qdd_f.as_slice(),
+            qdd_jt.as_slice(),
+            FD_TOL,
+        )?;
     }
     Ok(())
 }

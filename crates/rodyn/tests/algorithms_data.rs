@@ -11,12 +11,15 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 type Call = fn(&Model, &mut Data, &[f64]);
 
 /// Every public algorithm, called with q = q̇ = q̈ = τ = `x`.
-const CALLS: [(&str, Call); 11] = [
+const CALLS: [(&str, Call); 12] = [
     ("rnea", |m, d, x| {
         alg::rnea(m, d, x, x, x);
     }),
     ("rnea_with_forces", |m, d, x| {
         alg::rnea_with_forces(m, d, x, x, x, &vec![Force::zero(); x.len()]);
+    }),
+    ("aba_with_forces", |m, d, x| {
+        alg::aba_with_forces(m, d, x, x, x, &vec![Force::zero(); x.len()]);
     }),
     ("gravity", |m, d, x| {
         alg::gravity(m, d, x);

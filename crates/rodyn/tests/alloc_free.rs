@@ -2,9 +2,9 @@
 //! per thread, so the test harness's other threads do not interfere) checks every entry point.
 
 use rodyn::algorithms::{
-    aba, aba_derivatives, aba_derivatives_with_forces, coriolis_matrix, crba, forward_dynamics_cholesky, gravity,
-    kinetic_energy, mass_matrix_inverse, nonlinear_effects, potential_energy, rnea, rnea_derivatives,
-    rnea_derivatives_with_forces, rnea_with_forces,
+    aba, aba_derivatives, aba_derivatives_with_forces, aba_with_forces, coriolis_matrix, crba,
+    forward_dynamics_cholesky, gravity, kinetic_energy, mass_matrix_inverse, nonlinear_effects, potential_energy, rnea,
+    rnea_derivatives, rnea_derivatives_with_forces, rnea_with_forces,
 };
 use rodyn::algorithms::{pseudo_inertia_regressor, regressor};
 use rodyn::kinematics::{
@@ -68,6 +68,7 @@ fn algorithms_do_not_allocate() {
         sink += crba(&model, &mut data, &q)[(0, 0)];
         sink += coriolis_matrix(&model, &mut data, &q, &qd)[(0, 0)];
         sink += aba(&model, &mut data, &q, &qd, &qdd)[0];
+        sink += aba_with_forces(&model, &mut data, &q, &qd, &qdd, &fext)[0];
         sink += forward_dynamics_cholesky(&model, &mut data, &q, &qd, &qdd)[0];
         sink += mass_matrix_inverse(&model, &mut data, &q)[(0, 0)];
         sink += kinetic_energy(&model, &mut data, &q, &qd);

@@ -37,6 +37,36 @@ fn articulated_times_s(kind: JointType, y: &ArticulatedInertia) -> Force {
 /// # Panics
 /// If `data` was not made for `model` (see [`Data::new`]); on inputs shorter than nv.
 pub fn aba<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f64], tau: &[f64]) -> &'a DVector<f64> {
+    aba_pass(model, data, q, qd, tau, None);
+    &data.qdd
+}
+
+/// Forward dynamics with external forces: q̈ = M(q)⁻¹ (τ − C(q, q̇) q̇ − g(q) + Σ_i J_iᵀ f_ext,i)
+/// (J_i: the body Jacobian of body i), into `data.qdd`; the inverse of
+/// [`rnea_with_forces`](super::rnea_with_forces) with the same `fext`.
+///
+/// `fext[i]` (length nv) is the spatial force that the environment applies **on** body i, in
+/// body i's frame (moment about the body-frame origin, N·m, and force, N), the convention of
+/// [`rnea_with_forces`](super::rnea_with_forces); it enters pass 1 as p^A_i = v_i ×* I_i v_i − f_ext,i.
+///
+/// # Panics
+/// If `data` was not made for `model` (see [`Data::new`]); on inputs shorter than nv.
+pub fn aba_with_forces<'a>(
+    model: &Model,
+    data: &'a mut Data,
+    q: &[f64],
+    qd: &[f64],
+    tau: &[f64],
+    fext: &[Force],
+) -> &'a DVector<f64> {
+    debug_assert_eq!(fext.len(), model.nv());
+    aba_pass(model, data, q, qd, tau, Some(fext));
+    &data.qdd
+}
+
+/// The three passes of the module documentation.
+#[inline(always)]
+fn aba_pass(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], tau: &[f64], fext: Option<&[Force]>) {
     data.check_model(model);
     let n = data.nv;
     debug_assert!(q.len() == n && qd.len() == n && tau.len() == n);
@@ -78,6 +108,11 @@ pub fn aba<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f64], tau: &[
         c[i] = cross_s_times(j.kind, &vi, qd[k]);
         ia[i] = j.inertia.to_articulated();
         pa[i] = vi.cross_force(&j.inertia.mul_motion(&vi));
+        if let Some(fext) = fext {
+            // Into the canonical body frame (axes Q of the model's body frame).
+            let (fe, qf) = (&fext[k], &j.frame);
+            pa[i] -= Force::new(qf.tr_mul(&fe.n), qf.tr_mul(&fe.f));
+        }
         x[i] = xi;
         v[i] = vi;
     }
@@ -112,5 +147,4 @@ pub fn aba<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f64], tau: &[
         qdd[i - 1] = qddi;
         a[i] = ai;
     }
-    qdd
 }

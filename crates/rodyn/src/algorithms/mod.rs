@@ -11,6 +11,7 @@
 //! | [`crba`] | M(q), full symmetric | `data.m` |
 //! | [`coriolis_matrix`] | C(q, q̇), Christoffel-consistent (Ṁ − 2C skew) | `data.coriolis` |
 //! | [`aba`] | q̈ = M⁻¹ (τ − C q̇ − g) (forward dynamics) | `data.qdd` |
+//! | [`aba_with_forces`] | the same with external forces on the bodies | `data.qdd` |
 //! | [`forward_dynamics_cholesky`] | the same by M's tree-sparse LTDL factorization | `data.qdd` |
 //! | [`mass_matrix_inverse`] | M(q)⁻¹ | `data.minv` |
 //! | [`rnea_derivatives`] ([`_with_forces`](rnea_derivatives_with_forces)) | ∂τ/∂q, ∂τ/∂q̇ (analytical; ∂τ/∂q̈ = M) | `data.dtau_dq`, `data.dtau_dqd` |
@@ -59,7 +60,7 @@ pub(crate) mod sincos;
 
 pub use crate::data::Data;
 pub use crate::spatial::Force;
-pub use aba::aba;
+pub use aba::{aba, aba_with_forces};
 pub use aba_derivatives::{aba_derivatives, aba_derivatives_with_forces};
 pub use cholesky::{forward_dynamics_cholesky, mass_matrix_inverse};
 pub(crate) use cholesky::{ltdl, ltdl_solve};
