@@ -5,6 +5,7 @@
 use crate::compute::{Block, Quantity, Workspace};
 use crate::outfile::Sink;
 use crate::text::{clean, clean_bytes};
+use crate::wrench::Loads;
 use anyhow::{anyhow, bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
@@ -337,6 +338,7 @@ fn format_row(values: &[f64], line: &mut String) {
 fn process(
     model: &Model,
     quantity: Quantity,
+    loads: Option<&Loads>,
     columns: &Columns,
     chunk: &Chunk,
     lines: &mut Vec<String>,
@@ -349,7 +351,7 @@ fn process(
         .par_iter_mut()
         .enumerate()
         .map_init(
-            || (Workspace::new(model, quantity), vec![0.0; nin], vec![0.0; nout]),
+            || (Workspace::new(model, quantity, loads), vec![0.0; nin], vec![0.0; nout]),
             |(ws, inp, out), (k, line)| {
                 let result = columns
                     .parse(chunk, k, inp)
@@ -371,7 +373,13 @@ fn process(
 ///
 /// A three-stage pipeline: while the thread pool parses, computes and formats chunk k, the
 /// calling thread writes chunk k − 1 and reads chunk k + 1.
-pub fn run(model: &Model, quantity: Quantity, input: &Path, output: Option<&Path>) -> Result<()> {
+pub fn run(
+    model: &Model,
+    quantity: Quantity,
+    loads: Option<&Loads>,
+    input: &Path,
+    output: Option<&Path>,
+) -> Result<()> {
     let n = model.nv();
     if quantity.output_len(n) == 0 {
         bail!(
@@ -383,7 +391,7 @@ pub fn run(model: &Model, quantity: Quantity, input: &Path, output: Option<&Path
     let mut states = StatesReader::open(input, &prefixes, n)?;
     let mut sink = Sink::new(output, input)?;
     let bar = progress(input);
-    let result = stream(model, quantity, input, &mut states, &mut sink, &bar);
+    let result = stream(model, quantity, loads, input, &mut states, &mut sink, &bar);
     bar.finish_and_clear();
     match result {
         Ok(()) => sink.finish(),
@@ -398,6 +406,7 @@ pub fn run(model: &Model, quantity: Quantity, input: &Path, output: Option<&Path
 fn stream(
     model: &Model,
     quantity: Quantity,
+    loads: Option<&Loads>,
     input: &Path,
     states: &mut StatesReader<File>,
     sink: &mut Sink,
@@ -413,7 +422,7 @@ fn stream(
     fill(reader, name, &mut cur)?;
     while cur.len > 0 {
         let (failed, io) = rayon::join(
-            || process(model, quantity, columns, &cur, &mut lines),
+            || process(model, quantity, loads, columns, &cur, &mut lines),
             || -> Result<()> {
                 for line in &done[..done_len] {
                     sink.write_all(line.as_bytes())?;

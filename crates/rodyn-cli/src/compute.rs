@@ -1,6 +1,7 @@
 //! What each command computes from one state: shared by the single-state and batch paths.
 //! Every result is checked to be finite here; printing is in `output.rs`.
 
+use crate::wrench::Loads;
 use nalgebra::{DMatrix, DVector};
 use rodyn::algorithms as alg;
 use rodyn::lagrange_euler::{self as le, LeData};
@@ -57,15 +58,18 @@ pub struct Workspace {
     data: Data,
     le: Option<LeData<f64>>,
     kin: Option<rodyn::kinematics::KinematicsData>,
+    /// External wrenches at frames (`--wrench`), for inverse, forward and derivatives.
+    loads: Option<Loads>,
 }
 
 impl Workspace {
-    /// The workspace that `quantity` needs on `model`.
-    pub fn new(model: &Model, quantity: Quantity) -> Self {
+    /// The workspace that `quantity` needs on `model`, with the command's external wrenches.
+    pub fn new(model: &Model, quantity: Quantity, loads: Option<&Loads>) -> Self {
         Workspace {
             data: Data::new(model),
             le: quantity.uses_lagrange_euler().then(|| LeData::new(model)),
             kin: matches!(quantity, Quantity::Frame(_)).then(|| rodyn::kinematics::KinematicsData::new(model)),
+            loads: loads.cloned(),
         }
     }
 
@@ -164,19 +168,25 @@ impl Quantity {
         let p = self.prefix();
         match self {
             Quantity::Inverse { lagrange_euler } => {
-                let tau = if lagrange_euler {
-                    le::inverse_dynamics(ws.le(), block(0), block(1), block(2))
-                } else {
-                    alg::rnea(model, &mut ws.data, block(0), block(1), block(2))
+                let tau = match (lagrange_euler, &mut ws.loads) {
+                    (true, _) => le::inverse_dynamics(ws.le(), block(0), block(1), block(2)),
+                    (false, None) => alg::rnea(model, &mut ws.data, block(0), block(1), block(2)),
+                    (false, Some(loads)) => {
+                        let fext = loads.body_forces(model, block(0));
+                        alg::rnea_with_forces(model, &mut ws.data, block(0), block(1), block(2), fext)
+                    }
                 };
                 out.copy_from_slice(tau.as_slice());
                 finite_vector("tau (inverse dynamics)", p, out)
             }
             Quantity::Forward { cholesky } => {
-                let qdd = if cholesky {
-                    alg::forward_dynamics_cholesky(model, &mut ws.data, block(0), block(1), block(2))
-                } else {
-                    alg::aba(model, &mut ws.data, block(0), block(1), block(2))
+                let qdd = match (cholesky, &mut ws.loads) {
+                    (true, _) => alg::forward_dynamics_cholesky(model, &mut ws.data, block(0), block(1), block(2)),
+                    (false, None) => alg::aba(model, &mut ws.data, block(0), block(1), block(2)),
+                    (false, Some(loads)) => {
+                        let fext = loads.body_forces(model, block(0));
+                        alg::aba_with_forces(model, &mut ws.data, block(0), block(1), block(2), fext)
+                    }
                 };
                 out.copy_from_slice(qdd.as_slice());
                 if out.iter().all(|x| x.is_finite()) {
@@ -209,7 +219,10 @@ impl Quantity {
                 let kd = ws.kin.as_mut().expect("a kinematics workspace for a frame quantity");
                 f.eval(model, kd, input, out)
             }
-            Quantity::Derivatives(d) => d.eval(model, &mut ws.data, input, out),
+            Quantity::Derivatives(d) => {
+                let fext = ws.loads.as_mut().map(|l| l.body_forces(model, block(0)));
+                d.eval(model, &mut ws.data, input, fext, out)
+            }
         }
     }
 }

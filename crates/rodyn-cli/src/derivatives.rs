@@ -4,11 +4,14 @@
 //! row-major, `{name}{i}_{j}`.
 
 use crate::compute::{Block, Quantity};
+use crate::jacobian::Convention;
 use crate::text::clean;
+use crate::wrench::WrenchArgs;
 use crate::{BatchArgs, ModelArgs, QArg, QdArg, QddArg, StateArgs, TauArg};
 use anyhow::{bail, Result};
 use nalgebra::DMatrix;
 use rodyn::algorithms as alg;
+use rodyn::spatial::Force;
 use rodyn::{Data, Model};
 use serde_json::{json, Map, Value};
 use std::io::{self, Write};
@@ -86,18 +89,33 @@ impl Dynamics {
 
     /// The derivatives at one state (`input`: the blocks of [`Dynamics::inputs`]) into `out`.
     /// A result that is not finite is an error naming its first bad entry.
-    pub fn eval(self, model: &Model, data: &mut Data, input: &[f64], out: &mut [f64]) -> Result<(), String> {
+    ///
+    /// `fext`: external forces on the bodies (body frames), held fixed in the bodies.
+    pub fn eval(
+        self,
+        model: &Model,
+        data: &mut Data,
+        input: &[f64],
+        fext: Option<&[Force]>,
+        out: &mut [f64],
+    ) -> Result<(), String> {
         let n = model.nv();
         let block = |k: usize| &input[k * n..(k + 1) * n];
         let nn = n * n;
         match self {
             Dynamics::Inverse => {
-                let (dq, dqd) = alg::rnea_derivatives(model, data, block(0), block(1), block(2));
+                let (dq, dqd) = match fext {
+                    None => alg::rnea_derivatives(model, data, block(0), block(1), block(2)),
+                    Some(f) => alg::rnea_derivatives_with_forces(model, data, block(0), block(1), block(2), f),
+                };
                 copy_row_major(dq, &mut out[..nn]);
                 copy_row_major(dqd, &mut out[nn..]);
             }
             Dynamics::Forward => {
-                let (dq, dqd, minv) = alg::aba_derivatives(model, data, block(0), block(1), block(2));
+                let (dq, dqd, minv) = match fext {
+                    None => alg::aba_derivatives(model, data, block(0), block(1), block(2)),
+                    Some(f) => alg::aba_derivatives_with_forces(model, data, block(0), block(1), block(2), f),
+                };
                 copy_row_major(dq, &mut out[..nn]);
                 copy_row_major(dqd, &mut out[nn..2 * nn]);
                 copy_row_major(minv, &mut out[2 * nn..]);
@@ -150,6 +168,8 @@ pub struct DerivativesArgs {
     /// inverse and --tau forward
     #[arg(long, value_enum)]
     dynamics: Option<Dynamics>,
+    #[command(flatten)]
+    w: WrenchArgs,
 }
 
 /// Runs `rodyn derivatives`: one state (from the flags) or a batch (`--states`).
@@ -175,8 +195,15 @@ pub fn run(w: &mut dyn Write, a: DerivativesArgs) -> Result<()> {
             bail!("missing --qdd (derivatives of inverse dynamics) or --tau (derivatives of forward dynamics)")
         }
     };
+    if !a.w.wrench.is_empty() && a.w.wrench_convention != Convention::Local {
+        bail!(
+            "--wrench with derivatives needs --wrench-convention local: the derivatives hold each wrench fixed \
+             in its frame, while a world-aligned or world wrench turns with q in the body frames, a dependence \
+             they do not include"
+        );
+    }
     let s = StateArgs::new(Some(a.q), Some(a.qd), Some(a.qdd), Some(a.tau), Some(a.b));
-    crate::run_quantity(w, &a.m, &s, Quantity::Derivatives(dynamics))
+    crate::run_quantity(w, &a.m, &s, Quantity::Derivatives(dynamics), &a.w)
 }
 
 fn flag(d: Dynamics) -> &'static str {

@@ -17,7 +17,7 @@ use std::io::{self, Write};
 
 /// `--frame-convention` values.
 #[derive(Copy, Clone, ValueEnum, PartialEq, Eq, Debug)]
-enum Convention {
+pub enum Convention {
     /// At the frame origin, world axes (Pinocchio's LOCAL_WORLD_ALIGNED)
     WorldAligned,
     /// At the frame origin, the frame's own axes (LOCAL)
@@ -84,7 +84,7 @@ pub fn run(w: &mut dyn Write, a: JacobianArgs) -> Result<()> {
             convention,
             dot: a.dot,
         });
-        return crate::batch::run(&model, quantity, path, s.output.as_deref());
+        return crate::batch::run(&model, quantity, None, path, s.output.as_deref());
     }
     let dot = s.qd.is_some();
     let blocks: &[Block] = if dot { &[Block::Q, Block::Qd] } else { &[Block::Q] };

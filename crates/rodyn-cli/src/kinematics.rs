@@ -290,7 +290,7 @@ pub fn run(w: &mut dyn Write, a: KinematicsArgs) -> Result<()> {
             bail!("--states needs --frame NAME (the batch output has one frame's pose per state)");
         };
         let quantity = crate::compute::Quantity::Frame(FrameQuantity::Pose { frame });
-        return crate::batch::run(&model, quantity, path, s.output.as_deref());
+        return crate::batch::run(&model, quantity, None, path, s.output.as_deref());
     }
     let q = crate::single_state(&model, &s, &[Block::Q], &[])?;
     let mut kd = KinematicsData::new(&model);

@@ -21,6 +21,7 @@ mod simulate;
 mod text;
 mod trajectory;
 mod view;
+mod wrench;
 
 use anyhow::{Context, Result};
 use clap::{Args, Parser, Subcommand, ValueEnum};
@@ -29,6 +30,7 @@ use rodyn::Model;
 use std::io::{self, BufWriter, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
+use wrench::{Loads, WrenchArgs};
 
 /// Exit status when stdout's reader has gone (a shell's status of a program killed by SIGPIPE).
 const EXIT_BROKEN_PIPE: u8 = 141;
@@ -186,6 +188,8 @@ enum Command {
         b: BatchArgs,
         #[arg(long, value_enum, default_value = "rnea")]
         algo: InverseAlgo,
+        #[command(flatten)]
+        w: WrenchArgs,
     },
     /// Forward dynamics: q̈ (rad/s², m/s²) from q, q̇, τ (or a CSV of states)
     Forward {
@@ -201,6 +205,8 @@ enum Command {
         b: BatchArgs,
         #[arg(long, value_enum, default_value = "aba")]
         algo: ForwardAlgo,
+        #[command(flatten)]
+        w: WrenchArgs,
     },
     /// The lecture's breakdown τ = D q̈ + h + C, in the lecture's names: D (= the mass matrix M),
     /// h (= C(q, q̇) q̇), C (= the gravity torques g), with K and P (q̈ defaults to 0)
@@ -381,8 +387,9 @@ fn single_state(model: &Model, s: &StateArgs, blocks: &[Block], defaults_zero: &
 }
 
 /// A command that maps states to one quantity, singly or in batch.
-fn run_quantity(w: &mut dyn Write, m: &ModelArgs, s: &StateArgs, quantity: Quantity) -> Result<()> {
+fn run_quantity(w: &mut dyn Write, m: &ModelArgs, s: &StateArgs, quantity: Quantity, wr: &WrenchArgs) -> Result<()> {
     let model = load(m)?;
+    let loads = Loads::parse(&model, wr)?;
     let blocks = quantity.inputs();
     if s.states.is_some() {
         let given: Vec<&str> = [
@@ -402,10 +409,10 @@ fn run_quantity(w: &mut dyn Write, m: &ModelArgs, s: &StateArgs, quantity: Quant
         );
     }
     if let Some(path) = &s.states {
-        return batch::run(&model, quantity, path, s.output.as_deref());
+        return batch::run(&model, quantity, loads.as_ref(), path, s.output.as_deref());
     }
     let input = single_state(&model, s, blocks, &[])?;
-    let mut ws = Workspace::new(&model, quantity);
+    let mut ws = Workspace::new(&model, quantity, loads.as_ref());
     let mut out = vec![0.0; quantity.output_len(model.nv())];
     quantity
         .eval(&model, &mut ws, &input, &mut out)
@@ -420,22 +427,52 @@ fn run(cli: Cli, w: &mut dyn Write) -> Result<()> {
             let model = load(&m)?;
             stdout_result(output::print_info(w, &model, m.json))?;
         }
-        Command::Inverse { m, q, qd, qdd, b, algo } => run_quantity(
-            w,
-            &m,
-            &StateArgs::new(Some(q), Some(qd), Some(qdd), None, Some(b)),
-            Quantity::Inverse {
-                lagrange_euler: algo == InverseAlgo::LagrangeEuler,
-            },
-        )?,
-        Command::Forward { m, q, qd, tau, b, algo } => run_quantity(
-            w,
-            &m,
-            &StateArgs::new(Some(q), Some(qd), None, Some(tau), Some(b)),
-            Quantity::Forward {
-                cholesky: algo == ForwardAlgo::Cholesky,
-            },
-        )?,
+        Command::Inverse {
+            m,
+            q,
+            qd,
+            qdd,
+            b,
+            algo,
+            w: wr,
+        } => {
+            anyhow::ensure!(
+                wr.wrench.is_empty() || algo == InverseAlgo::Rnea,
+                "--wrench needs --algo rnea (the Lagrange–Euler engine takes no external forces)"
+            );
+            run_quantity(
+                w,
+                &m,
+                &StateArgs::new(Some(q), Some(qd), Some(qdd), None, Some(b)),
+                Quantity::Inverse {
+                    lagrange_euler: algo == InverseAlgo::LagrangeEuler,
+                },
+                &wr,
+            )?
+        }
+        Command::Forward {
+            m,
+            q,
+            qd,
+            tau,
+            b,
+            algo,
+            w: wr,
+        } => {
+            anyhow::ensure!(
+                wr.wrench.is_empty() || algo == ForwardAlgo::Aba,
+                "--wrench needs --algo aba (the Cholesky path takes no external forces)"
+            );
+            run_quantity(
+                w,
+                &m,
+                &StateArgs::new(Some(q), Some(qd), None, Some(tau), Some(b)),
+                Quantity::Forward {
+                    cholesky: algo == ForwardAlgo::Cholesky,
+                },
+                &wr,
+            )?
+        }
         Command::MassMatrix { m, q, b, algo } => run_quantity(
             w,
             &m,
@@ -443,24 +480,28 @@ fn run(cli: Cli, w: &mut dyn Write) -> Result<()> {
             Quantity::MassMatrix {
                 lagrange_euler: algo == MassAlgo::LagrangeEuler,
             },
+            &WrenchArgs::none(),
         )?,
         Command::Coriolis { m, q, qd, b } => run_quantity(
             w,
             &m,
             &StateArgs::new(Some(q), Some(qd), None, None, Some(b)),
             Quantity::Coriolis,
+            &WrenchArgs::none(),
         )?,
         Command::Gravity { m, q, b } => run_quantity(
             w,
             &m,
             &StateArgs::new(Some(q), None, None, None, Some(b)),
             Quantity::Gravity,
+            &WrenchArgs::none(),
         )?,
         Command::Energy { m, q, qd, b } => run_quantity(
             w,
             &m,
             &StateArgs::new(Some(q), Some(qd), None, None, Some(b)),
             Quantity::Energy,
+            &WrenchArgs::none(),
         )?,
         Command::Terms { m, q, qd, qdd } => {
             let s = StateArgs::new(Some(q), Some(qd), Some(qdd), None, None);
