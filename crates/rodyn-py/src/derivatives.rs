@@ -7,6 +7,7 @@
 
 use crate::arrays::{check_states, read};
 use crate::errors::rodyn_err;
+use crate::forces::ExtForces;
 use crate::model::PyModel;
 use crate::threads;
 use nalgebra::DMatrix;
@@ -105,22 +106,30 @@ where
 /// for N states (computed in parallel). Returns two arrays of shape (n, n) or (N, n, n); units
 /// N·m/rad, N/m, ... and N·m·s/rad, N·s/m, ... by joint types. Same as Pinocchio's
 /// ``pin.computeRNEADerivatives(model, data, q, v, a)`` (Carpentier & Mansard, RSS 2018).
+/// ``fext``: external forces on the bodies, as for ``rnea_with_forces`` ((n, 6) or (N, n, 6)),
+/// held fixed in the body frames (Pinocchio's ``computeRNEADerivatives(..., fext)``).
 #[pyfunction]
-#[pyo3(signature = (model, q, qd, qdd))]
+#[pyo3(signature = (model, q, qd, qdd, *, fext=None))]
 pub fn rnea_derivatives<'py>(
     model: &Bound<'py, PyModel>,
     q: &Bound<'py, PyAny>,
     qd: &Bound<'py, PyAny>,
     qdd: &Bound<'py, PyAny>,
+    fext: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyTuple>> {
     let m = model.get();
     let n = m.model.nv();
     let (q, qd, qdd) = (read(q, "q", true)?, read(qd, "qd", true)?, read(qdd, "qdd", true)?);
     let count = check_states(n, &[("q", &q), ("qd", &qd), ("qdd", &qdd)])?;
+    let fext = fext.map(|f| ExtForces::read(f, n, count)).transpose()?;
     let (q, qd, qdd) = (q.values(), qd.values(), qdd.values());
     matrices(model.py(), m, count, 2, |d, k, out| {
         let s = k * n..(k + 1) * n;
-        let (dq, dqd) = alg::rnea_derivatives(&m.model, d, &q[s.clone()], &qd[s.clone()], &qdd[s]);
+        let (q, qd, qdd) = (&q[s.clone()], &qd[s.clone()], &qdd[s]);
+        let (dq, dqd) = match &fext {
+            None => alg::rnea_derivatives(&m.model, d, q, qd, qdd),
+            Some(f) => alg::rnea_derivatives_with_forces(&m.model, d, q, qd, qdd, f.of(k)),
+        };
         pack(&[dq, dqd], out);
     })
 }
@@ -131,23 +140,29 @@ pub fn rnea_derivatives<'py>(
 ///
 /// q (rad or m), qd (rad/s or m/s), tau (N·m or N): shape (n,) or (N, n). Returns three arrays of
 /// shape (n, n) or (N, n, n). Same as Pinocchio's ``pin.computeABADerivatives(model, data, q, v,
-/// tau)``.
+/// tau)``; ``fext`` as for ``rnea_derivatives``.
 #[pyfunction]
-#[pyo3(signature = (model, q, qd, tau))]
+#[pyo3(signature = (model, q, qd, tau, *, fext=None))]
 pub fn aba_derivatives<'py>(
     model: &Bound<'py, PyModel>,
     q: &Bound<'py, PyAny>,
     qd: &Bound<'py, PyAny>,
     tau: &Bound<'py, PyAny>,
+    fext: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyTuple>> {
     let m = model.get();
     let n = m.model.nv();
     let (q, qd, tau) = (read(q, "q", true)?, read(qd, "qd", true)?, read(tau, "tau", true)?);
     let count = check_states(n, &[("q", &q), ("qd", &qd), ("tau", &tau)])?;
+    let fext = fext.map(|f| ExtForces::read(f, n, count)).transpose()?;
     let (q, qd, tau) = (q.values(), qd.values(), tau.values());
     matrices(model.py(), m, count, 3, |d, k, out| {
         let s = k * n..(k + 1) * n;
-        let (dq, dqd, minv) = alg::aba_derivatives(&m.model, d, &q[s.clone()], &qd[s.clone()], &tau[s]);
+        let (q, qd, tau) = (&q[s.clone()], &qd[s.clone()], &tau[s]);
+        let (dq, dqd, minv) = match &fext {
+            None => alg::aba_derivatives(&m.model, d, q, qd, tau),
+            Some(f) => alg::aba_derivatives_with_forces(&m.model, d, q, qd, tau, f.of(k)),
+        };
         pack(&[dq, dqd, minv], out);
     })
 }

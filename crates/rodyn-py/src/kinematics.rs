@@ -36,7 +36,7 @@ pub enum FrameRef {
 }
 
 /// The frame index of `frame`, or a `ValueError` naming a few valid frames.
-fn frame_index(model: &Model, frame: &FrameRef) -> PyResult<usize> {
+pub fn frame_index(model: &Model, frame: &FrameRef) -> PyResult<usize> {
     let count = model.frames().len();
     match frame {
         FrameRef::Index(k) if *k < count => Ok(*k),
@@ -62,7 +62,7 @@ fn frame_index(model: &Model, frame: &FrameRef) -> PyResult<usize> {
 }
 
 /// ``"world-aligned"``, ``"local"`` or ``"world"``.
-fn convention(name: &str) -> PyResult<FrameConvention> {
+pub fn convention(name: &str) -> PyResult<FrameConvention> {
     FrameConvention::parse(name).ok_or_else(|| {
         value_error(format!(
             "convention: expected \"world-aligned\", \"local\" or \"world\", got {name:?}"

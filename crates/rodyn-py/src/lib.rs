@@ -13,6 +13,7 @@ mod dynamics;
 mod equations;
 mod errors;
 mod fastcall;
+mod forces;
 mod kinematics;
 mod lagrange;
 mod model;
@@ -49,6 +50,7 @@ fn _rodyn(m: &Bound<'_, PyModule>) -> PyResult<()> {
     simulation::register(m)?;
     m.add_function(wrap_pyfunction!(threads::get_num_threads, m)?)?;
     derivatives::register(m)?;
+    forces::register(m)?;
     fastcall::install(m)?;
     Ok(())
 }

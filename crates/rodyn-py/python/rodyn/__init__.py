@@ -22,6 +22,11 @@ Frames (URDF links and joints, DH links and tool): ``frames(model)``, ``frame_id
 ``forward_kinematics(model, q[, frame])`` (4 × 4 world poses), ``frame_jacobian(model, q, frame,
 convention)`` (6 × n, rows vx, vy, vz, wx, wy, wz) and ``frame_jacobian_dot(model, q, qd, frame,
 convention)``, with ``convention`` ``"world-aligned"`` (default), ``"local"`` or ``"world"``.
+
+External forces: ``rnea_with_forces(model, q, qd, qdd, fext)``, ``aba_with_forces(model, q, qd,
+tau, fext)`` and ``fext=`` of the derivatives take ``fext`` of shape (n, 6), row i the force and
+moment ``[fx, fy, fz, mx, my, mz]`` on body i in its frame (or (N, n, 6) per state);
+``wrench_at_frame(model, q, frame, wrench, convention)`` builds it from a wrench at a frame.
 """
 
 from collections import namedtuple as _namedtuple
@@ -35,6 +40,7 @@ from ._rodyn import (
     __version__,
     aba,
     aba_derivatives,
+    aba_with_forces,
     coriolis_matrix,
     crba,
     equations,
@@ -55,7 +61,9 @@ from ._rodyn import (
     potential_energy,
     rnea,
     rnea_derivatives,
+    rnea_with_forces,
     set_num_threads,
+    wrench_at_frame,
 )
 from ._rodyn import (  # the regressor and the inertial parameters
     inertia_from_parameters,
@@ -144,6 +152,7 @@ __all__ = [
     "__version__",
     "aba",
     "aba_derivatives",
+    "aba_with_forces",
     "coriolis_matrix",
     "crba",
     "equations",
@@ -167,7 +176,9 @@ __all__ = [
     "potential_energy",
     "rnea",
     "rnea_derivatives",
+    "rnea_with_forces",
     "set_num_threads",
+    "wrench_at_frame",
     "inertia_from_parameters",
     "parameters",
     "parameters_from_inertia",

@@ -119,11 +119,29 @@ def crba(model: Model, q: ArrayLike, *, out: Optional[FloatArray] = None) -> Flo
 def mass_matrix_inverse(model: Model, q: ArrayLike, *, out: Optional[FloatArray] = None) -> FloatArray:
     """M(q)⁻¹. (n, n) or (N, n, n)."""
 
-def rnea_derivatives(model: Model, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike) -> Tuple[FloatArray, FloatArray]:
+def rnea_with_forces(
+    model: Model, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike, fext: ArrayLike, *, out: Optional[FloatArray] = None
+) -> FloatArray:
+    """Inverse dynamics with external forces fext (n, 6) or (N, n, 6), row i [fx, fy, fz, mx, my, mz] on body i
+    in its frame: tau = rnea − Σ J_iᵀ fext_i. (n,) or (N, n)."""
+
+def aba_with_forces(
+    model: Model, q: ArrayLike, qd: ArrayLike, tau: ArrayLike, fext: ArrayLike, *, out: Optional[FloatArray] = None
+) -> FloatArray:
+    """Forward dynamics with external forces (as rnea_with_forces), its inverse. (n,) or (N, n)."""
+
+def wrench_at_frame(
+    model: Model, q: ArrayLike, frame: FrameRef, wrench: ArrayLike, convention: Convention = "world-aligned"
+) -> FloatArray:
+    """A wrench [fx, fy, fz, mx, my, mz] at a frame as the fext array (n, 6) or (N, n, 6) of rnea_with_forces."""
+
+def rnea_derivatives(
+    model: Model, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike, *, fext: Optional[ArrayLike] = None
+) -> Tuple[FloatArray, FloatArray]:
     """Analytical (dtau_dq, dtau_dqd) of inverse dynamics, [i, j] = ∂tau_i/∂x_j. (n, n) or (N, n, n) each."""
 
 def aba_derivatives(
-    model: Model, q: ArrayLike, qd: ArrayLike, tau: ArrayLike
+    model: Model, q: ArrayLike, qd: ArrayLike, tau: ArrayLike, *, fext: Optional[ArrayLike] = None
 ) -> Tuple[FloatArray, FloatArray, FloatArray]:
     """Analytical (dqdd_dq, dqdd_dqd, minv) of forward dynamics, [i, j] = ∂qdd_i/∂x_j; minv = M(q)⁻¹ = ∂qdd/∂tau.
     (n, n) or (N, n, n) each."""

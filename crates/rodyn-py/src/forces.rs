@@ -1,0 +1,244 @@
+//! External forces: inverse and forward dynamics with forces on the bodies
+//! (`rnea_with_forces`, `aba_with_forces`), the `fext=` of the derivatives, and
+//! `wrench_at_frame`, which turns a wrench at a frame into such an array.
+//!
+//! `fext` is an array of shape (n, 6) — row i the spatial force that the environment applies on
+//! body i (the body moved by joint i) in body i's frame, ``[fx, fy, fz, mx, my, mz]`` (N, then
+//! N·m about the body-frame origin; Pinocchio's ``pin.Force`` layout, linear first) — applied to
+//! every state, or (N, n, 6), one per state of a batch.
+
+use crate::arrays::{check_states, compute, read, Kind};
+use crate::errors::value_error;
+use crate::model::PyModel;
+use crate::threads;
+use nalgebra::Vector3;
+use numpy::ndarray::IxDyn;
+use numpy::{PyArray1, PyArrayMethods};
+use pyo3::prelude::*;
+use rayon::prelude::*;
+use rodyn::kinematics::{wrench_at_frame as wrench_to_body, KinematicsData};
+use rodyn::spatial::Force;
+use rodyn::{algorithms as alg, batch, Data};
+
+/// Adds the functions of this file to the module.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_function(wrap_pyfunction!(rnea_with_forces, m)?)?;
+    m.add_function(wrap_pyfunction!(aba_with_forces, m)?)?;
+    m.add_function(wrap_pyfunction!(wrench_at_frame, m)?)?;
+    Ok(())
+}
+
+/// The external forces of a call: n per state, the same for every state or one set each.
+pub struct ExtForces {
+    forces: Vec<Force>,
+    n: usize,
+    per_state: bool,
+}
+
+impl ExtForces {
+    /// Reads `fext` for a call on `count` states (`None`: one state) of an n-joint model.
+    pub fn read(obj: &Bound<'_, PyAny>, n: usize, count: Option<usize>) -> PyResult<ExtForces> {
+        let a = read(obj, "fext", false)?;
+        let shape = a.shape().to_vec();
+        let per_state = match (shape.as_slice(), count) {
+            ([b, 6], _) if *b == n => false,
+            ([c, b, 6], Some(count)) if *b == n && *c == count => true,
+            _ => {
+                let batch = count.map_or(String::new(), |c| format!(" or ({c}, {n}, 6), one per state"));
+                return Err(value_error(format!(
+                    "fext: expected shape ({n}, 6) (a force [fx, fy, fz, mx, my, mz] per body){batch}, got {shape:?}"
+                )));
+            }
+        };
+        let values = a.values();
+        if let Some(k) = values.iter().position(|x| !x.is_finite()) {
+            return Err(value_error(format!(
+                "fext: entry {k} (body {}, component {}) is {}, not finite",
+                (k / 6) % n.max(1),
+                ["fx", "fy", "fz", "mx", "my", "mz"][k % 6],
+                values[k]
+            )));
+        }
+        let forces = values
+            .chunks_exact(6)
+            .map(|w| Force::new(Vector3::new(w[3], w[4], w[5]), Vector3::new(w[0], w[1], w[2])))
+            .collect();
+        Ok(ExtForces { forces, n, per_state })
+    }
+
+    /// The forces of state k.
+    pub fn of(&self, k: usize) -> &[Force] {
+        if self.per_state {
+            &self.forces[k * self.n..(k + 1) * self.n]
+        } else {
+            &self.forces
+        }
+    }
+}
+
+/// Inverse dynamics with external forces on the bodies:
+/// tau = M(q) qdd + C(q, qd) qd + g(q) − Σ_i J_iᵀ fext_i (J_i: body i's Jacobian in its frame).
+///
+/// q, qd, qdd: shape (n,) or (N, n); ``fext``: (n, 6), row i ``[fx, fy, fz, mx, my, mz]`` the force
+/// (N) and moment (N·m, about the body-frame origin) that the environment applies on body i, in
+/// body i's frame, or (N, n, 6) per state (see ``wrench_at_frame`` for a wrench at a frame).
+/// Returns tau of q's shape (into ``out`` if given). Same as Pinocchio's
+/// ``pin.rnea(model, data, q, v, a, fext)``.
+#[pyfunction]
+#[pyo3(signature = (model, q, qd, qdd, fext, *, out=None))]
+pub fn rnea_with_forces<'py>(
+    model: &Bound<'py, PyModel>,
+    q: &Bound<'py, PyAny>,
+    qd: &Bound<'py, PyAny>,
+    qdd: &Bound<'py, PyAny>,
+    fext: &Bound<'py, PyAny>,
+    out: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let m = model.get();
+    let n = m.model.nv();
+    let (q, qd, qdd) = (read(q, "q", true)?, read(qd, "qd", true)?, read(qdd, "qdd", true)?);
+    let count = check_states(n, &[("q", &q), ("qd", &qd), ("qdd", &qdd)])?;
+    let f = ExtForces::read(fext, n, count)?;
+    let (q, qd, qdd) = (q.values(), qd.values(), qdd.values());
+    let model_ref = &m.model;
+    compute(
+        model.py(),
+        m,
+        count,
+        Kind::Vector,
+        &[q, qd, qdd],
+        out,
+        |d, r| r.copy_from_slice(alg::rnea_with_forces(model_ref, d, q, qd, qdd, f.of(0)).as_slice()),
+        |r| {
+            batch::for_each_state(
+                count.unwrap_or(1),
+                r,
+                n,
+                || Data::new(model_ref),
+                |d, k, row| {
+                    let s = k * n..(k + 1) * n;
+                    let tau = alg::rnea_with_forces(model_ref, d, &q[s.clone()], &qd[s.clone()], &qdd[s], f.of(k));
+                    row.copy_from_slice(tau.as_slice());
+                },
+            )
+        },
+    )
+}
+
+/// Forward dynamics with external forces on the bodies:
+/// qdd = M(q)⁻¹ (tau − C(q, qd) qd − g(q) + Σ_i J_iᵀ fext_i), the inverse of ``rnea_with_forces``.
+///
+/// q, qd, tau: shape (n,) or (N, n); ``fext`` as for ``rnea_with_forces``. Returns qdd of q's
+/// shape (into ``out`` if given). Same as Pinocchio's ``pin.aba(model, data, q, v, tau, fext)``.
+#[pyfunction]
+#[pyo3(signature = (model, q, qd, tau, fext, *, out=None))]
+pub fn aba_with_forces<'py>(
+    model: &Bound<'py, PyModel>,
+    q: &Bound<'py, PyAny>,
+    qd: &Bound<'py, PyAny>,
+    tau: &Bound<'py, PyAny>,
+    fext: &Bound<'py, PyAny>,
+    out: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let m = model.get();
+    let n = m.model.nv();
+    let (q, qd, tau) = (read(q, "q", true)?, read(qd, "qd", true)?, read(tau, "tau", true)?);
+    let count = check_states(n, &[("q", &q), ("qd", &qd), ("tau", &tau)])?;
+    let f = ExtForces::read(fext, n, count)?;
+    let (q, qd, tau) = (q.values(), qd.values(), tau.values());
+    let model_ref = &m.model;
+    compute(
+        model.py(),
+        m,
+        count,
+        Kind::Vector,
+        &[q, qd, tau],
+        out,
+        |d, r| r.copy_from_slice(alg::aba_with_forces(model_ref, d, q, qd, tau, f.of(0)).as_slice()),
+        |r| {
+            batch::for_each_state(
+                count.unwrap_or(1),
+                r,
+                n,
+                || Data::new(model_ref),
+                |d, k, row| {
+                    let s = k * n..(k + 1) * n;
+                    let qdd = alg::aba_with_forces(model_ref, d, &q[s.clone()], &qd[s.clone()], &tau[s], f.of(k));
+                    row.copy_from_slice(qdd.as_slice());
+                },
+            )
+        },
+    )
+}
+
+/// A wrench applied at a frame as the ``fext`` array of ``rnea_with_forces``, ``aba_with_forces``
+/// and the derivatives: shape (n, 6) for one state q (n,), (N, n, 6) for q (N, n); every row zero
+/// but that of the frame's body (all zero for a frame on the fixed base). Sum several for several
+/// wrenches.
+///
+/// ``wrench`` = ``[fx, fy, fz, mx, my, mz]``: the force (N) and moment (N·m) that the environment
+/// applies at the frame, in ``convention`` — ``"world-aligned"`` (world axes, moment about the
+/// frame origin), ``"local"`` (the frame's axes) or ``"world"`` (world axes, moment about the
+/// world origin). Then ``rnea_with_forces(model, q, qd, qdd, fext)`` = ``rnea(...) − Jᵀ wrench``
+/// with J = ``frame_jacobian(model, q, frame, convention)``. The derivatives hold ``fext`` fixed
+/// in the bodies, which is a local wrench's behaviour.
+#[pyfunction]
+#[pyo3(signature = (model, q, frame, wrench, convention="world-aligned"))]
+pub fn wrench_at_frame<'py>(
+    model: &Bound<'py, PyModel>,
+    q: &Bound<'py, PyAny>,
+    frame: crate::kinematics::FrameRef,
+    wrench: &Bound<'py, PyAny>,
+    convention: &str,
+) -> PyResult<Bound<'py, PyAny>> {
+    let py = model.py();
+    let m = model.get();
+    let model = &m.model;
+    let n = model.nv();
+    let q = read(q, "q", true)?;
+    let count = check_states(n, &[("q", &q)])?;
+    let f = crate::kinematics::frame_index(model, &frame)?;
+    let conv = crate::kinematics::convention(convention)?;
+    let w = read(wrench, "wrench", true)?;
+    let (values, shape) = (w.values(), w.shape());
+    if shape != [6] {
+        return Err(value_error(format!(
+            "wrench: expected shape (6,) ([fx, fy, fz, mx, my, mz]), got {shape:?}"
+        )));
+    }
+    if let Some(k) = values.iter().position(|x| !x.is_finite()) {
+        return Err(value_error(format!(
+            "wrench: {} = {} is not finite",
+            ["fx", "fy", "fz", "mx", "my", "mz"][k],
+            values[k]
+        )));
+    }
+    let wrench = Force::new(
+        Vector3::new(values[3], values[4], values[5]),
+        Vector3::new(values[0], values[1], values[2]),
+    );
+    let q = q.values();
+    let per_state = |kd: &mut KinematicsData, k: usize, out: &mut [f64]| {
+        out.fill(0.0);
+        if let Some((b, force)) = wrench_to_body(model, kd, &q[k * n..(k + 1) * n], f, &wrench, conv) {
+            out[6 * b..6 * b + 6].copy_from_slice(&[force.f.x, force.f.y, force.f.z, force.n.x, force.n.y, force.n.z]);
+        }
+    };
+    let size = 6 * n;
+    let mut values = vec![0.0; size * count.unwrap_or(1)];
+    match count {
+        None => per_state(&mut KinematicsData::new(model), 0, &mut values),
+        Some(_) if size == 0 => {}
+        Some(_) => py.detach(|| {
+            threads::install(|| {
+                values
+                    .par_chunks_mut(size)
+                    .enumerate()
+                    .for_each_init(|| KinematicsData::new(model), |kd, (k, out)| per_state(kd, k, out))
+            })
+        }),
+    }
+    let mut full: Vec<usize> = count.into_iter().collect();
+    full.extend_from_slice(&[n, 6]);
+    Ok(PyArray1::from_vec(py, values).reshape(IxDyn(&full))?.into_any())
+}
