@@ -131,7 +131,7 @@ impl Data {
             ods: vec![Motion::zero(); slots],
             ob: vec![CoriolisBlock::default(); slots],
             ldl: zero_matrix(n),
-            deriv: DerivativeBuffers::new(n),
+            deriv: DerivativeBuffers::new(n, &model.tree().joints),
         }
     }
 

@@ -116,18 +116,17 @@ fn aba_derivatives_pass(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], t
 
     // Pass 2: composites, the bias b into τ − b, and M.
     tree.clear_branch_zeros(m);
+    let mm = m.as_mut_slice();
     for k in (1..=n).rev() {
         let c = k - 1;
         let gk = ic[k].mul_motion(&s[k]);
         g[k] = gk;
         rhs[c] = tau[c] - s[k].dot(&fc[k]);
-        m[(c, c)] = s[k].dot(&gk);
-        let mut j = joints[k].parent;
-        while j != 0 {
+        mm[c * n + c] = s[k].dot(&gk);
+        for &j in anc.of(k) {
             let mjk = s[j].dot(&gk);
-            m[(j - 1, c)] = mjk;
-            m[(c, j - 1)] = mjk;
-            j = joints[j].parent;
+            mm[c * n + j - 1] = mjk;
+            mm[(j - 1) * n + c] = mjk;
         }
         let p = joints[k].parent;
         if p != 0 {
@@ -141,10 +140,11 @@ fn aba_derivatives_pass(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], t
     }
 
     // M⁻¹ and q̈ = M⁻¹ (τ − b).
-    inverse_from_mass_matrix(joints, anc, m, ldl, minv);
+    inverse_from_mass_matrix(anc, m, ldl, minv);
+    let qdd = qdd.as_mut_slice();
     qdd.fill(0.0);
-    for (col, &x) in minv.column_iter().zip(rhs.iter()) {
-        for (y, &mc) in qdd.iter_mut().zip(col.iter()) {
+    for (col, &x) in minv.as_slice().chunks_exact(n).zip(rhs.iter()) {
+        for (y, &mc) in qdd.iter_mut().zip(col) {
             *y += mc * x;
         }
     }
@@ -164,7 +164,7 @@ fn aba_derivatives_pass(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], t
         let p = joints[k].parent;
         let rk = r[k] + g[k] * qdd[k - 1];
         let f = fc[k] + ic[k].mul_motion(&alpha[p]) + rk;
-        entries(joints, k, s, dv_dq, da_dq, &ic[k], &bc[k], &f, dtau_dq, dtau_dqd);
+        entries(anc.of(k), k, s, dv_dq, da_dq, &ic[k], &bc[k], &f, dtau_dq, dtau_dqd);
         if p != 0 {
             r[p] += rk;
         }

@@ -145,13 +145,13 @@ pub fn mass_matrix_inverse<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> 
     let Data {
         m, ldl, minv, deriv, ..
     } = data;
-    inverse_from_mass_matrix(&model.tree().joints, &mut deriv.anc, m, ldl, minv);
+    inverse_from_mass_matrix(&deriv.anc, m, ldl, minv);
     minv
 }
 
-/// The ancestors of every slot, nearest first, in one buffer: built per call in O(Σ depth)
-/// copies (each list is the parent followed by the parent's list), so that the loops over
-/// ancestors read independent indices instead of chasing parents.
+/// The ancestors of every slot, nearest first, in one buffer (each list is the parent followed
+/// by the parent's list; O(Σ depth) entries), built once per [`Data`]: the loops over ancestors
+/// read independent indices instead of chasing parents.
 #[derive(Clone, Debug)]
 pub(crate) struct Ancestors {
     list: Vec<usize>,
@@ -160,28 +160,19 @@ pub(crate) struct Ancestors {
 }
 
 impl Ancestors {
-    /// Room for a tree of `n` joints (at most n (n − 1) / 2 entries).
-    pub(crate) fn new(n: usize) -> Ancestors {
-        Ancestors {
-            list: Vec::with_capacity(n * n.saturating_sub(1) / 2),
-            start: vec![0; n + 2],
-        }
-    }
-
-    /// Fills the lists of `joints` (slot 0: the base; no allocation).
-    pub(crate) fn build(&mut self, joints: &[CanonicalJoint]) {
-        let n = joints.len() - 1;
-        self.list.clear();
-        self.start[0] = 0;
-        self.start[1] = 0;
-        for (i, j) in joints.iter().enumerate().take(n + 1).skip(1) {
+    /// The lists of the slots `joints` (slot 0: the base; parents before children).
+    pub(crate) fn new(joints: &[CanonicalJoint]) -> Ancestors {
+        let mut list = Vec::new();
+        let mut start = vec![0; joints.len() + 1];
+        for (i, j) in joints.iter().enumerate().skip(1) {
             let p = j.parent;
             if p != 0 {
-                self.list.push(p);
-                self.list.extend_from_within(self.start[p]..self.start[p + 1]);
+                list.push(p);
+                list.extend_from_within(start[p]..start[p + 1]);
             }
-            self.start[i + 1] = self.list.len();
+            start[i + 1] = list.len();
         }
+        Ancestors { list, start }
     }
 
     /// The ancestors of slot i (joints, not the base), nearest first.
@@ -195,14 +186,12 @@ impl Ancestors {
 /// [`mass_matrix_inverse`]; `ldl` is scratch (left holding L and D⁻¹ in its upper triangle, see
 /// [`ltdl`]).
 pub(crate) fn inverse_from_mass_matrix(
-    joints: &[CanonicalJoint],
-    anc: &mut Ancestors,
+    anc: &Ancestors,
     m: &DMatrix<f64>,
     ldl: &mut DMatrix<f64>,
     minv: &mut DMatrix<f64>,
 ) {
     let n = m.nrows();
-    anc.build(&joints[..=n]);
     let f = ldl.as_mut_slice();
     f.copy_from_slice(m.as_slice());
     ltdl_by(f, n, |i| anc.of(i).iter().copied());

@@ -68,13 +68,13 @@ pub(crate) struct DerivativeBuffers {
     pub(crate) r: Vec<Force>,
     /// ABA derivatives: τ − C q̇ − g + Σ Jᵀ f_ext, length nv.
     pub(crate) rhs: Vec<f64>,
-    /// M⁻¹: the ancestor lists (built per call).
+    /// The ancestor lists of the model's slots (M⁻¹, the ABA derivatives' products).
     pub(crate) anc: Ancestors,
 }
 
 impl DerivativeBuffers {
-    /// The buffers of a model with `n` joints.
-    pub(crate) fn new(n: usize) -> DerivativeBuffers {
+    /// The buffers of a model with `n` joints, the slots `joints` (slot 0: the base).
+    pub(crate) fn new(n: usize, joints: &[CanonicalJoint]) -> DerivativeBuffers {
         let slots = n + 1;
         DerivativeBuffers {
             ox: vec![Transform::identity(); slots],
@@ -90,7 +90,7 @@ impl DerivativeBuffers {
             alpha: vec![Motion::zero(); slots],
             r: vec![Force::zero(); slots],
             rhs: vec![0.0; n],
-            anc: Ancestors::new(n),
+            anc: Ancestors::new(joints),
         }
     }
 }
@@ -184,6 +184,7 @@ fn derivatives_pass(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], qdd: 
         ic,
         bc,
         fc,
+        anc,
         ..
     } = b;
     let (s, dv_dq, da_dq) = (&s[..=n], &dv_dq[..=n], &da_dq[..=n]);
@@ -193,7 +194,7 @@ fn derivatives_pass(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], qdd: 
     for k in (1..=n).rev() {
         let f = fc[k];
         tau[k - 1] = s[k].dot(&f);
-        entries(joints, k, s, dv_dq, da_dq, &ic[k], &bc[k], &f, dtau_dq, dtau_dqd);
+        entries(anc.of(k), k, s, dv_dq, da_dq, &ic[k], &bc[k], &f, dtau_dq, dtau_dqd);
         let p = joints[k].parent;
         if p != 0 {
             let (y, bk) = (ic[k], bc[k]);
@@ -279,13 +280,13 @@ pub(crate) fn forward_pass(
     }
 }
 
-/// Row and column k of ∂τ/∂q and ∂τ/∂q̇ (the entries of joint k with itself and its ancestors;
-/// module documentation), given the subtree composites of k: inertia `yc`, Coriolis operator
-/// `b`, force `f`.
+/// Row and column k of ∂τ/∂q and ∂τ/∂q̇ (the entries of joint k with itself and its ancestors
+/// `ancestors`, slots; module documentation), given the subtree composites of k: inertia `yc`,
+/// Coriolis operator `b`, force `f`.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn entries(
-    joints: &[CanonicalJoint],
+    ancestors: &[usize],
     k: usize,
     s: &[Motion],
     dv_dq: &[Motion],
@@ -301,17 +302,19 @@ pub(crate) fn entries(
     let phi_d = (yc.mul_motion(&dvk) + b.mul_motion(&sk)) * 2.0; // Φ̇_k
     let g = yc.mul_motion(&sk); // G_k
     let h = b.tr_mul_motion(&sk) * 2.0; // H_k
+    let n = dtau_dq.nrows();
     let c = k - 1;
-    dtau_dq[(c, c)] = sk.dot(&phi);
-    dtau_dqd[(c, c)] = sk.dot(&phi_d);
-    let mut j = joints[k].parent;
-    while j != 0 {
+    // Column-major: (r, c) at [c n + r].
+    let (dq, dqd) = (dtau_dq.as_mut_slice(), dtau_dqd.as_mut_slice());
+    dq[c * n + c] = sk.dot(&phi);
+    dqd[c * n + c] = sk.dot(&phi_d);
+    let g2 = g * 2.0;
+    for &j in ancestors {
         let r = j - 1;
         let sj = &s[j];
-        dtau_dq[(r, c)] = sj.dot(&phi);
-        dtau_dq[(c, r)] = da_dq[j].dot(&g) + dv_dq[j].dot(&h);
-        dtau_dqd[(r, c)] = sj.dot(&phi_d);
-        dtau_dqd[(c, r)] = (dv_dq[j] * 2.0).dot(&g) + sj.dot(&h);
-        j = joints[j].parent;
+        dq[c * n + r] = sj.dot(&phi);
+        dq[r * n + c] = da_dq[j].dot(&g) + dv_dq[j].dot(&h);
+        dqd[c * n + r] = sj.dot(&phi_d);
+        dqd[r * n + c] = dv_dq[j].dot(&g2) + sj.dot(&h);
     }
 }
