@@ -99,6 +99,21 @@ fn check_model(model: &Model, rng: &mut StdRng) -> Result<(), TestCaseError> {
         let fd_qd = jacobian_fd(&qd, |x| id(&mut fd_data, &q, x, &qdd));
         close("dtau/dq vs central differences", &dq, &fd_q, FD_TOL)?;
         close("dtau/dqd vs central differences", &dqd, &fd_qd, FD_TOL)?;
+        // The sparsity the products of aba_derivatives skip: no entries between branches.
+        for (what, fd_m) in [("dtau/dq", &fd_q), ("dtau/dqd", &fd_qd)] {
+            let scale = 1.0 + fd_m.amax();
+            for r in 0..n {
+                for c in 0..n {
+                    if !model.is_ancestor(r, c) && !model.is_ancestor(c, r) {
+                        prop_assert!(
+                            fd_m[(r, c)].abs() <= FD_TOL * scale && dq[(r, c)] == 0.0 && dqd[(r, c)] == 0.0,
+                            "{what}: ({r}, {c}) of joints on different branches: differences {:e}",
+                            fd_m[(r, c)]
+                        );
+                    }
+                }
+            }
+        }
         // ∂τ/∂q̇ = 2 C(q, q̇) for the Christoffel-consistent C (external forces do not depend on q̇).
         let c = coriolis_matrix(model, &mut fd_data, &q, &qd).clone();
         close("dtau/dqd = 2 C", &dqd, &(c * 2.0), TOL)?;

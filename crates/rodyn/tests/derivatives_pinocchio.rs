@@ -90,3 +90,40 @@ fn aba_derivatives_match_pinocchio() {
         }
     }
 }
+
+/// The sparsity `aba_derivatives` relies on (its products −M⁻¹ ∂τ/∂x skip them): Pinocchio's
+/// ∂τ/∂q and ∂τ/∂q̇ vanish for every pair of joints on different branches (neither an ancestor of
+/// the other), on every fixture state; the branched robots have such pairs.
+#[test]
+fn derivatives_vanish_between_branches_in_pinocchio() {
+    for robot in all_robots() {
+        let model = load_robot(robot);
+        let n = model.nv();
+        let (hd, drows) = read_csv_matrix(fixture_dir(robot).join("rnea_derivatives.csv"));
+        let mut pairs = 0;
+        for want in [
+            matrix_columns(&hd, &drows, "dtau_dq", n),
+            matrix_columns(&hd, &drows, "dtau_dv", n),
+        ] {
+            for (k, m) in want.iter().enumerate() {
+                let scale = 1.0 + m.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+                for r in 0..n {
+                    for c in 0..n {
+                        if model.is_ancestor(r, c) || model.is_ancestor(c, r) {
+                            continue;
+                        }
+                        pairs += 1;
+                        let x = m[r * n + c];
+                        assert!(
+                            x.abs() <= 1e-12 * scale,
+                            "{robot}: state {k}: entry ({r}, {c}) = {x:e} of joints on different branches"
+                        );
+                    }
+                }
+            }
+        }
+        if ["panda", "dual_panda", "tree_mix"].contains(&robot) {
+            assert!(pairs > 0, "{robot}: no joints on different branches");
+        }
+    }
+}
