@@ -222,8 +222,9 @@ pub(crate) fn inverse_from_mass_matrix(
 /// The tree-sparse linear combinations of columns behind M⁻¹ and −M⁻¹ ∂τ/∂x: for each of the
 /// K outputs, `out[o][r] = −Σ_{s in lists} weights[o][s − 1] · src[(s − 1) n + r]` for the rows r
 /// in `rows` (slots s, 1-based, of the lists index the columns s − 1 of the column-major `src`,
-/// n rows each). Rows go in blocks of 8, then 4, 2, 1, with the K × block accumulators in
-/// registers (each column of `src` is loaded once for all K outputs).
+/// n rows each). Rows go in blocks of 8 with the K × 8 accumulators in registers (each column of
+/// `src` is loaded once for all K outputs); more than two last rows in one block of 8 or 4 ending
+/// at `rows.end`, which may overlap rows already done (they are computed again, identically).
 #[inline(always)]
 pub(crate) fn neg_combination<const K: usize>(
     src: &[f64],
@@ -234,21 +235,28 @@ pub(crate) fn neg_combination<const K: usize>(
     out: [&mut [f64]; K],
 ) {
     let mut out = out;
-    let mut r = rows.start;
-    while r + 8 <= rows.end {
+    let (start, end) = (rows.start, rows.end);
+    let mut r = start;
+    while r + 8 <= end {
         block::<8, K>(src, n, r, lists, &weights, &mut out);
         r += 8;
     }
-    if r + 4 <= rows.end {
+    let (rem, len) = (end - r, end - start);
+    if rem > 4 && len >= 8 {
+        block::<8, K>(src, n, end - 8, lists, &weights, &mut out);
+    } else if rem > 4 {
         block::<4, K>(src, n, r, lists, &weights, &mut out);
-        r += 4;
-    }
-    if r + 2 <= rows.end {
-        block::<2, K>(src, n, r, lists, &weights, &mut out);
-        r += 2;
-    }
-    if r < rows.end {
-        block::<1, K>(src, n, r, lists, &weights, &mut out);
+        block::<4, K>(src, n, end - 4, lists, &weights, &mut out);
+    } else if rem > 2 && len >= 4 {
+        block::<4, K>(src, n, end - 4, lists, &weights, &mut out);
+    } else {
+        if rem >= 2 {
+            block::<2, K>(src, n, r, lists, &weights, &mut out);
+            r += 2;
+        }
+        if r < end {
+            block::<1, K>(src, n, r, lists, &weights, &mut out);
+        }
     }
 }
 
