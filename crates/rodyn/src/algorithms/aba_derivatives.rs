@@ -73,6 +73,7 @@ pub fn aba_derivatives_with_forces<'a>(
 }
 
 /// The passes of the module documentation.
+#[inline(always)]
 fn aba_derivatives_pass(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], tau: &[f64], fext: Option<&[Force]>) {
     data.check_model(model);
     let n = data.nv;

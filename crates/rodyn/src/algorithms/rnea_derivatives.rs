@@ -158,6 +158,7 @@ fn coriolis_block(y: &SpatialInertia, v: &Motion, mom: &Force) -> CoriolisBlock 
 }
 
 /// The two passes of the module documentation; writes `data.dtau_dq`, `data.dtau_dqd`, `data.tau`.
+#[inline(always)]
 fn derivatives_pass(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], qdd: &[f64], fext: Option<&[Force]>) {
     data.check_model(model);
     let n = data.nv;
