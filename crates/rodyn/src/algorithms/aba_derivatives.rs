@@ -21,6 +21,9 @@
 //! ∂q̈/∂q = −M⁻¹ ∂τ/∂q,   ∂q̈/∂q̇ = −M⁻¹ ∂τ/∂q̇
 //! ```
 //!
+//! (∂τ/∂q and ∂τ/∂q̇ have the sparsity of M, zero between branches, so column k of each product
+//! combines only the columns of M⁻¹ of k's ancestors and subtree.)
+//!
 //! (F_i: with a_l = a⁰_l + α_l and α_l = α_λ(i) + Σ_{i ⪯ j ⪯ l} S_j q̈_j for l ⪰ i,
 //! Σ_{l ⪰ i} I_l α_l = I^c_i α_λ(i) + Σ_{j ⪰ i} I^c_j S_j q̈_j.)
 

@@ -12,8 +12,19 @@
 //!         F_ki = a;  i = λ(i)
 //! ```
 //!
-//! leaves D on the diagonal of F and L below it (Featherstone writes H for M). Solving M x = b is then Lᵀ y = b (from the
-//! leaves in), z = D⁻¹ y, L x = z (from the base out), each O(Σ depth).
+//! leaves D on the diagonal of F and L below it (Featherstone writes H for M); here F_ij is
+//! stored at (j, i), in the upper triangle, so that row i of L is contiguous. Solving M x = b is
+//! then Lᵀ y = b (from the leaves in), z = D⁻¹ y, L x = z (from the base out), each O(Σ depth).
+//!
+//! M⁻¹ = L⁻¹ D⁻¹ L⁻ᵀ, row by row (i = 1 … n): L M⁻¹ = D⁻¹ L⁻ᵀ is upper triangular with diagonal
+//! D⁻¹, so
+//!
+//! ```text
+//! M⁻¹_ic = −Σ_{l ancestor of i} L_il M⁻¹_lc   (c < i),      M⁻¹_ii = 1/D_i − Σ_{l ancestor of i} L_il M⁻¹_li
+//! ```
+//!
+//! where rows l < i are done: row i (for c < i) is a combination of the columns l of M⁻¹ (the
+//! symmetric matrix is kept whole), contiguous in memory, O(i · depth) per row.
 
 use super::crba::crba;
 use super::nle::nonlinear_effects;
@@ -21,7 +32,8 @@ use crate::data::Data;
 use crate::model::{CanonicalJoint, Model};
 use nalgebra::{DMatrix, DVector};
 
-/// Overwrites the upper triangle of `f` (a copy of M, both triangles) with its LTDL factors:
+/// Overwrites the upper triangle of `f` (a copy of M, both triangles, exactly zero between
+/// branches as [`crba`] leaves it) with its LTDL factors:
 /// D_i at (i, i) and L_ij (j an ancestor of i) at (j, i), so that row i of L is column i of `f`
 /// (contiguous). The lower triangle keeps M.
 pub(crate) fn ltdl(joints: &[CanonicalJoint], f: &mut DMatrix<f64>) {
@@ -53,6 +65,11 @@ impl Iterator for ParentWalk<'_> {
 /// The factorization of [`ltdl`] on the column-major n × n slice `f`, with `ancestors(i)` the
 /// slots of the ancestors of slot i, nearest first (F_ij of the module documentation at
 /// `f[(i − 1) n + j − 1]`, j ⪯ i).
+///
+/// The update of row i by row k runs over all j ≤ i, a contiguous axpy, not only over j ⪯ i: the
+/// other j < i are on other branches than i and k (the ancestors of k below i are those of i), so
+/// F_ij = F_kj = 0 there (M is exactly zero between branches, and the factorization never writes
+/// those entries).
 #[inline(always)]
 fn ltdl_by<I: Iterator<Item = usize>>(f: &mut [f64], n: usize, ancestors: impl Fn(usize) -> I) {
     for k in (1..=n).rev() {
@@ -62,9 +79,8 @@ fn ltdl_by<I: Iterator<Item = usize>>(f: &mut [f64], n: usize, ancestors: impl F
         for i in ancestors(k) {
             let a = fk[i - 1] / fkk;
             let fi = &mut before[(i - 1) * n..i * n]; // F_ij, j ⪯ i
-            fi[i - 1] -= a * fk[i - 1];
-            for j in ancestors(i) {
-                fi[j - 1] -= a * fk[j - 1];
+            for (x, &y) in fi[..i].iter_mut().zip(&fk[..i]) {
+                *x -= a * y;
             }
             fk[i - 1] = a;
         }
@@ -132,11 +148,8 @@ pub fn forward_dynamics_cholesky<'a>(
 
 /// The inverse mass matrix M(q)⁻¹ (symmetric), into `data.minv` (also leaves M in `data.m`).
 ///
-/// From the LTDL factors, column by column (c = 1 … n) with x = M⁻¹ e_c: Lᵀ y = e_c gives
-/// y_c = 1 and y_i = 0 for i > c, so with z = D⁻¹ y the forward substitution L x = z reads
-/// x_c = 1/D_c − Σ_{l ancestor of c} L_cl x_l and x_i = −Σ_{l ancestor of i} L_il x_l (i > c),
-/// where the x_l with l < c are entries M⁻¹_cl of the columns already done (symmetry). O(n·depth)
-/// per column, one division per joint.
+/// From [`crba`] and the LTDL factors, row by row (module documentation): O(n · Σ depth) in
+/// all, one division per joint.
 ///
 /// # Panics
 /// If `data` was not made for `model` (see [`Data::new`]); on inputs shorter than nv.
@@ -182,8 +195,8 @@ impl Ancestors {
     }
 }
 
-/// M⁻¹ into `minv` from M (`m`, both triangles), by the row recursion of
-/// [`mass_matrix_inverse`]; `ldl` is scratch (left holding L and D⁻¹ in its upper triangle, see
+/// M⁻¹ into `minv` from M (`m`, both triangles, exactly zero between branches as [`crba`] leaves
+/// it), by the row recursion of the module documentation; `ldl` is scratch (left holding L and D⁻¹ in its upper triangle, see
 /// [`ltdl`]).
 pub(crate) fn inverse_from_mass_matrix(
     anc: &Ancestors,
