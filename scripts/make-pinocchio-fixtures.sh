@@ -50,6 +50,8 @@ FRAMES_double_pendulum_continuous=(link2)
 FRAMES_dual_panda=(left_panda_hand right_panda_hand)
 FRAMES_tree_mix=(alpha_tip slide_end plate_arm zed_link beta_link)
 NREG=20   # states of regressor.csv (n x 10n values each)
+NFEXT=20  # states of fext.csv (external forces), robots without continuous joints (nq = nv)
+FEXT_ROBOTS=(ur5_robot panda dual_panda)
 DERIV_STATES=50   # states of rnea_derivatives.csv and aba_derivatives.csv (2 or 3 n x n each)
 
 if [ ! -f Cargo.toml ] || [ ! -d crates/rodyn ] || [ ! -d models/urdf ]; then
@@ -85,6 +87,43 @@ for i in range(1, model.njoints):
     vals = [Y.mass, *Y.lever, I[0, 0], I[1, 1], I[2, 2], I[0, 1], I[1, 2], I[0, 2], *M.translation]
     vals += [M.rotation[r, c] for r in range(3) for c in range(3)]
     print(",".join([model.names[i]] + ["%.17g" % float(v) for v in vals]))
+PY
+}
+
+# External forces (fext.csv): random forces on every body (seed 11, uniform in [-5, 5], local
+# joint frames, [fx, fy, fz, mx, my, mz]) for the first NFEXT states, and Pinocchio's rnea, aba
+# (at the states' tau), computeRNEADerivatives and computeABADerivatives with them.
+dump_fext() {
+  "$ORACLE" python - "$1" "$2" "$3" <<'PY'
+import sys
+import numpy as np
+import pinocchio as pin
+
+model = pin.buildModelFromUrdf(sys.argv[1])
+data = model.createData()
+assert model.nq == model.nv, "fext.csv needs nq = nv (no continuous joints)"
+n, count = model.nv, int(sys.argv[3])
+states = np.loadtxt(sys.argv[2], delimiter=",", skiprows=1, ndmin=2)[:count]
+rng = np.random.default_rng(11)
+comps = ["fx", "fy", "fz", "mx", "my", "mz"]
+cols = [f"f{b}_{c}" for b in range(1, n + 1) for c in comps]
+cols += [f"tau{i}" for i in range(1, n + 1)] + [f"qdd{i}" for i in range(1, n + 1)]
+for name in ("dtau_dq", "dtau_dv", "dqdd_dq", "dqdd_dv"):
+    cols += [f"{name}{i}_{j}" for i in range(1, n + 1) for j in range(1, n + 1)]
+print(",".join(cols))
+for row in states:
+    q, v, a, tau = (row[k * n:(k + 1) * n] for k in range(4))
+    forces = rng.uniform(-5.0, 5.0, (n, 6))
+    fext = pin.StdVec_Force()
+    fext.append(pin.Force.Zero())
+    for f in forces:
+        fext.append(pin.Force(f))
+    out = [*forces.ravel(), *pin.rnea(model, data, q, v, a, fext), *pin.aba(model, data, q, v, tau, fext)]
+    dq, dv, _ = pin.computeRNEADerivatives(model, data, q, v, a, fext)
+    out += [*dq.ravel(), *dv.ravel()]
+    dq, dv, _ = pin.computeABADerivatives(model, data, q, v, tau, fext)
+    out += [*dq.ravel(), *dv.ravel()]
+    print(",".join("%.17g" % float(x) for x in out))
 PY
 }
 
@@ -145,6 +184,11 @@ for robot in "${ROBOTS[@]}" "${SYNTHETIC[@]}"; do
 done
 rm -f "$TMP/regressor-states.csv" "$TMP/regressor.err"
 
+for robot in "${FEXT_ROBOTS[@]}"; do
+  echo "$robot: external forces" >&2
+  dump_fext "$(urdf_of "$robot")" "$TMP/$robot/states.csv" "$NFEXT" > "$TMP/$robot/fext.csv"
+done
+
 {
   echo "# Pinocchio golden fixtures"
   echo
@@ -176,8 +220,9 @@ rm -f "$TMP/regressor-states.csv" "$TMP/regressor.err"
   echo "\$A/oracle.sh regressor --urdf \$U --in first.csv --out \$D/regressor.csv   # stderr: # pi=..."
   echo '```'
   echo
-  echo "and \`bodies.csv\` is printed by a short script run with the oracle's python (see"
-  echo "\`dump_bodies\` in the generator) from \`pinocchio.buildModelFromUrdf(U)\`."
+  echo "and \`bodies.csv\` (and, for ${FEXT_ROBOTS[*]}, \`fext.csv\`) is printed by a short script run with"
+  echo "the oracle's python (see \`dump_bodies\` and \`dump_fext\` in the generator) from"
+  echo "\`pinocchio.buildModelFromUrdf(U)\`."
   echo
   echo "| file | columns |"
   echo "|---|---|"
@@ -195,6 +240,7 @@ rm -f "$TMP/regressor-states.csv" "$TMP/regressor.err"
   echo "| \`frame/F.csv\` | \`x,y,z, r1_1..r3_3, j1_1..j6_n, jd1_1..jd6_n\` on the first $FRAME_STATES states: world position and rotation (row-major) of frame F, its Jacobian (rows vx, vy, vz, wx, wy, wz; LOCAL_WORLD_ALIGNED) and J̇(q, qd), row-major |"
   echo "| \`regressor.csv\` | \`y1_1..yn_10n\`, computeJointTorqueRegressor Y(q, qd, qdd), row-major n x 10n (body b's parameters at columns 10(b-1)+1..10b), first $NREG states of \`states.csv\` |"
   echo "| \`parameters.csv\` | \`pi1..pi10n\`: the dynamic parameters [m, m cx, m cy, m cz, Ixx, Ixy, Iyy, Ixz, Iyz, Izz] of each body (body frame, tensor about its origin), tau = Y pi |"
+  echo "| \`fext.csv\` | \`f1_fx..fn_mz\` random external forces (seed 11, uniform in [-5, 5]; body b's force and moment in its joint frame), then \`tau1..taun\` = rnea(q, qd, qdd, fext), \`qdd1..qddn\` = aba(q, qd, tau, fext), \`dtau_dq..\`, \`dtau_dv..\` (computeRNEADerivatives with fext), \`dqdd_dq..\`, \`dqdd_dv..\` (computeABADerivatives with fext), row-major, on the first $NFEXT states (${FEXT_ROBOTS[*]}) |"
   echo "| \`bodies.csv\` | \`joint, mass, cx..cz, ixx, iyy, izz, ixy, iyz, ixz, px..pz, r11..r33\`: per joint, Pinocchio's body inertia (com and tensor about the com, in the body frame) and the joint placement in the parent body frame |"
   echo
   echo "Values are printed with \`%.17g\` (exact f64 round trip). Robots and sizes:"

@@ -115,3 +115,28 @@ def test_bad_forces_are_value_errors_naming_the_argument(ur5):
         rodyn.wrench_at_frame(ur5, q, "nope", WRENCH)
     with pytest.raises(ValueError, match="convention"):
         rodyn.wrench_at_frame(ur5, q, "tool0", WRENCH, "sideways")
+
+
+@pytest.mark.parametrize("robot", ["ur5_robot", "panda"])
+def test_forces_match_pinocchio(robot):
+    """Against Pinocchio's rnea/aba/computeRNEADerivatives/computeABADerivatives with fext
+    (fixtures/pinocchio/ROBOT/fext.csv: random forces on every body, its joint frame)."""
+    from conftest import FIXTURES, ROBOTS, columns, matrices, read_csv, rel_err
+
+    model = rodyn.Model.from_urdf(ROBOTS[robot])
+    n = model.nv
+    path = FIXTURES / robot / "fext.csv"
+    header, values = read_csv(path)
+    count = len(values)
+    fext = values[:, [header.index(f"f{b}_{c}") for b in range(1, n + 1) for c in ("fx", "fy", "fz", "mx", "my", "mz")]]
+    fext = fext.reshape(count, n, 6)
+    states = FIXTURES / robot / "states.csv"
+    q, qd, qdd, tau = (columns(states, p, n)[:count] for p in ("q", "qd", "qdd", "tau"))
+    assert rel_err(rodyn.rnea_with_forces(model, q, qd, qdd, fext), columns(path, "tau", n)) <= 1e-9
+    assert rel_err(rodyn.aba_with_forces(model, q, qd, tau, fext), columns(path, "qdd", n)) <= 1e-9
+    dq, dv = rodyn.rnea_derivatives(model, q, qd, qdd, fext=fext)
+    assert rel_err(dq, matrices(path, "dtau_dq", n)) <= 1e-9
+    assert rel_err(dv, matrices(path, "dtau_dv", n)) <= 1e-9
+    aq, av, _ = rodyn.aba_derivatives(model, q, qd, tau, fext=fext)
+    assert rel_err(aq, matrices(path, "dqdd_dq", n)) <= 1e-9
+    assert rel_err(av, matrices(path, "dqdd_dv", n)) <= 1e-9
