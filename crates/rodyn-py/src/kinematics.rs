@@ -23,6 +23,8 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(forward_kinematics, m)?)?;
     m.add_function(wrap_pyfunction!(frame_jacobian, m)?)?;
     m.add_function(wrap_pyfunction!(frame_jacobian_dot, m)?)?;
+    m.add_function(wrap_pyfunction!(frame_velocity, m)?)?;
+    m.add_function(wrap_pyfunction!(frame_acceleration, m)?)?;
     Ok(())
 }
 
@@ -232,5 +234,65 @@ pub fn frame_jacobian_dot<'py>(
     run(model.py(), m, count, &[6, n], |kd, k, out| {
         let s = k * n..(k + 1) * n;
         six_by_n(kin::frame_jacobian_dot(m, kd, &q[s.clone()], &qd[s], f, c).1, out)
+    })
+}
+
+/// A motion as ``[vx, vy, vz, wx, wy, wz]`` (linear first, like the Jacobian's rows).
+fn linear_first(m: &rodyn::spatial::Motion, out: &mut [f64]) {
+    out.copy_from_slice(&[m.v.x, m.v.y, m.v.z, m.w.x, m.w.y, m.w.z]);
+}
+
+/// The velocity of ``frame`` in ``convention`` (see ``frame_jacobian``): ``[vx, vy, vz, wx, wy,
+/// wz]`` = J(q) @ qd, the frame origin's velocity (m/s; world-aligned: world axes, local: frame
+/// axes; world: of the body point at the world origin) and the angular velocity (rad/s); shape (6,)
+/// or (N, 6). Pinocchio: ``getFrameVelocity``.
+#[pyfunction]
+#[pyo3(signature = (model, q, qd, frame, convention="world-aligned"))]
+pub fn frame_velocity<'py>(
+    model: &Bound<'py, PyModel>,
+    q: &Bound<'py, PyAny>,
+    qd: &Bound<'py, PyAny>,
+    frame: FrameRef,
+    convention: &str,
+) -> PyResult<Bound<'py, PyAny>> {
+    let m = &model.get().model;
+    let c = self::convention(convention)?;
+    let f = frame_index(m, &frame)?;
+    let (q, qd) = (read(q, "q", true)?, read(qd, "qd", true)?);
+    let count = check_states(m.nv(), &[("q", &q), ("qd", &qd)])?;
+    let (q, qd, n) = (q.values(), qd.values(), m.nv());
+    run(model.py(), m, count, &[6], |kd, k, out| {
+        let s = k * n..(k + 1) * n;
+        linear_first(&kin::frame_velocity(m, kd, &q[s.clone()], &qd[s], f, c), out)
+    })
+}
+
+/// The classical acceleration of ``frame`` at (q, qd, qdd) in ``convention``: ``[ax, ay, az,
+/// alpha_x, alpha_y, alpha_z]``, the second time derivative of the frame origin (m/s²; world-aligned:
+/// world axes, local: frame axes; world: of the body point at the world origin) and the angular
+/// acceleration (rad/s²); gravity not included; shape (6,) or (N, 6). World-aligned it equals
+/// dJ/dt @ qd + J @ qdd. Pinocchio: ``getFrameClassicalAcceleration``.
+#[pyfunction]
+#[pyo3(signature = (model, q, qd, qdd, frame, convention="world-aligned"))]
+pub fn frame_acceleration<'py>(
+    model: &Bound<'py, PyModel>,
+    q: &Bound<'py, PyAny>,
+    qd: &Bound<'py, PyAny>,
+    qdd: &Bound<'py, PyAny>,
+    frame: FrameRef,
+    convention: &str,
+) -> PyResult<Bound<'py, PyAny>> {
+    let m = &model.get().model;
+    let c = self::convention(convention)?;
+    let f = frame_index(m, &frame)?;
+    let (q, qd, qdd) = (read(q, "q", true)?, read(qd, "qd", true)?, read(qdd, "qdd", true)?);
+    let count = check_states(m.nv(), &[("q", &q), ("qd", &qd), ("qdd", &qdd)])?;
+    let (q, qd, qdd, n) = (q.values(), qd.values(), qdd.values(), m.nv());
+    run(model.py(), m, count, &[6], |kd, k, out| {
+        let s = k * n..(k + 1) * n;
+        linear_first(
+            &kin::frame_acceleration(m, kd, &q[s.clone()], &qd[s.clone()], &qdd[s], f, c),
+            out,
+        )
     })
 }

@@ -97,6 +97,45 @@ def test_jacobian_dot_is_the_derivative_of_the_jacobian(ur5):
         assert rel_err(rodyn.frame_jacobian_dot(ur5, q, qd, 5, c), fd) < 1e-7, c
 
 
+@pytest.mark.parametrize("robot,frame", CASES[:6])
+def test_frame_velocity_and_acceleration_match_pinocchios_jacobians(loaded, robot, frame):
+    """World-aligned: v = J qd and the classical acceleration = Jdot qd + J qdd, with Pinocchio's
+    J and Jdot; batched and single."""
+    model = loaded[robot]
+    q, qd, _, _, j, jd = frame_fixture(robot, frame, model.nv)
+    qdd = np.random.default_rng(5).uniform(-2, 2, qd.shape)
+    v = rodyn.frame_velocity(model, q, qd, frame)
+    a = rodyn.frame_acceleration(model, q, qd, qdd, frame)
+    assert v.shape == a.shape == (len(q), 6)
+    assert rel_err(v, np.einsum("kij,kj->ki", j, qd)) <= TOL
+    assert rel_err(a, np.einsum("kij,kj->ki", jd, qd) + np.einsum("kij,kj->ki", j, qdd)) <= TOL
+    assert rel_err(rodyn.frame_velocity(model, q[3], qd[3], frame), v[3]) == 0
+    assert rel_err(rodyn.frame_acceleration(model, q[3], qd[3], qdd[3], frame), a[3]) == 0
+
+
+def test_frame_velocity_and_acceleration_in_every_convention(ur5):
+    rng = np.random.default_rng(6)
+    q, qd, qdd = (rng.uniform(-2, 2, (10, 6)) for _ in range(3))
+    for c in ("world-aligned", "local", "world"):
+        j = rodyn.frame_jacobian(ur5, q, "tool0", c)
+        assert rel_err(rodyn.frame_velocity(ur5, q, qd, "tool0", c), np.einsum("kij,kj->ki", j, qd)) < 1e-12, c
+    # Local: the world-aligned vectors in the frame's axes.
+    rt = np.transpose(rodyn.forward_kinematics(ur5, q, "tool0")[:, :3, :3], (0, 2, 1))
+    wa = rodyn.frame_acceleration(ur5, q, qd, qdd, "tool0")
+    local = rodyn.frame_acceleration(ur5, q, qd, qdd, "tool0", "local")
+    assert rel_err(local[:, :3], np.einsum("kij,kj->ki", rt, wa[:, :3])) < 1e-12
+    assert rel_err(local[:, 3:], np.einsum("kij,kj->ki", rt, wa[:, 3:])) < 1e-12
+    # Second central difference of the frame origin's path q(t) = q + t qd + t²/2 qdd.
+    h = 1e-4
+    path = lambda t: rodyn.forward_kinematics(ur5, q[0] + t * qd[0] + 0.5 * t * t * qdd[0], "tool0")[:3, 3]
+    fd = (path(h) - 2 * path(0.0) + path(-h)) / (h * h)
+    assert rel_err(wa[0, :3], fd) < 1e-5
+    with pytest.raises(ValueError, match="convention"):
+        rodyn.frame_acceleration(ur5, q, qd, qdd, "tool0", "sideways")
+    with pytest.raises(ValueError, match="qdd"):
+        rodyn.frame_acceleration(ur5, q, qd, qdd[:, :3], "tool0")
+
+
 def test_empty_batches_and_dh_models():
     model = rodyn.load("two-link")
     assert [f["name"] for f in rodyn.frames(model)] == ["shoulder", "elbow"]

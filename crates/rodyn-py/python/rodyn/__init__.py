@@ -21,7 +21,9 @@ Names follow Pinocchio where they mean the same; the aliases ``inverse_dynamics`
 Frames (URDF links and joints, DH links and tool): ``frames(model)``, ``frame_id(model, name)``,
 ``forward_kinematics(model, q[, frame])`` (4 × 4 world poses), ``frame_jacobian(model, q, frame,
 convention)`` (6 × n, rows vx, vy, vz, wx, wy, wz) and ``frame_jacobian_dot(model, q, qd, frame,
-convention)``, with ``convention`` ``"world-aligned"`` (default), ``"local"`` or ``"world"``.
+convention)``, ``frame_velocity(model, q, qd, frame, convention)`` and ``frame_acceleration(model,
+q, qd, qdd, frame, convention)`` (classical, [linear, angular]), with ``convention``
+``"world-aligned"`` (default), ``"local"`` or ``"world"``.
 
 External forces: ``rnea_with_forces(model, q, qd, qdd, fext)``, ``aba_with_forces(model, q, qd,
 tau, fext)`` and ``fext=`` of the derivatives take ``fext`` of shape (n, 6), row i the force and
@@ -48,7 +50,9 @@ from ._rodyn import (
     forward_kinematics,
     frame_id,
     frame_jacobian,
+    frame_acceleration,
     frame_jacobian_dot,
+    frame_velocity,
     frames,
     get_num_threads,
     gravity,
@@ -161,7 +165,9 @@ __all__ = [
     "forward_kinematics",
     "frame_id",
     "frame_jacobian",
+    "frame_acceleration",
     "frame_jacobian_dot",
+    "frame_velocity",
     "frames",
     "get_num_threads",
     "gravity",

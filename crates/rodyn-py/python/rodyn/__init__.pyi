@@ -201,6 +201,16 @@ def frame_jacobian_dot(
 ) -> FloatArray:
     """dJ/dt(q, qd) of a frame, (6, n) or (N, 6, n); world-aligned, dJ/dt @ qd + J @ qdd is the
     classical acceleration of the frame origin."""
+
+def frame_velocity(
+    model: Model, q: ArrayLike, qd: ArrayLike, frame: FrameRef, convention: Convention = "world-aligned"
+) -> FloatArray:
+    """Frame velocity J @ qd, [vx, vy, vz, wx, wy, wz]. (6,) or (N, 6)."""
+
+def frame_acceleration(
+    model: Model, q: ArrayLike, qd: ArrayLike, qdd: ArrayLike, frame: FrameRef, convention: Convention = "world-aligned"
+) -> FloatArray:
+    """Classical frame acceleration (gravity not included), [ax, ay, az, alpha_x, alpha_y, alpha_z]. (6,) or (N, 6)."""
 class SimulationError(RuntimeError):
     """A run that stopped before its end: diverged or blew up (energy growth), a position limit
     reached with limits="stop", or the adaptive step underflowed; the message names time and joint."""
