@@ -20,9 +20,12 @@ pub struct KinematicsData {
     nv: usize,
     model_id: u64,
     model_name: String,
-    /// sin q_k and cos q_k, per joint.
+    /// sin q_k and cos q_k, per joint ([`forward_kinematics`](super::forward_kinematics)) or per
+    /// joint of the path to a frame, in path order (the frame functions).
     pub(crate) sin: Vec<f64>,
     pub(crate) cos: Vec<f64>,
+    /// The angles of the joints on the path to a frame, when they are not q's first ones.
+    pub(crate) qpath: Vec<f64>,
     /// World poses of the canonical body frames, per slot (slot 0: the base).
     pub(crate) oxc: Vec<Transform>,
     /// World spatial velocities and accelerations (world coordinates), per slot.
@@ -52,6 +55,7 @@ impl KinematicsData {
             model_name: model.name().to_string(),
             sin: vec![0.0; n],
             cos: vec![0.0; n],
+            qpath: vec![0.0; n],
             oxc: vec![Transform::identity(); n + 1],
             ov: vec![Motion::zero(); n + 1],
             oa: vec![Motion::zero(); n + 1],

@@ -93,6 +93,7 @@ pub(crate) fn frame_pass<const VEL: bool, const ACC: bool>(
     let KinematicsData {
         sin,
         cos,
+        qpath,
         oxc,
         ov,
         oa,
@@ -101,8 +102,19 @@ pub(crate) fn frame_pass<const VEL: bool, const ACC: bool>(
         frame_poses,
         ..
     } = kd;
-    // Parents come before children: the path's joints are among the first `slot`.
-    sin_cos_all(&q[..c.slot], sin, cos);
+    let path = &path[..*path_len];
+    // Sines and cosines of the path's joints only, in path order (sin[t] of joint path[t]). Parents
+    // come before children, so a path as long as its last slot is 1, 2, …, slot: its angles are
+    // q's first ones; otherwise (a branch of a tree) they are gathered.
+    let angles = if path.len() == c.slot {
+        &q[..c.slot]
+    } else {
+        for (x, &i) in qpath.iter_mut().zip(path) {
+            *x = q[i - 1];
+        }
+        &qpath[..path.len()]
+    };
+    sin_cos_all(angles, sin, cos);
     oxc[0] = Transform::identity();
     if VEL {
         ov[0] = Motion::zero();
@@ -110,11 +122,11 @@ pub(crate) fn frame_pass<const VEL: bool, const ACC: bool>(
     if ACC {
         oa[0] = Motion::zero();
     }
-    for &i in &path[..*path_len] {
+    for (t, &i) in path.iter().enumerate() {
         let j = &joints[i];
         let k = i - 1;
         let p = j.parent;
-        let local = pose_in_parent(j, q[k], sin[k], cos[k]);
+        let local = pose_in_parent(j, q[k], sin[t], cos[t]);
         let pose = oxc[p].compose(&local);
         if VEL {
             let s = pose.act_motion(&s_motion(j.kind));
