@@ -7,7 +7,7 @@
 //! model (or a clone of it) and panics otherwise.
 
 use crate::algorithms::DerivativeBuffers;
-use crate::model::Model;
+use crate::model::{Model, ModelTag};
 use crate::spatial::{ArticulatedInertia, CoriolisBlock, Force, Motion, SpatialInertia, Transform};
 use nalgebra::{DMatrix, DVector};
 
@@ -46,8 +46,7 @@ pub struct Data {
 
     pub(crate) nv: usize,
     /// The id and name of the model this workspace was made for.
-    model_id: u64,
-    model_name: String,
+    model: ModelTag,
     /// sin q_k and cos q_k, per joint (0-based).
     pub(crate) sin: Vec<f64>,
     pub(crate) cos: Vec<f64>,
@@ -109,8 +108,7 @@ impl Data {
             dqdd_dqd: zero_matrix(n),
             regressor: DMatrix::from_vec(n, 10 * n, vec![0.0; 10 * n * n]),
             nv: n,
-            model_id: model.id(),
-            model_name: model.name().to_string(),
+            model: ModelTag::of(model),
             ic_s: vec![Force::zero(); slots],
             m_root: vec![0.0; slots],
             sin: vec![0.0; n],
@@ -143,29 +141,12 @@ impl Data {
     /// Is this the workspace of `model` (made by [`Data::new`] from it or from a clone of it)?
     #[inline(always)]
     pub fn is_for(&self, model: &Model) -> bool {
-        self.model_id == model.id()
+        self.model.matches(model)
     }
 
     /// Panics unless this is the workspace of `model`: the check at the top of every algorithm.
     #[inline(always)]
     pub(crate) fn check_model(&self, model: &Model) {
-        if !self.is_for(model) {
-            self.wrong_model(model);
-        }
-    }
-
-    #[cold]
-    #[inline(never)]
-    fn wrong_model(&self, model: &Model) -> ! {
-        panic!(
-            "rodyn: a Data made for model `{}` (id {}, nv = {}) was used with model `{}` (id {}, nv = {}): \
-             make one Data per model with Data::new(&model)",
-            self.model_name,
-            self.model_id,
-            self.nv,
-            model.name(),
-            model.id(),
-            model.nv()
-        )
+        self.model.check(model, "Data");
     }
 }

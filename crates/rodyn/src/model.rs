@@ -21,10 +21,12 @@
 
 mod canonical;
 mod frames;
+mod tag;
 
 pub(crate) use canonical::{CanonicalJoint, CanonicalTree};
 pub use frames::{Frame, FrameKind};
 pub(crate) use frames::{FrameSource, FrameTable};
+pub(crate) use tag::ModelTag;
 
 use crate::error::{Error, Result};
 use crate::inertia::Inertia;

@@ -1,6 +1,6 @@
 //! The workspace of the kinematics functions.
 
-use crate::model::Model;
+use crate::model::{Model, ModelTag};
 use crate::spatial::{Motion, Transform};
 use nalgebra::DMatrix;
 
@@ -18,8 +18,7 @@ pub struct KinematicsData {
     pub jacobian_dot: DMatrix<f64>,
 
     nv: usize,
-    model_id: u64,
-    model_name: String,
+    model: ModelTag,
     /// sin q_k and cos q_k, per joint ([`forward_kinematics`](super::forward_kinematics)) or per
     /// joint of the path to a frame, in path order (the frame functions).
     pub(crate) sin: Vec<f64>,
@@ -51,8 +50,7 @@ impl KinematicsData {
             jacobian: DMatrix::zeros(6, n),
             jacobian_dot: DMatrix::zeros(6, n),
             nv: n,
-            model_id: model.id(),
-            model_name: model.name().to_string(),
+            model: ModelTag::of(model),
             sin: vec![0.0; n],
             cos: vec![0.0; n],
             qpath: vec![0.0; n],
@@ -74,7 +72,7 @@ impl KinematicsData {
     /// Is this the workspace of `model` (made from it or from a clone of it)?
     #[inline(always)]
     pub fn is_for(&self, model: &Model) -> bool {
-        self.model_id == model.id()
+        self.model.matches(model)
     }
 
     /// The world pose of body `i` (the body frame of joint i, see [`crate::model`]) computed by the
@@ -104,23 +102,6 @@ impl KinematicsData {
     /// Panics unless this is the workspace of `model`.
     #[inline(always)]
     pub(crate) fn check_model(&self, model: &Model) {
-        if !self.is_for(model) {
-            self.wrong_model(model);
-        }
-    }
-
-    #[cold]
-    #[inline(never)]
-    fn wrong_model(&self, model: &Model) -> ! {
-        panic!(
-            "rodyn: a KinematicsData made for model `{}` (id {}, nv = {}) was used with model `{}` (id {}, nv = {}): \
-             make one KinematicsData per model with KinematicsData::new(&model)",
-            self.model_name,
-            self.model_id,
-            self.nv,
-            model.name(),
-            model.id(),
-            model.nv()
-        )
+        self.model.check(model, "KinematicsData");
     }
 }
