@@ -13,7 +13,8 @@
 //! ```
 //!
 //! leaves D on the diagonal of F and L below it (Featherstone writes H for M); here F_ij is
-//! stored at (j, i), in the upper triangle, so that row i of L is contiguous. Solving M x = b is
+//! stored at (j, i), in the upper triangle, so that row i of L is contiguous, and 1/D_k on the
+//! diagonal (one division per joint: a = F_ki · (1/F_kk)). Solving M x = b is
 //! then Lᵀ y = b (from the leaves in), z = D⁻¹ y, L x = z (from the base out), each O(Σ depth).
 //!
 //! M⁻¹ = L⁻¹ D⁻¹ L⁻ᵀ, row by row (i = 1 … n): L M⁻¹ = D⁻¹ L⁻ᵀ is upper triangular with diagonal
@@ -34,8 +35,8 @@ use nalgebra::{DMatrix, DVector};
 
 /// Overwrites the upper triangle of `f` (a copy of M, both triangles, exactly zero between
 /// branches as [`crba`] leaves it) with its LTDL factors:
-/// D_i at (i, i) and L_ij (j an ancestor of i) at (j, i), so that row i of L is column i of `f`
-/// (contiguous). The lower triangle keeps M.
+/// 1/D_i at (i, i) and L_ij (j an ancestor of i) at (j, i), so that row i of L is column i of
+/// `f` (contiguous). The lower triangle keeps M.
 pub(crate) fn ltdl(joints: &[CanonicalJoint], f: &mut DMatrix<f64>) {
     let n = f.nrows();
     ltdl_by(f.as_mut_slice(), n, |i| ParentWalk {
@@ -75,9 +76,10 @@ fn ltdl_by<I: Iterator<Item = usize>>(f: &mut [f64], n: usize, ancestors: impl F
     for k in (1..=n).rev() {
         let (before, rest) = f.split_at_mut((k - 1) * n);
         let fk = &mut rest[..n]; // F_kj, j ⪯ k
-        let fkk = fk[k - 1];
+        let d_inv = 1.0 / fk[k - 1]; // F_kk = D_k is final here
+        fk[k - 1] = d_inv;
         for i in ancestors(k) {
-            let a = fk[i - 1] / fkk;
+            let a = fk[i - 1] * d_inv;
             let fi = &mut before[(i - 1) * n..i * n]; // F_ij, j ⪯ i
             for (x, &y) in fi[..i].iter_mut().zip(&fk[..i]) {
                 *x -= a * y;
@@ -102,9 +104,9 @@ pub(crate) fn ltdl_solve(joints: &[CanonicalJoint], f: &DMatrix<f64>, x: &mut [f
             x[j - 1] -= li[j - 1] * xi;
         }
     }
-    // D z = y.
+    // z = D⁻¹ y.
     for (i, xi) in x.iter_mut().enumerate().take(n) {
-        *xi /= f[i * n + i];
+        *xi *= f[i * n + i];
     }
     // L x = z.
     for i in 1..=n {
@@ -207,12 +209,9 @@ pub(crate) fn inverse_from_mass_matrix(
     let n = m.nrows();
     let f = ldl.as_mut_slice();
     f.copy_from_slice(m.as_slice());
-    ltdl_by(f, n, |i| anc.of(i).iter().copied());
     // Column-major slices: entry (r, c) at [c n + r]. Column i of `f`: D⁻¹_i on the diagonal
     // and L_il at row l for every ancestor l of i, the weights of row i's recursion.
-    for i in 0..n {
-        f[i * n + i] = 1.0 / f[i * n + i];
-    }
+    ltdl_by(f, n, |i| anc.of(i).iter().copied());
     let x = minv.as_mut_slice();
     for i in 0..n {
         let (done, rest) = x.split_at_mut(i * n);
