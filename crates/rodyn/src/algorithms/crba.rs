@@ -21,6 +21,7 @@ use crate::data::Data;
 use crate::model::{JointType, Model};
 use crate::spatial::{Force, SpatialInertia};
 use nalgebra::{DMatrix, Vector3};
+use std::ops::Range;
 
 /// `I S` for the canonical joint kinds: a column of the 6×6 inertia.
 #[inline(always)]
@@ -47,61 +48,107 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
     let Data {
         sin,
         cos,
-        x,
         ic,
         m,
-        ic_s,
+        ic_s: cols,
         m_root,
         ..
     } = data;
     sin_cos_all(q, sin, cos);
     // Entries of joints on different branches are zero and written by nobody below.
     tree.clear_branch_zeros(m);
-
-    for i in 1..=n {
-        if joints[i].parent != 0 {
-            // (M does not depend on the coordinates of the root joints.)
-            x[i] = pose_in_parent(&joints[i], q[i - 1], sin[i - 1], cos[i - 1]);
-        }
-        ic[i] = joints[i].inertia;
-        m_root[i] = 0.0;
-    }
+    // Column-major: M_jk (0-based) at k n + j.
+    let ms = m.as_mut_slice();
 
     for i in (1..=n).rev() {
         let ji = &joints[i];
-        let fi = inertia_times_s(ji.kind, &ic[i]);
-        ic_s[i] = fi;
         let p = ji.parent;
+        // I^c_i: body i, plus what its children (all after i) added: child i + 1 directly, the
+        // others through ic[i]; of a root body only S_iᵀ I^c_i S_i is needed, and its
+        // children's part is in m_root[i].
+        let leaf = tree.is_leaf(i);
+        let yi = if leaf || p == 0 { &ji.inertia } else { &ic[i] };
+        let fi = inertia_times_s(ji.kind, yi);
+        let mii = s_tr_mul(ji.kind, &fi);
+        cols[i] = fi;
         if p == 0 {
-            m[(i - 1, i - 1)] = s_tr_mul(ji.kind, &fi) + m_root[i];
+            // (M does not depend on the coordinates of the root joints.)
+            ms[(i - 1) * n + i - 1] = if leaf { mii } else { mii + m_root[i] };
             continue;
         }
-        m[(i - 1, i - 1)] = s_tr_mul(ji.kind, &fi);
-        let xi = &x[i];
-        let kp = joints[p].kind;
-        let sub = tree.subtree(i);
-        if joints[p].parent == 0 {
+        ms[(i - 1) * n + i - 1] = mii;
+        let xi = pose_in_parent(ji, q[i - 1], sin[i - 1], cos[i - 1]);
+        let jp = &joints[p];
+        let first = tree.first_backward[i];
+        // Column p of M below the diagonal, rows k ∈ subtree(i), and the same entries of row p.
+        let (m_head, m_tail) = ms.split_at_mut(p * n);
+        let col_p = &mut m_head[(p - 1) * n..];
+        // M_{p−1, k−1} (row p − 1) is at (k − 1) n + p − 1, k − 1 ≥ p: in the tail.
+        let row_p = &mut m_tail[p - 1..];
+        if jp.parent == 0 {
             // p is a root body: its column is not carried further, so with u = ^iX_p S_p (S_p
             // in frame i), M_pk = S_pᵀ ^pX_i* F_k = uᵀ F_k, and of I^c_p only S_pᵀ I^c_p S_p is
             // needed, which gets S_pᵀ (^pX_i* I^c_i ^iX_p) S_p = uᵀ I^c_i u.
-            let u = xi.act_inv_motion(&s_motion(kp));
-            for &k in sub {
-                let mpk = u.dot(&ic_s[k]);
-                m[(p - 1, k - 1)] = mpk;
-                m[(k - 1, p - 1)] = mpk;
+            let u = xi.act_inv_motion(&s_motion(jp.kind));
+            match tree.subtree_run(i) {
+                Some(run) => {
+                    let (col, row) = entries(col_p, row_p, n, p, &run);
+                    for ((c, r), f) in col.iter_mut().zip(row).zip(&cols[run]) {
+                        (*c, *r) = (u.dot(f), u.dot(f));
+                    }
+                }
+                None => {
+                    for &k in tree.subtree(i) {
+                        col_p[k - 1] = u.dot(&cols[k]);
+                        row_p[(k - 1 - p) * n] = col_p[k - 1];
+                    }
+                }
             }
-            m_root[p] += u.dot(&ic[i].mul_motion(&u));
+            let e = u.dot(&yi.mul_motion(&u));
+            if first {
+                m_root[p] = e;
+            } else {
+                m_root[p] += e;
+            }
         } else {
-            for &k in sub {
-                let fk = xi.act_force(&ic_s[k]);
-                ic_s[k] = fk;
-                let mpk = s_tr_mul(kp, &fk);
-                m[(p - 1, k - 1)] = mpk;
-                m[(k - 1, p - 1)] = mpk;
+            match tree.subtree_run(i) {
+                Some(run) => {
+                    let (col, row) = entries(col_p, row_p, n, p, &run);
+                    for ((c, r), f) in col.iter_mut().zip(row).zip(&mut cols[run]) {
+                        *f = xi.act_force(f);
+                        (*c, *r) = (s_tr_mul(jp.kind, f), s_tr_mul(jp.kind, f));
+                    }
+                }
+                None => {
+                    for &k in tree.subtree(i) {
+                        cols[k] = xi.act_force(&cols[k]);
+                        col_p[k - 1] = s_tr_mul(jp.kind, &cols[k]);
+                        row_p[(k - 1 - p) * n] = col_p[k - 1];
+                    }
+                }
             }
-            let y = ic[i].transformed(xi);
-            ic[p] += y;
+            let y = yi.transformed(&xi);
+            if first {
+                ic[p] = jp.inertia + y;
+            } else {
+                ic[p] += y;
+            }
         }
     }
     m
+}
+
+/// The entries M_{k−1, p−1} (column p − 1, contiguous) and M_{p−1, k−1} (row p − 1, stride n)
+/// of the slots k of `run`, given column p − 1 (`col_p`) and row p − 1 from column p on (`row_p`).
+#[inline(always)]
+fn entries<'m>(
+    col_p: &'m mut [f64],
+    row_p: &'m mut [f64],
+    n: usize,
+    p: usize,
+    run: &Range<usize>,
+) -> (&'m mut [f64], impl Iterator<Item = &'m mut f64>) {
+    let col = &mut col_p[run.start - 1..run.end - 1];
+    let row = row_p[(run.start - 1 - p) * n..].iter_mut().step_by(n);
+    (col, row)
 }

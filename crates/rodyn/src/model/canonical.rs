@@ -56,6 +56,9 @@ pub(crate) struct CanonicalTree {
     /// and their transposes — none for a serial chain. `None` for other orders: the whole matrix
     /// is cleared.
     pub zeros_from: Option<Vec<(usize, usize)>>,
+    /// Per slot: is it the last child of its parent in slot order, the first of its siblings a
+    /// backward pass (n … 1) reaches? (Such a pass sets the parent's sums there, then adds.)
+    pub first_backward: Vec<bool>,
 }
 
 impl CanonicalTree {
@@ -64,6 +67,21 @@ impl CanonicalTree {
     pub(crate) fn subtree(&self, i: usize) -> &[usize] {
         let (start, end) = self.subtree_range[i];
         &self.subtree[start..end]
+    }
+
+    /// The subtree of slot `i` as a run of consecutive slots (i included), if the order is
+    /// depth-first (every subtree a run); `None` otherwise (then see [`Self::subtree`]).
+    #[inline(always)]
+    pub(crate) fn subtree_run(&self, i: usize) -> Option<std::ops::Range<usize>> {
+        let (start, end) = self.subtree_range[i];
+        self.zeros_from.is_some().then_some(start..end)
+    }
+
+    /// Has slot `i` no children?
+    #[inline(always)]
+    pub(crate) fn is_leaf(&self, i: usize) -> bool {
+        let (start, end) = self.subtree_range[i];
+        end - start == 1
     }
 
     /// Sets to zero the entries of the nv × nv matrix `m` (M or C) of joints on different branches.
@@ -187,11 +205,20 @@ impl CanonicalTree {
             }
             (subtree, ranges, None)
         };
+        // Slots visited backwards: the first child of each parent met is its last child.
+        let mut seen = vec![false; count];
+        let mut first_backward = vec![false; count];
+        for k in (1..count).rev() {
+            let p = slots[k].parent;
+            first_backward[k] = !seen[p];
+            seen[p] = true;
+        }
         CanonicalTree {
             joints: slots,
             subtree,
             subtree_range,
             zeros_from,
+            first_backward,
         }
     }
 }
