@@ -8,7 +8,7 @@
 
 use crate::algorithms::DerivativeBuffers;
 use crate::model::Model;
-use crate::spatial::{ArticulatedInertia, CoriolisBlock, Force, Motion, SpatialInertia, Transform};
+use crate::spatial::{ArticulatedInertia, CompositeInertia, CoriolisBlock, Force, Motion, SpatialInertia, Transform};
 use nalgebra::{DMatrix, DVector};
 
 /// Preallocated outputs and per-body buffers of the dynamics algorithms, for one [`Model`].
@@ -66,6 +66,8 @@ pub struct Data {
     pub(crate) m_root: Vec<f64>,
     /// Composite rigid-body inertias I^c, per slot.
     pub(crate) ic: Vec<SpatialInertia>,
+    /// CRBA: the composite inertias I^c of the children added so far, per slot.
+    pub(crate) ic_crba: Vec<CompositeInertia>,
     /// ABA: articulated inertias I^A and bias forces p^A, per slot.
     pub(crate) ia: Vec<ArticulatedInertia>,
     pub(crate) pa: Vec<Force>,
@@ -121,6 +123,7 @@ impl Data {
             a: vec![Motion::zero(); slots],
             f: vec![Force::zero(); slots],
             ic: vec![SpatialInertia::zero(); slots],
+            ic_crba: vec![CompositeInertia::default(); slots],
             ia: vec![ArticulatedInertia::zero(); slots],
             pa: vec![Force::zero(); slots],
             ia_s: vec![Force::zero(); slots],

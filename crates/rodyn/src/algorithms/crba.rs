@@ -18,21 +18,9 @@
 use super::jcalc::{pose_in_parent, s_motion, s_tr_mul};
 use super::sincos::sin_cos_all;
 use crate::data::Data;
-use crate::model::{JointType, Model};
-use crate::spatial::{Force, SpatialInertia};
-use nalgebra::{DMatrix, Vector3};
+use crate::model::Model;
+use nalgebra::DMatrix;
 use std::ops::Range;
-
-/// `I S` for the canonical joint kinds: a column of the 6×6 inertia.
-#[inline(always)]
-pub(crate) fn inertia_times_s(kind: JointType, y: &SpatialInertia) -> Force {
-    match kind {
-        // (i e_z + h × 0, m·0 − h × e_z)
-        JointType::Revolute => Force::new(y.i.column(2).into_owned(), Vector3::new(-y.h.y, y.h.x, 0.0)),
-        // (h × e_z, m e_z)
-        JointType::Prismatic => Force::new(Vector3::new(y.h.y, -y.h.x, 0.0), Vector3::new(0.0, 0.0, y.mass)),
-    }
-}
 
 /// The joint-space mass matrix M(q) (symmetric, both triangles; kg·m², kg or kg·m by joint
 /// kinds), into `data.m`. `q` has length nv.
@@ -48,7 +36,7 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
     let Data {
         sin,
         cos,
-        ic,
+        ic_crba: ic,
         m,
         ic_s: cols,
         m_root,
@@ -67,8 +55,8 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
         // others through ic[i]; of a root body only S_iᵀ I^c_i S_i is needed, and its
         // children's part is in m_root[i].
         let leaf = tree.is_leaf(i);
-        let yi = if leaf || p == 0 { &ji.inertia } else { &ic[i] };
-        let fi = inertia_times_s(ji.kind, yi);
+        let yi = if leaf || p == 0 { &ji.composite } else { &ic[i] };
+        let fi = yi.times_s(ji.kind);
         let mii = s_tr_mul(ji.kind, &fi);
         cols[i] = fi;
         if p == 0 {
@@ -104,7 +92,7 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
                     }
                 }
             }
-            let e = u.dot(&yi.mul_motion(&u));
+            let e = u.dot(&yi.to_spatial().mul_motion(&u));
             if first {
                 m_root[p] = e;
             } else {
@@ -129,7 +117,7 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
             }
             let y = yi.transformed(&xi);
             if first {
-                ic[p] = jp.inertia + y;
+                ic[p] = jp.composite + y;
             } else {
                 ic[p] += y;
             }

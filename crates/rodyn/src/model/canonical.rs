@@ -20,7 +20,7 @@
 
 use super::{Joint, JointType};
 use crate::inertia::Inertia;
-use crate::spatial::{SpatialInertia, Transform};
+use crate::spatial::{CompositeInertia, SpatialInertia, Transform};
 use nalgebra::{Matrix3, Vector3};
 
 /// A joint in canonical form (see the module documentation).
@@ -34,6 +34,8 @@ pub(crate) struct CanonicalJoint {
     pub placement: Transform,
     /// Body inertia in the canonical body frame.
     pub inertia: SpatialInertia,
+    /// The same, in the CRBA's lane-pair layout.
+    pub composite: CompositeInertia,
     /// Q: the canonical body frame's axes in the model's body frame.
     pub frame: Matrix3<f64>,
 }
@@ -143,6 +145,7 @@ impl CanonicalTree {
             kind: JointType::Revolute,
             placement: Transform::identity(),
             inertia: SpatialInertia::zero(),
+            composite: CompositeInertia::default(),
             frame: Matrix3::identity(),
         });
         for (k, (j, b)) in joints.iter().zip(bodies).enumerate() {
@@ -157,6 +160,7 @@ impl CanonicalTree {
                 kind: j.kind,
                 placement,
                 inertia,
+                composite: CompositeInertia::from(&inertia),
                 frame: q,
             });
         }

@@ -17,6 +17,7 @@
 //! coordinates to A coordinates, the `act_inv_*` functions map A coordinates to B coordinates.
 
 mod articulated;
+mod composite;
 mod coriolis_block;
 mod force;
 mod inertia;
@@ -26,6 +27,7 @@ mod tests;
 mod transform;
 
 pub(crate) use articulated::ArticulatedInertia;
+pub(crate) use composite::CompositeInertia;
 pub(crate) use coriolis_block::CoriolisBlock;
 pub use force::Force;
 pub use inertia::SpatialInertia;
