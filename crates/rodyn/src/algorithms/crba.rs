@@ -51,9 +51,8 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
     for i in (1..=n).rev() {
         let ji = &joints[i];
         let p = ji.parent;
-        // I^c_i: body i, plus what its children (all after i) added: child i + 1 directly, the
-        // others through ic[i]; of a root body only S_iᵀ I^c_i S_i is needed, and its
-        // children's part is in m_root[i].
+        // I^c_i: body i, plus what its children (all after i) added in ic[i]; of a root body
+        // only S_iᵀ I^c_i S_i is needed, and its children's part is in m_root[i].
         let leaf = tree.is_leaf(i);
         let yi = if leaf || p == 0 { &ji.composite } else { &ic[i] };
         let fi = yi.times_s(ji.kind);
@@ -65,7 +64,6 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
             continue;
         }
         ms[(i - 1) * n + i - 1] = mii;
-        let xi = pose_in_parent(ji, q[i - 1], sin[i - 1], cos[i - 1]);
         let jp = &joints[p];
         let first = tree.first_backward[i];
         // Column p of M below the diagonal, rows k ∈ subtree(i), and the same entries of row p.
@@ -73,6 +71,21 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
         let col_p = &mut m_head[(p - 1) * n..];
         // M_{p−1, k−1} (row p − 1) is at (k − 1) n + p − 1, k − 1 ≥ p: in the tail.
         let row_p = &mut m_tail[p - 1..];
+        if let Some(leaf_terms) = &tree.leaf_terms[i] {
+            // A leaf whose parent is not a root body: its column and inertia in frame p as
+            // functions of q_i, prepared with the model.
+            let (y, f) = leaf_terms.at(ji.kind, q[i - 1], sin[i - 1], cos[i - 1]);
+            cols[i] = f;
+            col_p[i - 1] = s_tr_mul(jp.kind, &f);
+            row_p[(i - 1 - p) * n] = col_p[i - 1];
+            if first {
+                ic[p] = jp.composite + y;
+            } else {
+                ic[p] += y;
+            }
+            continue;
+        }
+        let xi = pose_in_parent(ji, q[i - 1], sin[i - 1], cos[i - 1]);
         if jp.parent == 0 {
             // p is a root body: its column is not carried further, so with u = ^iX_p S_p (S_p
             // in frame i), M_pk = S_pᵀ ^pX_i* F_k = uᵀ F_k, and of I^c_p only S_pᵀ I^c_p S_p is

@@ -191,6 +191,21 @@ impl AddAssign for CompositeInertia {
     }
 }
 
+impl Mul<f64> for CompositeInertia {
+    type Output = CompositeInertia;
+    #[inline(always)]
+    fn mul(self, s: f64) -> CompositeInertia {
+        CompositeInertia {
+            m_hz: self.m_hz * s,
+            h_xy: self.h_xy * s,
+            i_c0: self.i_c0 * s,
+            i_c1: self.i_c1 * s,
+            i_z: self.i_z * s,
+            i_zz: self.i_zz * s,
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
