@@ -14,6 +14,14 @@
 //! operations, so the processor overlaps them. Into a root body λ only S_λᵀ F is needed, as
 //! (^iX_λ S_λ)ᵀ F. M is written in full (both triangles); entries of joints on different branches
 //! are zero.
+//!
+//! Speed: one backward pass (^λX_i is formed where it is used); I^c_λ starts as the first
+//! child's contribution plus I_λ instead of a copy; the composite inertias are kept in lane
+//! pairs (`spatial::CompositeInertia`), whose transform runs on
+//! 128-bit registers with aligned pair loads and stores; a leaf body (whose parent is not a
+//! root body) takes ^λX_i* I_i ^iX_λ and ^λX_i* I_i S_i from terms prepared with the model,
+//! harmonics of q_i for a revolute joint and a quadratic in q_i for a prismatic one
+//! (`model::canonical::LeafTerms`).
 
 use super::jcalc::{pose_in_parent, s_motion, s_tr_mul};
 use super::sincos::sin_cos_all;
