@@ -62,7 +62,7 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
         // I^c_i: body i, plus what its children (all after i) added in ic[i]; of a root body
         // only S_iᵀ I^c_i S_i is needed, and its children's part is in m_root[i].
         let leaf = tree.is_leaf(i);
-        let yi = if leaf || p == 0 { &ji.composite } else { &ic[i] };
+        let yi = if leaf || p == 0 { &tree.composite[i] } else { &ic[i] };
         let fi = yi.times_s(ji.kind);
         let mii = s_tr_mul(ji.kind, &fi);
         cols[i] = fi;
@@ -87,7 +87,7 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
             col_p[i - 1] = s_tr_mul(jp.kind, &f);
             row_p[(i - 1 - p) * n] = col_p[i - 1];
             if first {
-                ic[p] = jp.composite + y;
+                ic[p] = tree.composite[p] + y;
             } else {
                 ic[p] += y;
             }
@@ -138,7 +138,7 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
             }
             let y = yi.transformed(&xi);
             if first {
-                ic[p] = jp.composite + y;
+                ic[p] = tree.composite[p] + y;
             } else {
                 ic[p] += y;
             }

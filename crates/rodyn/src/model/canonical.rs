@@ -34,8 +34,6 @@ pub(crate) struct CanonicalJoint {
     pub placement: Transform,
     /// Body inertia in the canonical body frame.
     pub inertia: SpatialInertia,
-    /// The same, in the CRBA's lane-pair layout.
-    pub composite: CompositeInertia,
     /// Q: the canonical body frame's axes in the model's body frame.
     pub frame: Matrix3<f64>,
 }
@@ -64,6 +62,8 @@ pub(crate) struct CanonicalTree {
     /// Per slot: for a leaf body whose parent is not a root body, its inertia and its CRBA
     /// column in the parent's frame as functions of the joint coordinate (see [`LeafTerms`]).
     pub leaf_terms: Vec<Option<LeafTerms>>,
+    /// Per slot: the body inertia (`joints[k].inertia`) in the CRBA's lane-pair layout.
+    pub composite: Vec<CompositeInertia>,
 }
 
 /// A leaf body's inertia ^λX_i* I_i ^iX_λ and column ^λX_i* I_i S_i in its parent's frame λ,
@@ -246,7 +246,6 @@ impl CanonicalTree {
             kind: JointType::Revolute,
             placement: Transform::identity(),
             inertia: SpatialInertia::zero(),
-            composite: CompositeInertia::default(),
             frame: Matrix3::identity(),
         });
         for (k, (j, b)) in joints.iter().zip(bodies).enumerate() {
@@ -261,7 +260,6 @@ impl CanonicalTree {
                 kind: j.kind,
                 placement,
                 inertia,
-                composite: CompositeInertia::from(&inertia),
                 frame: q,
             });
         }
@@ -325,8 +323,10 @@ impl CanonicalTree {
                 leaf.then(|| LeafTerms::new(&slots[k]))
             })
             .collect();
+        let composite = slots.iter().map(|j| CompositeInertia::from(&j.inertia)).collect();
         CanonicalTree {
             leaf_terms,
+            composite,
             joints: slots,
             subtree,
             subtree_range,
@@ -385,7 +385,6 @@ mod tests {
                 kind,
                 placement,
                 inertia,
-                composite: CompositeInertia::from(&inertia),
                 frame: Matrix3::identity(),
             };
             let terms = LeafTerms::new(&j);
