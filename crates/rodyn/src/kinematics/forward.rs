@@ -50,7 +50,8 @@ pub fn forward_kinematics<'a>(model: &Model, kd: &'a mut KinematicsData, q: &[f6
         frame_poses[k] = match c.source {
             FrameSource::Body(b) => body_poses[b],
             FrameSource::Frame(e) => frame_poses[e],
-            FrameSource::Base(t) => t,
+            // Set by KinematicsData::new and never changed.
+            FrameSource::Base(_) => continue,
             FrameSource::Placed => c.placement.after(&oxc[c.slot]),
         };
     }

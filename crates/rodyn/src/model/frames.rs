@@ -120,6 +120,9 @@ pub(crate) fn check_frames(location: &str, nv: usize, frames: &[Frame]) -> Resul
 pub(crate) enum Placement {
     /// The identity.
     Identity,
+    /// Rotation columns `sign[c] · e_{col[c]}`, no translation (a body frame in its canonical
+    /// frame).
+    Rotation { col: [usize; 3], sign: [f64; 3] },
     /// Rotation columns `sign[c] · e_{col[c]}`, then the translation.
     Permutation {
         col: [usize; 3],
@@ -149,6 +152,9 @@ impl Placement {
                 _ => return Placement::General(*t),
             }
         }
+        if t.trans == Vector3::zeros() {
+            return Placement::Rotation { col, sign };
+        }
         Placement::Permutation {
             col,
             sign,
@@ -161,6 +167,17 @@ impl Placement {
     pub(crate) fn after(&self, parent: &Transform) -> Transform {
         match self {
             Placement::Identity => *parent,
+            Placement::Rotation { col, sign } => {
+                let r = &parent.rot;
+                Transform::new(
+                    Matrix3::from_columns(&[
+                        r.column(col[0]) * sign[0],
+                        r.column(col[1]) * sign[1],
+                        r.column(col[2]) * sign[2],
+                    ]),
+                    parent.trans,
+                )
+            }
             Placement::Permutation { col, sign, trans } => {
                 let r = &parent.rot;
                 Transform::new(
