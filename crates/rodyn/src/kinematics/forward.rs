@@ -51,7 +51,7 @@ pub fn forward_kinematics<'a>(model: &Model, kd: &'a mut KinematicsData, q: &[f6
             FrameSource::Body(b) => body_poses[b],
             FrameSource::Frame(e) => frame_poses[e],
             // Set by KinematicsData::new and never changed.
-            FrameSource::Base(_) => continue,
+            FrameSource::Base => continue,
             FrameSource::Placed => c.placement.after(&oxc[c.slot]),
         };
     }

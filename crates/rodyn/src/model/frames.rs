@@ -201,8 +201,8 @@ pub(crate) enum FrameSource {
     Body(usize),
     /// The world pose of an earlier frame with the same parent and placement.
     Frame(usize),
-    /// A constant: the frame is on the fixed base.
-    Base(Transform),
+    /// A constant (the frame is on the fixed base): its placement, set by `KinematicsData::new`.
+    Base,
     /// `placement.after(canonical pose of the slot)`.
     Placed,
 }
@@ -261,7 +261,7 @@ impl FrameTable {
             let earlier = seen.get(&key).copied();
             seen.entry(key).or_insert(k);
             let source = match (f.parent, earlier) {
-                (None, _) => FrameSource::Base(f.placement),
+                (None, _) => FrameSource::Base,
                 (Some(b), _) if f.placement == Transform::identity() => FrameSource::Body(b),
                 (_, Some(e)) => FrameSource::Frame(e),
                 _ => FrameSource::Placed,
