@@ -11,14 +11,14 @@ use crate::arrays::{check_states, compute, read, Kind};
 use crate::errors::value_error;
 use crate::model::PyModel;
 use crate::threads;
-use nalgebra::Vector3;
+use nalgebra::{DVector, Vector3};
 use numpy::ndarray::IxDyn;
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
 use rayon::prelude::*;
 use rodyn::kinematics::{wrench_at_frame as wrench_to_body, KinematicsData};
 use rodyn::spatial::Force;
-use rodyn::{algorithms as alg, batch, Data};
+use rodyn::{algorithms as alg, batch, Data, Model};
 
 /// Adds the functions of this file to the module.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -94,34 +94,12 @@ pub fn rnea_with_forces<'py>(
     fext: &Bound<'py, PyAny>,
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let m = model.get();
-    let n = m.model.nv();
-    let (q, qd, qdd) = (read(q, "q", true)?, read(qd, "qd", true)?, read(qdd, "qdd", true)?);
-    let count = check_states(n, &[("q", &q), ("qd", &qd), ("qdd", &qdd)])?;
-    let f = ExtForces::read(fext, n, count)?;
-    let (q, qd, qdd) = (q.values(), qd.values(), qdd.values());
-    let model_ref = &m.model;
-    compute(
-        model.py(),
-        m,
-        count,
-        Kind::Vector,
-        &[q, qd, qdd],
+    with_forces(
+        model,
+        [(q, "q"), (qd, "qd"), (qdd, "qdd")],
+        fext,
         out,
-        |d, r| r.copy_from_slice(alg::rnea_with_forces(model_ref, d, q, qd, qdd, f.of(0)).as_slice()),
-        |r| {
-            batch::for_each_state(
-                count.unwrap_or(1),
-                r,
-                n,
-                || Data::new(model_ref),
-                |d, k, row| {
-                    let s = k * n..(k + 1) * n;
-                    let tau = alg::rnea_with_forces(model_ref, d, &q[s.clone()], &qd[s.clone()], &qdd[s], f.of(k));
-                    row.copy_from_slice(tau.as_slice());
-                },
-            )
-        },
+        alg::rnea_with_forces,
     )
 }
 
@@ -140,21 +118,43 @@ pub fn aba_with_forces<'py>(
     fext: &Bound<'py, PyAny>,
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
+    with_forces(
+        model,
+        [(q, "q"), (qd, "qd"), (tau, "tau")],
+        fext,
+        out,
+        alg::aba_with_forces,
+    )
+}
+
+/// `rnea_with_forces` or `aba_with_forces`: (model, data, q, qd, qdd or tau, fext) → tau or qdd.
+type WithForces = for<'d> fn(&Model, &'d mut Data, &[f64], &[f64], &[f64], &[Force]) -> &'d DVector<f64>;
+
+/// The algorithm with external forces `algo(model, data, q, qd, x, fext)` (x = qdd or tau) on
+/// one state or a batch, read, checked and dispatched like `dynamics.rs`.
+fn with_forces<'py>(
+    model: &Bound<'py, PyModel>,
+    inputs: [(&Bound<'py, PyAny>, &str); 3],
+    fext: &Bound<'py, PyAny>,
+    out: Option<&Bound<'py, PyAny>>,
+    algo: WithForces,
+) -> PyResult<Bound<'py, PyAny>> {
     let m = model.get();
     let n = m.model.nv();
-    let (q, qd, tau) = (read(q, "q", true)?, read(qd, "qd", true)?, read(tau, "tau", true)?);
-    let count = check_states(n, &[("q", &q), ("qd", &qd), ("tau", &tau)])?;
+    let [(a, an), (b, bn), (c, cn)] = inputs;
+    let (a, b, c) = (read(a, an, true)?, read(b, bn, true)?, read(c, cn, true)?);
+    let count = check_states(n, &[(an, &a), (bn, &b), (cn, &c)])?;
     let f = ExtForces::read(fext, n, count)?;
-    let (q, qd, tau) = (q.values(), qd.values(), tau.values());
+    let (a, b, c) = (a.values(), b.values(), c.values());
     let model_ref = &m.model;
     compute(
         model.py(),
         m,
         count,
         Kind::Vector,
-        &[q, qd, tau],
+        &[a, b, c],
         out,
-        |d, r| r.copy_from_slice(alg::aba_with_forces(model_ref, d, q, qd, tau, f.of(0)).as_slice()),
+        |d, r| r.copy_from_slice(algo(model_ref, d, a, b, c, f.of(0)).as_slice()),
         |r| {
             batch::for_each_state(
                 count.unwrap_or(1),
@@ -163,8 +163,7 @@ pub fn aba_with_forces<'py>(
                 || Data::new(model_ref),
                 |d, k, row| {
                     let s = k * n..(k + 1) * n;
-                    let qdd = alg::aba_with_forces(model_ref, d, &q[s.clone()], &qd[s.clone()], &tau[s], f.of(k));
-                    row.copy_from_slice(qdd.as_slice());
+                    row.copy_from_slice(algo(model_ref, d, &a[s.clone()], &b[s.clone()], &c[s], f.of(k)).as_slice());
                 },
             )
         },

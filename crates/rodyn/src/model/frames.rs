@@ -167,31 +167,23 @@ impl Placement {
     pub(crate) fn after(&self, parent: &Transform) -> Transform {
         match self {
             Placement::Identity => *parent,
-            Placement::Rotation { col, sign } => {
-                let r = &parent.rot;
-                Transform::new(
-                    Matrix3::from_columns(&[
-                        r.column(col[0]) * sign[0],
-                        r.column(col[1]) * sign[1],
-                        r.column(col[2]) * sign[2],
-                    ]),
-                    parent.trans,
-                )
-            }
+            Placement::Rotation { col, sign } => Transform::new(permuted(&parent.rot, col, sign), parent.trans),
             Placement::Permutation { col, sign, trans } => {
-                let r = &parent.rot;
-                Transform::new(
-                    Matrix3::from_columns(&[
-                        r.column(col[0]) * sign[0],
-                        r.column(col[1]) * sign[1],
-                        r.column(col[2]) * sign[2],
-                    ]),
-                    parent.apply(trans),
-                )
+                Transform::new(permuted(&parent.rot, col, sign), parent.apply(trans))
             }
             Placement::General(t) => parent.compose(t),
         }
     }
+}
+
+/// `r` times the signed permutation with columns `sign[c] · e_{col[c]}`: a column shuffle.
+#[inline(always)]
+fn permuted(r: &Matrix3<f64>, col: &[usize; 3], sign: &[f64; 3]) -> Matrix3<f64> {
+    Matrix3::from_columns(&[
+        r.column(col[0]) * sign[0],
+        r.column(col[1]) * sign[1],
+        r.column(col[2]) * sign[2],
+    ])
 }
 
 /// Where forward kinematics takes a frame's world pose from.
