@@ -10,13 +10,9 @@
 use crate::arrays::{check_states, compute, read, Kind};
 use crate::errors::value_error;
 use crate::model::PyModel;
-use crate::threads;
 use nalgebra::{DVector, Vector3};
-use numpy::ndarray::IxDyn;
-use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
-use rayon::prelude::*;
-use rodyn::kinematics::{wrench_at_frame as wrench_to_body, KinematicsData};
+use rodyn::kinematics::wrench_at_frame as wrench_to_body;
 use rodyn::spatial::Force;
 use rodyn::{algorithms as alg, batch, Data, Model};
 
@@ -59,10 +55,7 @@ impl ExtForces {
                 values[k]
             )));
         }
-        let forces = values
-            .chunks_exact(6)
-            .map(|w| Force::new(Vector3::new(w[3], w[4], w[5]), Vector3::new(w[0], w[1], w[2])))
-            .collect();
+        let forces = values.chunks_exact(6).map(force_from).collect();
         Ok(ExtForces { forces, n, per_state })
     }
 
@@ -212,32 +205,22 @@ pub fn wrench_at_frame<'py>(
             values[k]
         )));
     }
-    let wrench = Force::new(
-        Vector3::new(values[3], values[4], values[5]),
-        Vector3::new(values[0], values[1], values[2]),
-    );
+    let wrench = force_from(values);
     let q = q.values();
-    let per_state = |kd: &mut KinematicsData, k: usize, out: &mut [f64]| {
+    crate::kinematics::run(py, model, count, &[n, 6], |kd, k, out| {
         out.fill(0.0);
         if let Some((b, force)) = wrench_to_body(model, kd, &q[k * n..(k + 1) * n], f, &wrench, conv) {
-            out[6 * b..6 * b + 6].copy_from_slice(&[force.f.x, force.f.y, force.f.z, force.n.x, force.n.y, force.n.z]);
+            out[6 * b..6 * b + 6].copy_from_slice(&linear_first(&force));
         }
-    };
-    let size = 6 * n;
-    let mut values = vec![0.0; size * count.unwrap_or(1)];
-    match count {
-        None => per_state(&mut KinematicsData::new(model), 0, &mut values),
-        Some(_) if size == 0 => {}
-        Some(_) => py.detach(|| {
-            threads::install(|| {
-                values
-                    .par_chunks_mut(size)
-                    .enumerate()
-                    .for_each_init(|| KinematicsData::new(model), |kd, (k, out)| per_state(kd, k, out))
-            })
-        }),
-    }
-    let mut full: Vec<usize> = count.into_iter().collect();
-    full.extend_from_slice(&[n, 6]);
-    Ok(PyArray1::from_vec(py, values).reshape(IxDyn(&full))?.into_any())
+    })
+}
+
+/// ``[fx, fy, fz, mx, my, mz]`` (Pinocchio's layout, linear first) as a force.
+fn force_from(w: &[f64]) -> Force {
+    Force::new(Vector3::new(w[3], w[4], w[5]), Vector3::new(w[0], w[1], w[2]))
+}
+
+/// A force as ``[fx, fy, fz, mx, my, mz]``.
+fn linear_first(f: &Force) -> [f64; 6] {
+    [f.f.x, f.f.y, f.f.z, f.n.x, f.n.y, f.n.z]
 }

@@ -4,7 +4,7 @@
 //! Inputs are read and checked like `dynamics.rs` ([`read`], [`check_states`], GIL held); a
 //! batch runs with the GIL released on rodyn's thread pool, one `KinematicsData` per thread.
 
-use crate::arrays::{check_states, read};
+use crate::arrays::{check_states, read, Input};
 use crate::errors::value_error;
 use crate::model::PyModel;
 use crate::threads;
@@ -91,7 +91,7 @@ fn six_by_n(m: &nalgebra::DMatrix<f64>, out: &mut [f64]) {
 /// Runs `per_state(kd, k, result)` for every state k (one state: `count` None) into a new array
 /// of shape `shape` (a leading N for a batch), `size` values per state; a batch with the GIL
 /// released, in parallel.
-fn run<'py, F>(
+pub(crate) fn run<'py, F>(
     py: Python<'py>,
     model: &Model,
     count: Option<usize>,
@@ -119,6 +119,43 @@ where
         }),
     }
     Ok(PyArray1::from_vec(py, values).reshape(IxDyn(&full))?.into_any())
+}
+
+/// A frame function's common part: `frame` and `convention` resolved, the K state arrays read and
+/// checked (`inputs`: array and argument name), then `per_state(model, kd, f, c, state, out)` for every
+/// state through [`run`], `state[i]` being input i's n values of that state.
+fn frame_states<'py, const K: usize, F>(
+    model: &Bound<'py, PyModel>,
+    frame: &FrameRef,
+    convention: &str,
+    inputs: [(&Bound<'py, PyAny>, &str); K],
+    shape: &[usize],
+    per_state: F,
+) -> PyResult<Bound<'py, PyAny>>
+where
+    F: Fn(&Model, &mut KinematicsData, usize, FrameConvention, [&[f64]; K], &mut [f64]) + Sync,
+{
+    let m = &model.get().model;
+    let c = self::convention(convention)?;
+    let f = frame_index(m, frame)?;
+    let read_in = inputs
+        .iter()
+        .map(|(a, name)| read(a, name, true))
+        .collect::<PyResult<Vec<_>>>()?;
+    let named: Vec<(&str, &Input)> = inputs.iter().map(|(_, name)| *name).zip(&read_in).collect();
+    let count = check_states(m.nv(), &named)?;
+    let values: Vec<&[f64]> = read_in.iter().map(|a| a.values()).collect();
+    let n = m.nv();
+    run(model.py(), m, count, shape, |kd, k, out| {
+        per_state(
+            m,
+            kd,
+            f,
+            c,
+            std::array::from_fn(|i| &values[i][k * n..(k + 1) * n]),
+            out,
+        )
+    })
 }
 
 /// The model's frames (URDF links and joints, DH links and ``tool``; Pinocchio's frames for a
@@ -201,15 +238,15 @@ pub fn frame_jacobian<'py>(
     frame: FrameRef,
     convention: &str,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let m = &model.get().model;
-    let c = self::convention(convention)?;
-    let f = frame_index(m, &frame)?;
-    let q = read(q, "q", true)?;
-    let count = check_states(m.nv(), &[("q", &q)])?;
-    let (q, n) = (q.values(), m.nv());
-    run(model.py(), m, count, &[6, n], |kd, k, out| {
-        six_by_n(kin::frame_jacobian(m, kd, &q[k * n..(k + 1) * n], f, c), out)
-    })
+    let n = model.get().model.nv();
+    frame_states(
+        model,
+        &frame,
+        convention,
+        [(q, "q")],
+        &[6, n],
+        |m, kd, f, c, [q], out| six_by_n(kin::frame_jacobian(m, kd, q, f, c), out),
+    )
 }
 
 /// The time derivative dJ/dt(q, qd) of ``frame``'s Jacobian in ``convention`` (see
@@ -225,20 +262,19 @@ pub fn frame_jacobian_dot<'py>(
     frame: FrameRef,
     convention: &str,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let m = &model.get().model;
-    let c = self::convention(convention)?;
-    let f = frame_index(m, &frame)?;
-    let (q, qd) = (read(q, "q", true)?, read(qd, "qd", true)?);
-    let count = check_states(m.nv(), &[("q", &q), ("qd", &qd)])?;
-    let (q, qd, n) = (q.values(), qd.values(), m.nv());
-    run(model.py(), m, count, &[6, n], |kd, k, out| {
-        let s = k * n..(k + 1) * n;
-        six_by_n(kin::frame_jacobian_dot(m, kd, &q[s.clone()], &qd[s], f, c).1, out)
-    })
+    let n = model.get().model.nv();
+    frame_states(
+        model,
+        &frame,
+        convention,
+        [(q, "q"), (qd, "qd")],
+        &[6, n],
+        |m, kd, f, c, [q, qd], out| six_by_n(kin::frame_jacobian_dot(m, kd, q, qd, f, c).1, out),
+    )
 }
 
 /// A motion as ``[vx, vy, vz, wx, wy, wz]`` (linear first, like the Jacobian's rows).
-fn linear_first(m: &rodyn::spatial::Motion, out: &mut [f64]) {
+pub(crate) fn linear_first(m: &rodyn::spatial::Motion, out: &mut [f64]) {
     out.copy_from_slice(&[m.v.x, m.v.y, m.v.z, m.w.x, m.w.y, m.w.z]);
 }
 
@@ -255,16 +291,14 @@ pub fn frame_velocity<'py>(
     frame: FrameRef,
     convention: &str,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let m = &model.get().model;
-    let c = self::convention(convention)?;
-    let f = frame_index(m, &frame)?;
-    let (q, qd) = (read(q, "q", true)?, read(qd, "qd", true)?);
-    let count = check_states(m.nv(), &[("q", &q), ("qd", &qd)])?;
-    let (q, qd, n) = (q.values(), qd.values(), m.nv());
-    run(model.py(), m, count, &[6], |kd, k, out| {
-        let s = k * n..(k + 1) * n;
-        linear_first(&kin::frame_velocity(m, kd, &q[s.clone()], &qd[s], f, c), out)
-    })
+    frame_states(
+        model,
+        &frame,
+        convention,
+        [(q, "q"), (qd, "qd")],
+        &[6],
+        |m, kd, f, c, [q, qd], out| linear_first(&kin::frame_velocity(m, kd, q, qd, f, c), out),
+    )
 }
 
 /// The classical acceleration of ``frame`` at (q, qd, qdd) in ``convention``: ``[ax, ay, az,
@@ -282,17 +316,13 @@ pub fn frame_acceleration<'py>(
     frame: FrameRef,
     convention: &str,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let m = &model.get().model;
-    let c = self::convention(convention)?;
-    let f = frame_index(m, &frame)?;
-    let (q, qd, qdd) = (read(q, "q", true)?, read(qd, "qd", true)?, read(qdd, "qdd", true)?);
-    let count = check_states(m.nv(), &[("q", &q), ("qd", &qd), ("qdd", &qdd)])?;
-    let (q, qd, qdd, n) = (q.values(), qd.values(), qdd.values(), m.nv());
-    run(model.py(), m, count, &[6], |kd, k, out| {
-        let s = k * n..(k + 1) * n;
-        linear_first(
-            &kin::frame_acceleration(m, kd, &q[s.clone()], &qd[s.clone()], &qdd[s], f, c),
-            out,
-        )
-    })
+    let inputs = [(q, "q"), (qd, "qd"), (qdd, "qdd")];
+    frame_states(
+        model,
+        &frame,
+        convention,
+        inputs,
+        &[6],
+        |m, kd, f, c, [q, qd, qdd], out| linear_first(&kin::frame_acceleration(m, kd, q, qd, qdd, f, c), out),
+    )
 }

@@ -24,49 +24,14 @@ use rodyn::{Data, Frame, FrameKind, Inertia, Joint, JointType, Model, Transform}
 
 #[path = "support/random_tree.rs"]
 mod random_tree;
-use random_tree::{rotation, unit};
-
-fn random_placement(rng: &mut StdRng) -> Transform {
-    let rot = if rng.gen_bool(0.3) {
-        Matrix3::identity()
-    } else {
-        rotation(rng)
-    };
-    Transform::new(
-        rot,
-        Vector3::new(
-            rng.gen_range(-0.5..0.5),
-            rng.gen_range(-0.5..0.5),
-            rng.gen_range(-0.5..0.5),
-        ),
-    )
-}
+use random_tree::{random_joint, random_placement, random_vec, unit};
 
 /// A random tree of `n` joints with a few random frames (some on the base, some at a body
 /// origin, one sharing another's placement).
 fn random_model(rng: &mut StdRng, n: usize) -> Model {
     let mut joints = Vec::new();
     for i in 0..n {
-        let parent = if i == 0 || rng.gen_bool(0.2) {
-            None
-        } else {
-            Some(rng.gen_range(0..i))
-        };
-        let axis = match rng.gen_range(0..8) {
-            0 => Vector3::x(),
-            1 => -Vector3::x(),
-            2 => Vector3::y(),
-            3 => -Vector3::y(),
-            4 | 5 => Vector3::z(),
-            6 => -Vector3::z(),
-            _ => unit(rng),
-        };
-        let placement = random_placement(rng);
-        joints.push(if rng.gen_bool(0.75) {
-            Joint::revolute(format!("j{i}"), parent, placement, axis)
-        } else {
-            Joint::prismatic(format!("j{i}"), parent, placement, axis)
-        });
+        joints.push(random_joint(rng, i));
     }
     let bodies = (0..n)
         .map(|_| Inertia::new(rng.gen_range(0.1..3.0), unit(rng) * 0.1, Matrix3::identity() * 0.05))
@@ -96,10 +61,6 @@ fn random_model(rng: &mut StdRng, n: usize) -> Model {
         ));
     }
     model.with_frames(frames).unwrap()
-}
-
-fn random_vec(rng: &mut StdRng, n: usize, r: f64) -> Vec<f64> {
-    (0..n).map(|_| rng.gen_range(-r..r)).collect()
 }
 
 fn axpy(q: &[f64], t: f64, d: &[f64]) -> Vec<f64> {

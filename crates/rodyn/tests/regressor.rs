@@ -4,7 +4,7 @@
 //! structure of Y (zero where joint j does not carry body i), and the parameter round trip
 //! through a rebuilt model.
 
-use nalgebra::{DVector, Matrix3, Rotation3, Unit, Vector3};
+use nalgebra::{DVector, Vector3};
 use proptest::prelude::*;
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
@@ -16,28 +16,16 @@ const TOL: f64 = 1e-10;
 
 #[path = "support/random_tree.rs"]
 mod random_tree;
-use random_tree::unit;
+use random_tree::random_joint;
 
-fn random_inertia(rng: &mut StdRng) -> Inertia {
+/// A body: massless 15 % of the time (Y π = rnea needs no positive definite M), else
+/// [`random_tree::random_inertia`].
+fn random_body(rng: &mut StdRng) -> Inertia {
     if rng.gen_bool(0.15) {
         return Inertia::zero();
     }
     let mass = rng.gen_range(0.1..5.0);
-    let com = Vector3::new(
-        rng.gen_range(-0.3..0.3),
-        rng.gen_range(-0.3..0.3),
-        rng.gen_range(-0.3..0.3),
-    );
-    let mut i = Matrix3::identity() * (0.01 * mass);
-    for _ in 0..3 {
-        let r = Vector3::new(
-            rng.gen_range(-0.2..0.2),
-            rng.gen_range(-0.2..0.2),
-            rng.gen_range(-0.2..0.2),
-        );
-        i += (Matrix3::identity() * r.norm_squared() - r * r.transpose()) * (mass / 3.0);
-    }
-    Inertia::new(mass, com, i)
+    random_tree::random_inertia(rng, mass)
 }
 
 /// A random tree of `n` joints (parents anywhere before the joint: not always depth-first).
@@ -45,32 +33,8 @@ fn random_model(rng: &mut StdRng, n: usize) -> Model {
     let mut joints = Vec::new();
     let mut bodies = Vec::new();
     for i in 0..n {
-        let parent = if i == 0 || rng.gen_bool(0.2) {
-            None
-        } else {
-            Some(rng.gen_range(0..i))
-        };
-        let axis = match rng.gen_range(0..7) {
-            0 => Vector3::x(),
-            1 => -Vector3::y(),
-            2 => Vector3::y(),
-            3 | 4 => Vector3::z(),
-            5 => -Vector3::z(),
-            _ => unit(rng) * rng.gen_range(0.5..2.0),
-        };
-        let rot = *Rotation3::from_axis_angle(&Unit::new_normalize(unit(rng)), rng.gen_range(-3.2..3.2)).matrix();
-        let trans = Vector3::new(
-            rng.gen_range(-0.5..0.5),
-            rng.gen_range(-0.5..0.5),
-            rng.gen_range(-0.5..0.5),
-        );
-        let placement = Transform::new(rot, trans);
-        joints.push(if rng.gen_bool(0.75) {
-            Joint::revolute(format!("j{i}"), parent, placement, axis)
-        } else {
-            Joint::prismatic(format!("j{i}"), parent, placement, axis)
-        });
-        bodies.push(random_inertia(rng));
+        joints.push(random_joint(rng, i));
+        bodies.push(random_body(rng));
     }
     let gravity = Vector3::new(
         rng.gen_range(-3.0..3.0),
@@ -137,7 +101,7 @@ proptest! {
     fn y_is_the_same_for_other_parameters(seed in any::<u64>(), n in 1usize..9) {
         let mut rng = StdRng::seed_from_u64(seed);
         let model = random_model(&mut rng, n);
-        let other_bodies: Vec<f64> = (0..n).flat_map(|_| random_inertia(&mut rng).parameters()).collect();
+        let other_bodies: Vec<f64> = (0..n).flat_map(|_| random_body(&mut rng).parameters()).collect();
         let other = model.with_parameters(&other_bodies).unwrap();
         prop_assert!((DVector::from_vec(other.parameters()) - DVector::from_vec(other_bodies.clone())).amax() < 1e-12);
         let (mut d1, mut d2) = (Data::new(&model), Data::new(&other));
@@ -215,7 +179,7 @@ fn conversions_round_trip_on_random_bodies() {
     use rodyn::parameters::*;
     let mut rng = StdRng::seed_from_u64(11);
     for _ in 0..200 {
-        let b = random_inertia(&mut rng);
+        let b = random_body(&mut rng);
         let pi = b.parameters();
         let j = pseudo_inertia_from_parameters(&pi);
         assert!((j - b.pseudo_inertia()).amax() < 1e-14);

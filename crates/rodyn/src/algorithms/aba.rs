@@ -109,9 +109,7 @@ fn aba_pass(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], tau: &[f64], 
         ia[i] = j.inertia.to_articulated();
         pa[i] = vi.cross_force(&j.inertia.mul_motion(&vi));
         if let Some(fext) = fext {
-            // Into the canonical body frame (axes Q of the model's body frame).
-            let (fe, qf) = (&fext[k], &j.frame);
-            pa[i] -= Force::new(qf.tr_mul(&fe.n), qf.tr_mul(&fe.f));
+            pa[i] -= j.force_from_model_frame(&fext[k]);
         }
         x[i] = xi;
         v[i] = vi;

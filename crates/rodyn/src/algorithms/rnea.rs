@@ -115,9 +115,7 @@ pub(crate) fn rnea_pass<const VEL: bool, const ACC: bool, const OUT: u8>(
             inertia.mul_motion(&ai)
         };
         if let Some(fext) = fext {
-            let fe = &fext[k];
-            let qf = &j.frame;
-            fi -= Force::new(qf.tr_mul(&fe.n), qf.tr_mul(&fe.f));
+            fi -= j.force_from_model_frame(&fext[k]);
         }
         x[i] = xi;
         a[i] = ai;

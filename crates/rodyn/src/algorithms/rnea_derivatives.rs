@@ -266,8 +266,7 @@ pub(crate) fn forward_pass(
         let mut fi = yi.mul_motion(&ai) + vi.cross_force(&mom);
         if let Some(fext) = fext {
             // Model body frame → canonical body frame (Qᵀ) → base frame.
-            let (fe, qf) = (&fext[k], &j.frame);
-            fi -= oxi.act_force(&Force::new(qf.tr_mul(&fe.n), qf.tr_mul(&fe.f)));
+            fi -= oxi.act_force(&j.force_from_model_frame(&fext[k]));
         }
         bc[i] = coriolis_block(&yi, &vi, &mom);
         ox[i] = oxi;

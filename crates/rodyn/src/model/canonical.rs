@@ -38,6 +38,15 @@ pub(crate) struct CanonicalJoint {
     pub frame: Matrix3<f64>,
 }
 
+impl CanonicalJoint {
+    /// A spatial force given in the model's body frame (an external force on the body), in the
+    /// canonical body frame: rotated by Qᵀ (same origin).
+    #[inline(always)]
+    pub(crate) fn force_from_model_frame(&self, f: &Force) -> Force {
+        Force::new(self.frame.tr_mul(&f.n), self.frame.tr_mul(&f.f))
+    }
+}
+
 /// Everything the O(n) algorithms read from the robot: the canonical joints and the tree's
 /// sparsity, per slot.
 #[derive(Clone, Debug)]

@@ -1,5 +1,5 @@
 //! Random kinematic trees for the property tests (`algorithms_consistency`, `derivatives_consistency`,
-//! and the axis helpers of `kinematics`): random parents, placements, axis-aligned and oblique axes,
+//! `regressor`, and the joints of `kinematics`): random parents, placements, axis-aligned and oblique axes,
 //! revolute and prismatic joints, random inertias incl. massless links where M stays positive definite.
 //! Included with `#[path = "support/random_tree.rs"] mod random_tree;`.
 #![allow(dead_code)]
@@ -7,7 +7,7 @@
 use nalgebra::{Matrix3, Rotation3, Unit, Vector3};
 use rand::rngs::StdRng;
 use rand::Rng;
-use rodyn::{Inertia, Joint, JointType, Model, Transform};
+use rodyn::{Inertia, Joint, Model, Transform};
 
 pub fn unit(rng: &mut StdRng) -> Vector3<f64> {
     loop {
@@ -48,45 +48,53 @@ pub fn random_inertia(rng: &mut StdRng, mass: f64) -> Inertia {
     Inertia::new(mass, com, i)
 }
 
-/// A random tree of `n` joints. Leaves always carry mass, so M is positive definite.
+/// A joint placement: identity rotation 30 % of the time, else a random one; translation in ±0.5 m.
+pub fn random_placement(rng: &mut StdRng) -> Transform {
+    let rot = if rng.gen_bool(0.3) {
+        Matrix3::identity()
+    } else {
+        rotation(rng)
+    };
+    let trans = Vector3::new(
+        rng.gen_range(-0.5..0.5),
+        rng.gen_range(-0.5..0.5),
+        rng.gen_range(-0.5..0.5),
+    );
+    Transform::new(rot, trans)
+}
+
+/// Joint `i` of a random tree: a root 20 % of the time, else a child of any earlier joint (so the
+/// order is not always depth-first); axis ±x, ±y, ±z or oblique (not normalised); revolute 75 %
+/// of the time, else prismatic.
+pub fn random_joint(rng: &mut StdRng, i: usize) -> Joint {
+    let parent = if i == 0 || rng.gen_bool(0.2) {
+        None
+    } else {
+        Some(rng.gen_range(0..i))
+    };
+    let axis = match rng.gen_range(0..8) {
+        0 => Vector3::x(),
+        1 => -Vector3::x(),
+        2 => Vector3::y(),
+        3 => -Vector3::y(),
+        4 | 5 => Vector3::z(),
+        6 => -Vector3::z(),
+        _ => unit(rng) * rng.gen_range(0.5..2.0), // oblique, not normalised
+    };
+    let placement = random_placement(rng);
+    if rng.gen_bool(0.75) {
+        Joint::revolute(format!("j{i}"), parent, placement, axis)
+    } else {
+        Joint::prismatic(format!("j{i}"), parent, placement, axis)
+    }
+}
+
+/// A random tree of `n` joints ([`random_joint`]). Leaves always carry mass, so M is positive definite.
 pub fn random_model(rng: &mut StdRng, n: usize) -> Model {
     let mut joints = Vec::new();
     let mut bodies = Vec::new();
     for i in 0..n {
-        let parent = if i == 0 || rng.gen_bool(0.2) {
-            None
-        } else {
-            Some(rng.gen_range(0..i))
-        };
-        let axis = match rng.gen_range(0..8) {
-            0 => Vector3::x(),
-            1 => -Vector3::x(),
-            2 => Vector3::y(),
-            3 => -Vector3::y(),
-            4 | 5 => Vector3::z(),
-            6 => -Vector3::z(),
-            _ => unit(rng) * rng.gen_range(0.5..2.0), // oblique, not normalised
-        };
-        let rot = if rng.gen_bool(0.3) {
-            Matrix3::identity()
-        } else {
-            rotation(rng)
-        };
-        let trans = Vector3::new(
-            rng.gen_range(-0.5..0.5),
-            rng.gen_range(-0.5..0.5),
-            rng.gen_range(-0.5..0.5),
-        );
-        let kind = if rng.gen_bool(0.75) {
-            JointType::Revolute
-        } else {
-            JointType::Prismatic
-        };
-        let placement = Transform::new(rot, trans);
-        joints.push(match kind {
-            JointType::Revolute => Joint::revolute(format!("j{i}"), parent, placement, axis),
-            JointType::Prismatic => Joint::prismatic(format!("j{i}"), parent, placement, axis),
-        });
+        joints.push(random_joint(rng, i));
         let mass = if rng.gen_bool(0.2) {
             0.0
         } else {
