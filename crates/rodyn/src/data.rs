@@ -8,7 +8,9 @@
 
 use crate::algorithms::DerivativeBuffers;
 use crate::model::{Model, ModelTag};
-use crate::spatial::{ArticulatedInertia, CompositeInertia, CoriolisBlock, Force, Motion, SpatialInertia, Transform};
+use crate::spatial::{
+    ArticulatedInertia, CompositeInertia, CoriolisBlock, Force, Motion, PairForce, SpatialInertia, Transform,
+};
 use nalgebra::{DMatrix, DVector};
 
 /// Preallocated outputs and per-body buffers of the dynamics algorithms, for one [`Model`].
@@ -60,7 +62,7 @@ pub struct Data {
     /// Body forces (body frame), per slot.
     pub(crate) f: Vec<Force>,
     /// CRBA: the force columns I^c_k S_k of the mass matrix, per slot, in the current frame.
-    pub(crate) ic_s: Vec<Force>,
+    pub(crate) ic_s: Vec<PairForce>,
     /// CRBA: S_rᵀ I^c_r S_r − S_rᵀ I_r S_r of the root bodies r, per slot.
     pub(crate) m_root: Vec<f64>,
     /// Composite rigid-body inertias I^c, per slot.
@@ -111,7 +113,7 @@ impl Data {
             regressor: DMatrix::from_vec(n, 10 * n, vec![0.0; 10 * n * n]),
             nv: n,
             model: ModelTag::of(model),
-            ic_s: vec![Force::zero(); slots],
+            ic_s: vec![PairForce::default(); slots],
             m_root: vec![0.0; slots],
             sin: vec![0.0; n],
             cos: vec![0.0; n],

@@ -23,10 +23,11 @@
 //! harmonics of q_i for a revolute joint and a quadratic in q_i for a prismatic one
 //! (`model::canonical::LeafTerms`).
 
-use super::jcalc::{pose_in_parent, s_motion, s_tr_mul};
+use super::jcalc::{s_motion, s_tr_mul};
 use super::sincos::sin_cos_all;
 use crate::data::Data;
-use crate::model::Model;
+use crate::model::{JointType, Model};
+use crate::spatial::{ElementaryAt, PairForce, X2};
 use nalgebra::DMatrix;
 use std::ops::Range;
 
@@ -65,7 +66,7 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
         let yi = if leaf || p == 0 { &tree.composite[i] } else { &ic[i] };
         let fi = yi.times_s(ji.kind);
         let mii = s_tr_mul(ji.kind, &fi);
-        cols[i] = fi;
+        cols[i] = fi.into();
         if p == 0 {
             // (M does not depend on the coordinates of the root joints.)
             ms[(i - 1) * n + i - 1] = if leaf { mii } else { mii + m_root[i] };
@@ -83,7 +84,7 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
             // A leaf whose parent is not a root body: its column and inertia in frame p as
             // functions of q_i, prepared with the model.
             let (y, f) = leaf_terms.at(ji.kind, q[i - 1], sin[i - 1], cos[i - 1]);
-            cols[i] = f;
+            cols[i] = f.into();
             col_p[i - 1] = s_tr_mul(jp.kind, &f);
             row_p[(i - 1 - p) * n] = col_p[i - 1];
             if first {
@@ -93,22 +94,26 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
             }
             continue;
         }
-        let xi = pose_in_parent(ji, q[i - 1], sin[i - 1], cos[i - 1]);
+        let step = &tree.crba_steps[i];
         if jp.parent == 0 {
             // p is a root body: its column is not carried further, so with u = ^iX_p S_p (S_p
             // in frame i), M_pk = S_pᵀ ^pX_i* F_k = uᵀ F_k, and of I^c_p only S_pᵀ I^c_p S_p is
             // needed, which gets S_pᵀ (^pX_i* I^c_i ^iX_p) S_p = uᵀ I^c_i u.
+            let xi = step.to_transform(ji.kind, q[i - 1], sin[i - 1], cos[i - 1]);
             let u = xi.act_inv_motion(&s_motion(jp.kind));
+            // uᵀ F on the lane pairs (n_x, f_x), (n_y, f_y), (n_z, f_z).
+            let (ux, uy, uz) = (X2([u.w.x, u.v.x]), X2([u.w.y, u.v.y]), X2([u.w.z, u.v.z]));
+            let dot = |f: &PairForce| (f.x * ux + f.y * uy + f.z * uz).sum();
             match tree.subtree_run(i) {
                 Some(run) => {
                     let (col, row) = entries(col_p, row_p, n, p, &run);
                     for ((c, r), f) in col.iter_mut().zip(row).zip(&cols[run]) {
-                        (*c, *r) = (u.dot(f), u.dot(f));
+                        (*c, *r) = (dot(f), dot(f));
                     }
                 }
                 None => {
                     for &k in tree.subtree(i) {
-                        col_p[k - 1] = u.dot(&cols[k]);
+                        col_p[k - 1] = dot(&cols[k]);
                         row_p[(k - 1 - p) * n] = col_p[k - 1];
                     }
                 }
@@ -120,23 +125,27 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
                 m_root[p] += e;
             }
         } else {
+            let xi = step.at(ji.kind, q[i - 1], sin[i - 1], cos[i - 1]);
             match tree.subtree_run(i) {
                 Some(run) => {
                     let (col, row) = entries(col_p, row_p, n, p, &run);
-                    for ((c, r), f) in col.iter_mut().zip(row).zip(&mut cols[run]) {
-                        *f = xi.act_force(f);
-                        (*c, *r) = (s_tr_mul(jp.kind, f), s_tr_mul(jp.kind, f));
+                    let cols = &mut cols[run];
+                    match (xi.is_prismatic(), xi.has_pre()) {
+                        (false, false) => carry::<false, false>(&xi, jp.kind, cols, col, row),
+                        (false, true) => carry::<false, true>(&xi, jp.kind, cols, col, row),
+                        (true, false) => carry::<true, false>(&xi, jp.kind, cols, col, row),
+                        (true, true) => carry::<true, true>(&xi, jp.kind, cols, col, row),
                     }
                 }
                 None => {
                     for &k in tree.subtree(i) {
-                        cols[k] = xi.act_force(&cols[k]);
-                        col_p[k - 1] = s_tr_mul(jp.kind, &cols[k]);
+                        cols[k] = xi.force(&cols[k]);
+                        col_p[k - 1] = along(jp.kind, &cols[k]);
                         row_p[(k - 1 - p) * n] = col_p[k - 1];
                     }
                 }
             }
-            let y = yi.transformed(&xi);
+            let y = xi.inertia(yi);
             if first {
                 ic[p] = tree.composite[p] + y;
             } else {
@@ -145,6 +154,37 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
         }
     }
     m
+}
+
+/// The force columns of a subtree carried one frame towards the base, F_k ← ^λX_i* F_k, and
+/// their entries of M with the joint λ, S_λᵀ F_k, into `col` and `row`.
+#[inline(always)]
+fn carry<'m, const PRISMATIC: bool, const PRE: bool>(
+    xi: &ElementaryAt,
+    parent_kind: JointType,
+    cols: &mut [PairForce],
+    col: &mut [f64],
+    row: impl Iterator<Item = &'m mut f64>,
+) {
+    // S_λᵀ F = n_z or f_z, the lanes of (n_z, f_z) weighted (1, 0) or (0, 1): no branch per column.
+    let w = match parent_kind {
+        JointType::Revolute => X2([1.0, 0.0]),
+        JointType::Prismatic => X2([0.0, 1.0]),
+    };
+    for ((c, r), f) in col.iter_mut().zip(row).zip(cols) {
+        *f = xi.force_as::<PRISMATIC, PRE>(f);
+        let along = (f.z * w).sum();
+        (*c, *r) = (along, along);
+    }
+}
+
+/// S_λᵀ F: n_z (revolute) or f_z (prismatic).
+#[inline(always)]
+fn along(kind: JointType, f: &PairForce) -> f64 {
+    match kind {
+        JointType::Revolute => f.z.0[0],
+        JointType::Prismatic => f.z.0[1],
+    }
 }
 
 /// The entries M_{k−1, p−1} (column p − 1, contiguous) and M_{p−1, k−1} (row p − 1, stride n)

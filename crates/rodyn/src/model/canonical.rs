@@ -20,7 +20,7 @@
 
 use super::{Joint, JointType};
 use crate::inertia::Inertia;
-use crate::spatial::{CompositeInertia, Force, SpatialInertia, Transform};
+use crate::spatial::{CompositeInertia, ElementaryTransform, Force, SpatialInertia, Transform, ZScrew};
 use nalgebra::{Matrix3, Vector3};
 
 /// A joint in canonical form (see the module documentation).
@@ -71,8 +71,13 @@ pub(crate) struct CanonicalTree {
     /// Per slot: for a leaf body whose parent is not a root body, its inertia and its CRBA
     /// column in the parent's frame as functions of the joint coordinate (see [`LeafTerms`]).
     pub leaf_terms: Vec<Option<LeafTerms>>,
-    /// Per slot: the body inertia (`joints[k].inertia`) in the CRBA's lane-pair layout.
+    /// Per slot: the body inertia in the CRBA's frame of the body (see `crba_steps`).
     pub composite: Vec<CompositeInertia>,
+    /// Per slot: ^λT_i at q = 0 between the CRBA's body frames, as elementary factors. The
+    /// CRBA's frame of body i is its canonical frame turned about and shifted along its z axis
+    /// (so S_i is unchanged) such that the transform to the child with the largest subtree has
+    /// no leading z screw: T(a, b, 0) · Rx(α) · Rz(θ) — a Denavit–Hartenberg-like chain.
+    pub crba_steps: Vec<ElementaryTransform>,
 }
 
 /// A leaf body's inertia ^λX_i* I_i ^iX_λ and column ^λX_i* I_i S_i in its parent's frame λ,
@@ -325,17 +330,25 @@ impl CanonicalTree {
             first_backward[k] = !seen[p];
             seen[p] = true;
         }
+        let (crba_steps, crba_inertia) = crba_frames(&slots, &size);
         // A leaf whose parent is not a root body (root bodies' children take another path).
         let leaf_terms = (0..count)
             .map(|k| {
                 let leaf = k > 0 && size[k] == 1 && slots[k].parent != 0 && slots[slots[k].parent].parent != 0;
-                leaf.then(|| LeafTerms::new(&slots[k]))
+                leaf.then(|| {
+                    LeafTerms::new(&CanonicalJoint {
+                        placement: crba_steps[k].to_transform(slots[k].kind, 0.0, 0.0, 1.0),
+                        inertia: crba_inertia[k],
+                        ..slots[k]
+                    })
+                })
             })
             .collect();
-        let composite = slots.iter().map(|j| CompositeInertia::from(&j.inertia)).collect();
+        let composite = crba_inertia.iter().map(CompositeInertia::from).collect();
         CanonicalTree {
             leaf_terms,
             composite,
+            crba_steps,
             joints: slots,
             subtree,
             subtree_range,
@@ -343,6 +356,45 @@ impl CanonicalTree {
             first_backward,
         }
     }
+}
+
+/// The CRBA's body frames (see [`CanonicalTree::crba_steps`]): per slot, the transform from the
+/// parent's frame as elementary factors and the body inertia in the body's frame.
+fn crba_frames(slots: &[CanonicalJoint], size: &[usize]) -> (Vec<ElementaryTransform>, Vec<SpatialInertia>) {
+    let count = slots.len();
+    let mut children = vec![Vec::new(); count];
+    for k in 1..count {
+        children[slots[k].parent].push(k);
+    }
+    // The frame of body k is its canonical frame · offset[k].
+    let mut offset = vec![ZScrew::IDENTITY; count];
+    let mut steps = vec![ElementaryTransform::decompose(&Transform::identity()).1; count];
+    // Children come after their parents: a backward sweep meets a body after all its children.
+    for p in (0..count).rev() {
+        let Some(&main) = children[p].iter().max_by_key(|&&k| (size[k], std::cmp::Reverse(k))) else {
+            continue;
+        };
+        let (pre, rest) = ElementaryTransform::decompose(&slots[main].placement.compose(&offset[main].to_transform()));
+        // The base's frame stays the model's.
+        if p == 0 {
+            steps[main] = rest.with_pre(pre);
+        } else {
+            offset[p] = pre;
+            steps[main] = rest;
+        }
+        let from_p = offset[p].to_transform().inverse();
+        for &k in children[p].iter().filter(|&&k| k != main) {
+            let x = from_p.compose(&slots[k].placement).compose(&offset[k].to_transform());
+            let (pre, rest) = ElementaryTransform::decompose(&x);
+            steps[k] = rest.with_pre(pre);
+        }
+    }
+    let inertia = slots
+        .iter()
+        .zip(&offset)
+        .map(|(j, o)| j.inertia.transformed(&o.to_transform().inverse()))
+        .collect();
+    (steps, inertia)
 }
 
 #[cfg(test)]

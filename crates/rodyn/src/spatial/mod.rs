@@ -19,8 +19,10 @@
 mod articulated;
 mod composite;
 mod coriolis_block;
+mod elementary;
 mod force;
 mod inertia;
+mod lanes;
 mod motion;
 #[cfg(test)]
 mod tests;
@@ -29,7 +31,9 @@ mod transform;
 pub(crate) use articulated::ArticulatedInertia;
 pub(crate) use composite::CompositeInertia;
 pub(crate) use coriolis_block::CoriolisBlock;
+pub(crate) use elementary::{ElementaryAt, ElementaryTransform, ZScrew};
 pub use force::Force;
 pub use inertia::SpatialInertia;
+pub(crate) use lanes::{PairForce, X2};
 pub use motion::Motion;
 pub use transform::Transform;
