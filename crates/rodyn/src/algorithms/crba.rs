@@ -15,12 +15,18 @@
 //! (^iX_λ S_λ)ᵀ F. M is written in full (both triangles); entries of joints on different branches
 //! are zero.
 //!
-//! Speed: one backward pass (^λX_i is formed where it is used); I^c_λ starts as the first
-//! child's contribution plus I_λ instead of a copy; the composite inertias are kept in lane
-//! pairs (`spatial::CompositeInertia`), whose transform runs on
-//! 128-bit registers with aligned pair loads and stores; a leaf body (whose parent is not a
-//! root body) takes ^λX_i* I_i ^iX_λ and ^λX_i* I_i S_i from terms prepared with the model,
-//! harmonics of q_i for a revolute joint and a quadratic in q_i for a prismatic one
+//! Speed: one backward pass; I^c_λ starts as the first child's contribution plus I_λ instead
+//! of a copy. The CRBA works in its own body frames (`model::canonical::CanonicalTree::crba_steps`):
+//! each canonical frame turned about and shifted along its joint axis so that ^λT_i =
+//! T(a, b, 0) · Rx(α) · Rz(θ + q) (· Tz(q) for a prismatic joint), with a leading z screw only
+//! towards a second child — Denavit–Hartenberg-like, without the common normal's ill
+//! conditioning — so a composite inertia changes frame in four elementary steps
+//! (`spatial::CompositeInertia`) and a force column in a few lane-pair operations: the columns
+//! are stored as (n_x, f_x), (n_y, f_y), (n_z, f_z) pairs (`spatial::PairForce`), so each
+//! rotation turns moment and force together on 128-bit registers, and the loop over a subtree's
+//! columns is specialised per joint kind and screw (no branch per column). A leaf body (whose
+//! parent is not a root body) takes ^λX_i* I_i ^iX_λ and ^λX_i* I_i S_i from terms prepared with
+//! the model, harmonics of q_i for a revolute joint and a quadratic in q_i for a prismatic one
 //! (`model::canonical::LeafTerms`).
 
 use super::jcalc::{s_motion, s_tr_mul};
@@ -99,8 +105,9 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
             // p is a root body: its column is not carried further, so with u = ^iX_p S_p (S_p
             // in frame i), M_pk = S_pᵀ ^pX_i* F_k = uᵀ F_k, and of I^c_p only S_pᵀ I^c_p S_p is
             // needed, which gets S_pᵀ (^pX_i* I^c_i ^iX_p) S_p = uᵀ I^c_i u.
-            let xi = step.to_transform(ji.kind, q[i - 1], sin[i - 1], cos[i - 1]);
-            let u = xi.act_inv_motion(&s_motion(jp.kind));
+            let u = step
+                .at(ji.kind, q[i - 1], sin[i - 1], cos[i - 1])
+                .inv_motion(&s_motion(jp.kind));
             // uᵀ F on the lane pairs (n_x, f_x), (n_y, f_y), (n_z, f_z).
             let (ux, uy, uz) = (X2([u.w.x, u.v.x]), X2([u.w.y, u.v.y]), X2([u.w.z, u.v.z]));
             let dot = |f: &PairForce| (f.x * ux + f.y * uy + f.z * uz).sum();
@@ -118,7 +125,7 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
                     }
                 }
             }
-            let e = u.dot(&yi.to_spatial().mul_motion(&u));
+            let e = yi.quadratic(&u);
             if first {
                 m_root[p] = e;
             } else {

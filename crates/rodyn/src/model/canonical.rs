@@ -337,7 +337,7 @@ impl CanonicalTree {
                 let leaf = k > 0 && size[k] == 1 && slots[k].parent != 0 && slots[slots[k].parent].parent != 0;
                 leaf.then(|| {
                     LeafTerms::new(&CanonicalJoint {
-                        placement: crba_steps[k].to_transform(slots[k].kind, 0.0, 0.0, 1.0),
+                        placement: crba_steps[k].transform_at(slots[k].kind, 0.0, 0.0, 1.0),
                         inertia: crba_inertia[k],
                         ..slots[k]
                     })

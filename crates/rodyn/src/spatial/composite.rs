@@ -3,9 +3,9 @@
 //! or the x axis, a translation in the xy plane or along z — each a few multiplications, where a
 //! general rotation and translation costs about a hundred.
 
-use super::{Force, SpatialInertia};
+use super::{Force, Motion, SpatialInertia};
 use crate::model::JointType;
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Vector3;
 use std::ops::{Add, AddAssign, Mul};
 
 /// A rigid-body (or composite) spatial inertia, the same quantity as [`SpatialInertia`] (mass
@@ -54,12 +54,12 @@ pub(crate) fn double_angle(c: f64, s: f64) -> (f64, f64) {
 
 impl CompositeInertia {
     /// The same inertia as a [`SpatialInertia`].
-    #[inline(always)]
+    #[cfg(test)]
     pub(crate) fn to_spatial(self) -> SpatialInertia {
         SpatialInertia {
             mass: self.m,
             h: Vector3::new(self.hx, self.hy, self.hz),
-            i: Matrix3::new(
+            i: nalgebra::Matrix3::new(
                 self.ixx, self.ixy, self.ixz, self.ixy, self.iyy, self.iyz, self.ixz, self.iyz, self.izz,
             ),
         }
@@ -77,6 +77,20 @@ impl CompositeInertia {
             ),
             JointType::Prismatic => Force::new(Vector3::new(self.hy, -self.hx, 0.0), Vector3::new(0.0, 0.0, self.m)),
         }
+    }
+
+    /// uᵀ I u = ωᵀ I ω + 2 ω·(h × v) + m v·v for the motion u = (ω, v) (twice the kinetic
+    /// energy at velocity u).
+    #[inline(always)]
+    pub(crate) fn quadratic(&self, u: &Motion) -> f64 {
+        let (w, v) = (&u.w, &u.v);
+        let iw = Vector3::new(
+            self.ixx * w.x + self.ixy * w.y + self.ixz * w.z,
+            self.ixy * w.x + self.iyy * w.y + self.iyz * w.z,
+            self.ixz * w.x + self.iyz * w.y + self.izz * w.z,
+        );
+        let h = Vector3::new(self.hx, self.hy, self.hz);
+        w.dot(&iw) + 2.0 * w.dot(&h.cross(v)) + self.m * v.norm_squared()
     }
 
     // The elementary changes of frame: with `self` in frame B and ᴬT_B the named transform, the
@@ -216,6 +230,7 @@ impl Mul<f64> for CompositeInertia {
 mod tests {
     use super::*;
     use crate::spatial::Transform;
+    use nalgebra::Matrix3;
 
     /// A body with every entry of (m, h, I) distinct and non-zero.
     fn body() -> SpatialInertia {
@@ -268,6 +283,8 @@ mod tests {
                 "{kind:?}"
             );
         }
+        let u = Motion::new(Vector3::new(0.3, -0.8, 0.5), Vector3::new(-1.1, 0.4, 0.9));
+        assert!((c.quadratic(&u) - u.dot(&y.mul_motion(&u))).abs() < 1e-14);
         let sum = (c + c.translated_z(0.2) * 2.0).to_spatial();
         let shifted = y.transformed(&Transform::translation(0.0, 0.0, 0.2));
         assert!((sum.i - (y.i + shifted.i * 2.0)).norm() < 1e-14 && (sum.mass - 3.0 * y.mass).abs() < 1e-15);

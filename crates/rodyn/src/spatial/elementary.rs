@@ -4,7 +4,7 @@
 //! form that stays well conditioned for parallel and nearly parallel joint axes).
 
 use super::composite::double_angle;
-use super::{CompositeInertia, PairForce, Transform, X2};
+use super::{CompositeInertia, Motion, PairForce, Transform, X2};
 use crate::model::JointType;
 use nalgebra::{Matrix3, Vector3};
 
@@ -104,7 +104,7 @@ impl ElementaryTransform {
 
     /// The same transform, followed by the joint motion of `kind` at q (with its sine and
     /// cosine).
-    pub(crate) fn to_transform(&self, kind: JointType, q: f64, sin_q: f64, cos_q: f64) -> Transform {
+    pub(crate) fn transform_at(&self, kind: JointType, q: f64, sin_q: f64, cos_q: f64) -> Transform {
         let at = self.at(kind, q, sin_q, cos_q);
         let rest = Transform::new(
             rot_x(self.alpha[0], self.alpha[1]) * rot_z(at.c, at.s),
@@ -215,6 +215,29 @@ impl ElementaryAt<'_> {
         PairForce { x, y, z }
     }
 
+    /// A motion given in frame A, in frame B (ᴮX_A m): the inverse factors from the first.
+    pub(crate) fn inv_motion(&self, m: &Motion) -> Motion {
+        let x = self.x;
+        let (mut w, mut v) = (m.w, m.v);
+        // A translation r: v −= r × w; a rotation E: w, v ← Eᵀ w, Eᵀ v.
+        let turn_z = |u: &mut Vector3<f64>, c: f64, s: f64| (u.x, u.y) = (c * u.x + s * u.y, c * u.y - s * u.x);
+        let turn_x = |u: &mut Vector3<f64>, c: f64, s: f64| (u.y, u.z) = (c * u.y + s * u.z, c * u.z - s * u.y);
+        if let Some(p) = &x.pre {
+            turn_z(&mut w, p.c, p.s);
+            turn_z(&mut v, p.c, p.s);
+            v -= Vector3::new(0.0, 0.0, p.d).cross(&w);
+        }
+        v -= Vector3::new(x.a, x.b, 0.0).cross(&w);
+        turn_x(&mut w, x.alpha[0], x.alpha[1]);
+        turn_x(&mut v, x.alpha[0], x.alpha[1]);
+        turn_z(&mut w, self.c, self.s);
+        turn_z(&mut v, self.c, self.s);
+        if self.prismatic {
+            v -= Vector3::new(0.0, 0.0, self.tz).cross(&w);
+        }
+        Motion::new(w, v)
+    }
+
     /// Is the joint prismatic (a last factor Tz(q))?
     #[inline(always)]
     pub(crate) fn is_prismatic(&self) -> bool {
@@ -264,12 +287,12 @@ mod tests {
                         JointType::Revolute => x.then_rot_z(q.cos(), q.sin()),
                         JointType::Prismatic => x.then_trans_z(q),
                     };
-                    let got = with_pre.to_transform(kind, q, q.sin(), q.cos());
+                    let got = with_pre.transform_at(kind, q, q.sin(), q.cos());
                     assert!((got.rot - want.rot).norm() < 1e-15, "{x:?} {kind:?} {q}");
                     assert!((got.trans - want.trans).norm() < 1e-15, "{x:?} {kind:?} {q}");
                     // Without the leading screw: the transform from frame A · pre.
                     let after = pre.to_transform().inverse().compose(&want);
-                    let got = rest.to_transform(kind, q, q.sin(), q.cos());
+                    let got = rest.transform_at(kind, q, q.sin(), q.cos());
                     assert!((got.rot - after.rot).norm() < 1e-15 && (got.trans - after.trans).norm() < 1e-15);
 
                     let at = with_pre.at(kind, q, q.sin(), q.cos());
@@ -285,6 +308,12 @@ mod tests {
                         yw.i
                     );
                     let (fi, fw) = (Force::from(at.force(&f.into())), want.act_force(&f));
+                    let m = Motion::new(f.n, f.f);
+                    let (mi, mw) = (at.inv_motion(&m), want.act_inv_motion(&m));
+                    assert!(
+                        (mi.w - mw.w).norm() < 1e-14 && (mi.v - mw.v).norm() < 1e-14,
+                        "{x:?} {kind:?} {q}"
+                    );
                     assert!(
                         (fi.n - fw.n).norm() < 1e-14 && (fi.f - fw.f).norm() < 1e-14,
                         "{x:?} {kind:?} {q}"
