@@ -1,9 +1,9 @@
 //! Sines and cosines of all joint angles at once, two at a time in SIMD-friendly form.
 //!
 //! x = k π/32 + r with |r| ≤ π/64 (Cody–Waite reduction), then
-//! sin x = sin(a + r) and cos x = cos(a + r) from a 16-entry table of sin a, cos a
-//! (a = (k mod 16) π/32), short Taylor polynomials of sin r and cos r − 1, and a branch-free
-//! quadrant selection (k div 16 mod 4).
+//! sin x = sin(a + r) and cos x = cos(a + r) from a 64-entry table of sin a, cos a
+//! (a = (k mod 64) π/32, the first quadrant's 16 entries turned into the other three) and short
+//! Taylor polynomials of sin r and cos r − 1.
 //!
 //! The two lanes of `sin_cos_x2` are independent, straight-line and branch-free, so the
 //! compiler evaluates them in one 128-bit register (SSE2 on x86-64, NEON on aarch64, both
@@ -48,6 +48,26 @@ const TABLE: [(f64, f64); 16] = [
     (0.9951847266721969, 0.0980171403295606),
 ];
 
+/// (sin a, cos a) for a = j π/32, j = 0 … 63 (the whole circle): [`TABLE`] turned by the
+/// quadrant j div 16 — (s, c), (c, −s), (−s, −c), (−c, s) — exactly (swaps and signs only), so
+/// the result is that of reducing to the first quadrant and turning back, without the quadrant
+/// selection.
+const CIRCLE: [(f64, f64); 64] = {
+    let mut t = [(0.0, 0.0); 64];
+    let mut j = 0;
+    while j < 64 {
+        let (s, c) = TABLE[j % 16];
+        t[j] = match j / 16 {
+            0 => (s, c),
+            1 => (c, -s),
+            2 => (-s, -c),
+            _ => (-c, s),
+        };
+        j += 1;
+    }
+    t
+};
+
 /// 1/n!.
 const INV_FACT: [f64; 9] = {
     let mut t = [1.0; 9];
@@ -77,17 +97,9 @@ fn sin_cos_x2(x: [f64; 2]) -> ([f64; 2], [f64; 2]) {
         let sr = r - r * z * (f[3] - z * (f[5] - z * f[7]));
         let cm1 = z * (z * (f[4] - z * (f[6] - z * f[8])) - 0.5);
         // sin(a + r) = sin a + (sin a (cos r − 1) + cos a sin r), same for cos.
-        let (sa, ca) = TABLE[(k & 15) as usize];
-        let s = sa + (sa * cm1 + ca * sr);
-        let c = ca + (ca * cm1 - sa * sr);
-        // Quadrant q = k div 16 mod 4: (s, c), (c, −s), (−s, −c), (−c, s), by bit operations.
-        let q = k >> 4;
-        let swap = (q & 1).wrapping_neg();
-        let (sb, cb) = (s.to_bits(), c.to_bits());
-        let s1 = (sb & !swap) | (cb & swap);
-        let c1 = (cb & !swap) | (sb & swap);
-        sin[l] = f64::from_bits(s1 ^ (((q >> 1) & 1) << 63));
-        cos[l] = f64::from_bits(c1 ^ (((q.wrapping_add(1) >> 1) & 1) << 63));
+        let (sa, ca) = CIRCLE[(k & 63) as usize];
+        sin[l] = sa + (sa * cm1 + ca * sr);
+        cos[l] = ca + (ca * cm1 - sa * sr);
     }
     (sin, cos)
 }
@@ -181,13 +193,14 @@ mod tests {
 
     #[test]
     fn table_is_correctly_rounded() {
-        for (j, &(s, c)) in super::TABLE.iter().enumerate() {
+        // The first quadrant's table, then the whole circle's (a = j π/32 in both).
+        let entries = super::TABLE.iter().enumerate().chain(super::CIRCLE.iter().enumerate());
+        for (j, &(s, c)) in entries {
             let a = j as f64 * std::f64::consts::PI / 32.0;
-            // (the reference itself is off by up to ~1 ulp: j π/32 is rounded before sin)
-            assert!(
-                (s - a.sin()).abs() <= 2.3e-16 && (c - a.cos()).abs() <= 2.3e-16,
-                "entry {j}"
-            );
+            // (the reference itself is off by up to ~1 ulp, and by the rounding of j π/32, up
+            // to half an ulp of a ≤ 2π)
+            let tol = 2.3e-16 + 0.5 * f64::EPSILON * a;
+            assert!((s - a.sin()).abs() <= tol && (c - a.cos()).abs() <= tol, "entry {j}");
         }
     }
 }
