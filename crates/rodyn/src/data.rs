@@ -23,9 +23,7 @@ pub struct Data {
     pub tau: DVector<f64>,
     /// Joint accelerations q̈ (rad/s² or m/s²): [`aba`](crate::algorithms::aba), [`forward_dynamics_cholesky`](crate::algorithms::forward_dynamics_cholesky).
     pub qdd: DVector<f64>,
-    /// Joint-space mass matrix M(q), both triangles: [`crba`](crate::algorithms::crba). Its
-    /// entries of joints on different branches are zero here and never written (the CRBA and the
-    /// derivatives rely on it instead of clearing them per call).
+    /// Joint-space mass matrix M(q), both triangles: [`crba`](crate::algorithms::crba).
     pub m: DMatrix<f64>,
     /// Generalized gravity g(q): [`gravity`](crate::algorithms::gravity).
     pub g: DVector<f64>,

@@ -8,11 +8,6 @@ use rodyn::spatial::Force;
 use rodyn::{Data, Model};
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
-#[path = "support/random_tree.rs"]
-mod random_tree;
-use rand::rngs::StdRng;
-use rand::SeedableRng;
-
 type Call = fn(&Model, &mut Data, &[f64]);
 
 /// Every public algorithm, called with q = q̇ = q̈ = τ = `x`.
@@ -105,34 +100,4 @@ fn clones_and_another_gravity_share_the_data() {
     let g_moon = alg::gravity(&moon, &mut data, &x).clone();
     let g_earth = alg::gravity(&panda, &mut fresh, &x).clone();
     assert!((g_moon * (9.81 / 1.62) - g_earth).norm() < 1e-9);
-}
-
-/// M's entries between branches are zero from `Data::new` on and written by no algorithm (the
-/// CRBA and the ABA derivatives rely on it instead of clearing them): after every algorithm has
-/// run on one Data, at other states, the CRBA's M is bit-identical to a fresh Data's — on the
-/// two-arm tree and on random trees, slot orders that are not depth-first included.
-#[test]
-fn m_between_branches_stays_zero_whatever_ran_before() {
-    let dual = load_model(concat!(env!("CARGO_MANIFEST_DIR"), "/models/urdf/dual_panda.urdf")).unwrap();
-    let mut rng = StdRng::seed_from_u64(7);
-    let mut models = vec![dual];
-    models.extend((0..12).map(|_| random_tree::random_model(&mut rng, 12)));
-    for model in &models {
-        let n = model.nv();
-        let mut data = Data::new(model);
-        for _ in 0..3 {
-            let x = random_tree::random_vec(&mut rng, n, 2.5);
-            for (_, call) in CALLS {
-                call(model, &mut data, &x);
-            }
-            alg::rnea_derivatives(model, &mut data, &x, &x, &x);
-            alg::aba_derivatives(model, &mut data, &x, &x, &x);
-        }
-        let q = random_tree::random_vec(&mut rng, n, 2.5);
-        let reused = alg::crba(model, &mut data, &q).clone();
-        let mut fresh = Data::new(model);
-        assert_eq!(&reused, alg::crba(model, &mut fresh, &q), "{}", model.name());
-        let zeros = (0..n * n).filter(|&e| reused[e] == 0.0).count();
-        assert!(model.name() != "dual_panda" || zeros >= 2 * 81, "{zeros} zeros");
-    }
 }

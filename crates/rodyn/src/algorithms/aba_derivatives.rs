@@ -119,8 +119,7 @@ fn aba_derivatives_pass(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], t
     let (g, alpha, r, rhs) = (&mut g[..=n], &mut alpha[..=n], &mut r[..=n], &mut rhs[..n]);
 
     // Pass 2: composites, the bias b into τ − b, and M.
-    // M between branches: zero since `Data::new`, and written by nobody (as in `crba`).
-    debug_assert!(tree.branch_zeros_hold(m), "M between branches was overwritten");
+    tree.clear_branch_zeros(m);
     let mm = m.as_mut_slice();
     for k in (1..=n).rev() {
         let c = k - 1;

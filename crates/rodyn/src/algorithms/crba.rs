@@ -58,8 +58,8 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
         ..
     } = data;
     sin_cos_all(q, sin, cos);
-    // Entries of joints on different branches: zero since `Data::new`, and written by nobody.
-    debug_assert!(tree.branch_zeros_hold(m), "M between branches was overwritten");
+    // Entries of joints on different branches are zero and written by nobody below.
+    tree.clear_branch_zeros(m);
     // Column-major: M_jk (0-based) at k n + j.
     let ms = m.as_mut_slice();
 

@@ -201,25 +201,6 @@ impl CanonicalTree {
         end - start == 1
     }
 
-    /// Are the entries of the nv × nv matrix `m` of joints on different branches all zero? M
-    /// (`Data::m`) keeps them zero from `Data::new` on — its writers (CRBA, the ABA
-    /// derivatives) write only entries of a joint and its ancestors — so they check this in
-    /// debug builds instead of clearing them on every call.
-    pub(crate) fn branch_zeros_hold(&self, m: &nalgebra::DMatrix<f64>) -> bool {
-        let n = m.nrows();
-        match &self.zeros_from {
-            Some(rows) => rows
-                .iter()
-                .all(|&(r, c0)| (c0..n).all(|c| m[(r, c)] == 0.0 && m[(c, r)] == 0.0)),
-            None => {
-                let related = |a: usize, b: usize| {
-                    self.subtree(a).binary_search(&b).is_ok() || self.subtree(b).binary_search(&a).is_ok()
-                };
-                (0..n).all(|r| (0..n).all(|c| related(r + 1, c + 1) || m[(r, c)] == 0.0))
-            }
-        }
-    }
-
     /// Sets to zero the entries of the nv × nv matrix `m` (M or C) of joints on different branches.
     #[inline]
     pub(crate) fn clear_branch_zeros(&self, m: &mut nalgebra::DMatrix<f64>) {
@@ -517,13 +498,7 @@ mod tests {
                 assert_eq!(tree.subtree(i + 1), &expected[..], "{parents:?}: subtree of joint {i}");
             }
             let mut m = nalgebra::DMatrix::from_element(n, n, 1.0);
-            assert_eq!(
-                tree.branch_zeros_hold(&m),
-                (0..n * n).all(|e| ancestor(e / n, e % n) || ancestor(e % n, e / n)),
-                "{parents:?}"
-            );
             tree.clear_branch_zeros(&mut m);
-            assert!(tree.branch_zeros_hold(&m), "{parents:?}");
             for r in 0..n {
                 for c in 0..n {
                     let related = ancestor(r, c) || ancestor(c, r);
