@@ -57,7 +57,8 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
         m_root,
         ..
     } = data;
-    sin_cos_all(q, sin, cos);
+    // (Only revolute joints read them.)
+    sin_cos_all(&q[..tree.trig_len], sin, cos);
     // Entries of joints on different branches are zero and written by nobody below.
     tree.clear_branch_zeros(m);
     // Column-major: M_jk (0-based) at k n + j.

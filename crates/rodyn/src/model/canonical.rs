@@ -65,9 +65,17 @@ pub(crate) struct CanonicalTree {
     /// and their transposes — none for a serial chain. `None` for other orders: the whole matrix
     /// is cleared.
     pub zeros_from: Option<Vec<(usize, usize)>>,
+    /// The same entries (depth-first orders) as runs `a..b` of consecutive entries of the
+    /// column-major nv × nv matrix: column r from row c0, and for each column c the rows r < c
+    /// whose zeros reach c, grouped — so that clearing them is a few short fills.
+    pub zero_runs: Vec<(usize, usize)>,
     /// Per slot: is it the last child of its parent in slot order, the first of its siblings a
     /// backward pass (n … 1) reaches? (Such a pass sets the parent's sums there, then adds.)
     pub first_backward: Vec<bool>,
+    /// 1 + the model index of the last revolute joint (0 if none): the joints whose sines and
+    /// cosines an algorithm may read are all before it (prismatic joints at the end, a
+    /// gripper's fingers, need none).
+    pub trig_len: usize,
     /// Per slot: for a leaf body whose parent is not a root body, its inertia and its CRBA
     /// column in the parent's frame as functions of the joint coordinate (see [`LeafTerms`]).
     pub leaf_terms: Vec<Option<LeafTerms>>,
@@ -206,17 +214,44 @@ impl CanonicalTree {
     pub(crate) fn clear_branch_zeros(&self, m: &mut nalgebra::DMatrix<f64>) {
         match &self.zeros_from {
             Some(rows) => {
-                let n = m.nrows();
-                for &(r, c0) in rows {
-                    for c in c0..n {
-                        m[(r, c)] = 0.0;
-                        m[(c, r)] = 0.0;
-                    }
+                debug_assert!(rows.is_empty() == self.zero_runs.is_empty());
+                let ms = m.as_mut_slice();
+                for &(a, b) in &self.zero_runs {
+                    ms[a..b].fill(0.0);
                 }
             }
             None => m.fill(0.0),
         }
     }
+}
+
+/// The zero entries of [`CanonicalTree::zeros_from`] as runs of the column-major n × n slice:
+/// column r from row c0 (contiguous), then each column c's rows r < c with c0(r) ≤ c, grouped
+/// into runs of consecutive rows.
+fn zero_runs(rows: &[(usize, usize)], n: usize) -> Vec<(usize, usize)> {
+    let mut runs: Vec<(usize, usize)> = rows.iter().map(|&(r, c0)| (r * n + c0, (r + 1) * n)).collect();
+    if rows.is_empty() {
+        return runs;
+    }
+    for c in 0..n {
+        let mut open: Option<(usize, usize)> = None;
+        for &(r, c0) in rows.iter().take_while(|&&(r, _)| r < c) {
+            let at = c * n + r;
+            match open {
+                Some((a, b)) if b == at && c0 <= c => open = Some((a, b + 1)),
+                _ => {
+                    if let Some(run) = open.take() {
+                        runs.push(run);
+                    }
+                    if c0 <= c {
+                        open = Some((at, at + 1));
+                    }
+                }
+            }
+        }
+        runs.extend(open);
+    }
+    runs
 }
 
 /// A rotation Q with Q e_z = `axis` (unit): exact signed permutations for the coordinate axes.
@@ -322,6 +357,7 @@ impl CanonicalTree {
             }
             (subtree, ranges, None)
         };
+        let zero_runs = zero_runs(zeros_from.as_deref().unwrap_or(&[]), n);
         // Slots visited backwards: the first child of each parent met is its last child.
         let mut seen = vec![false; count];
         let mut first_backward = vec![false; count];
@@ -345,7 +381,12 @@ impl CanonicalTree {
             })
             .collect();
         let composite = crba_inertia.iter().map(CompositeInertia::from).collect();
+        let trig_len = slots[1..]
+            .iter()
+            .rposition(|j| j.kind == JointType::Revolute)
+            .map_or(0, |k| k + 1);
         CanonicalTree {
+            trig_len,
             leaf_terms,
             composite,
             crba_steps,
@@ -353,6 +394,7 @@ impl CanonicalTree {
             subtree,
             subtree_range,
             zeros_from,
+            zero_runs,
             first_backward,
         }
     }
