@@ -138,11 +138,17 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
                 Some(run) => {
                     let (col, row) = entries(col_p, row_p, n, p, &run);
                     let cols = &mut cols[run];
-                    match (xi.is_prismatic(), xi.has_pre()) {
-                        (false, false) => carry::<false, false>(&xi, jp.kind, cols, col, row),
-                        (false, true) => carry::<false, true>(&xi, jp.kind, cols, col, row),
-                        (true, false) => carry::<true, false>(&xi, jp.kind, cols, col, row),
-                        (true, true) => carry::<true, true>(&xi, jp.kind, cols, col, row),
+                    // One loop per (joint kind, leading screw, parent's kind): no branch inside.
+                    let parent_prismatic = jp.kind == JointType::Prismatic;
+                    match (xi.is_prismatic(), xi.has_pre(), parent_prismatic) {
+                        (false, false, false) => carry::<false, false, false>(&xi, cols, col, row),
+                        (false, false, true) => carry::<false, false, true>(&xi, cols, col, row),
+                        (false, true, false) => carry::<false, true, false>(&xi, cols, col, row),
+                        (false, true, true) => carry::<false, true, true>(&xi, cols, col, row),
+                        (true, false, false) => carry::<true, false, false>(&xi, cols, col, row),
+                        (true, false, true) => carry::<true, false, true>(&xi, cols, col, row),
+                        (true, true, false) => carry::<true, true, false>(&xi, cols, col, row),
+                        (true, true, true) => carry::<true, true, true>(&xi, cols, col, row),
                     }
                 }
                 None => {
@@ -167,21 +173,16 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
 /// The force columns of a subtree carried one frame towards the base, F_k ← ^λX_i* F_k, and
 /// their entries of M with the joint λ, S_λᵀ F_k, into `col` and `row`.
 #[inline(always)]
-fn carry<'m, const PRISMATIC: bool, const PRE: bool>(
+fn carry<'m, const PRISMATIC: bool, const PRE: bool, const PARENT_PRISMATIC: bool>(
     xi: &ElementaryAt,
-    parent_kind: JointType,
     cols: &mut [PairForce],
     col: &mut [f64],
     row: impl Iterator<Item = &'m mut f64>,
 ) {
-    // S_λᵀ F = n_z or f_z, the lanes of (n_z, f_z) weighted (1, 0) or (0, 1): no branch per column.
-    let w = match parent_kind {
-        JointType::Revolute => X2([1.0, 0.0]),
-        JointType::Prismatic => X2([0.0, 1.0]),
-    };
     for ((c, r), f) in col.iter_mut().zip(row).zip(cols) {
         *f = xi.force_as::<PRISMATIC, PRE>(f);
-        let along = (f.z * w).sum();
+        // S_λᵀ F: n_z or f_z, the first or second lane of (n_z, f_z).
+        let along = f.z.0[PARENT_PRISMATIC as usize];
         (*c, *r) = (along, along);
     }
 }
