@@ -1,7 +1,7 @@
 //! The O(n) algorithms (RNEA, ABA, CRBA, ...) on one state or a batch.
 //!
-//! Each function reads its inputs with [`arrays::read`], checks them with
-//! [`arrays::check_states`] (GIL held), then runs the single-state algorithm on the model's
+//! Each function reads its inputs with [`read`], checks them with
+//! [`check_states`] (GIL held), then runs the single-state algorithm on the model's
 //! workspace or the `rodyn::batch` function with the GIL released.
 
 use crate::arrays::{check_states, compute, read, Kind};

@@ -41,7 +41,7 @@ use nalgebra::DMatrix;
 /// q̈ in `data.dtau_dq`, `data.dtau_dqd`.
 ///
 /// `q` (rad or m), `qd`, `tau` (N·m or N) have length nv (only debug-checked). Needs M(q) positive
-/// definite, like [`aba`](super::aba).
+/// definite, like [`aba`](fn@super::aba).
 ///
 /// # Panics
 /// If `data` was not made for `model` (see [`Data::new`]); on inputs shorter than nv.

@@ -4,21 +4,21 @@
 //!
 //! | function | computes | into |
 //! |---|---|---|
-//! | [`rnea`] | τ = M(q) q̈ + C(q, q̇) q̇ + g(q) (inverse dynamics) | `data.tau` |
+//! | [`rnea`](fn@rnea) | τ = M(q) q̈ + C(q, q̇) q̇ + g(q) (inverse dynamics) | `data.tau` |
 //! | [`rnea_with_forces`] | the same with external forces on the bodies | `data.tau` |
-//! | [`gravity`] | g(q) | `data.g` |
+//! | [`gravity`](fn@gravity) | g(q) | `data.g` |
 //! | [`nonlinear_effects`] | C(q, q̇) q̇ + g(q) | `data.nle` |
-//! | [`crba`] | M(q), full symmetric | `data.m` |
+//! | [`crba`](fn@crba) | M(q), full symmetric | `data.m` |
 //! | [`coriolis_matrix`] | C(q, q̇), Christoffel-consistent (Ṁ − 2C skew) | `data.coriolis` |
-//! | [`aba`] | q̈ = M⁻¹ (τ − C q̇ − g) (forward dynamics) | `data.qdd` |
+//! | [`aba`](fn@aba) | q̈ = M⁻¹ (τ − C q̇ − g) (forward dynamics) | `data.qdd` |
 //! | [`aba_with_forces`] | the same with external forces on the bodies | `data.qdd` |
 //! | [`forward_dynamics_cholesky`] | the same by M's tree-sparse LTDL factorization | `data.qdd` |
 //! | [`mass_matrix_inverse`] | M(q)⁻¹ | `data.minv` |
-//! | [`rnea_derivatives`] ([`_with_forces`](rnea_derivatives_with_forces)) | ∂τ/∂q, ∂τ/∂q̇ (analytical; ∂τ/∂q̈ = M) | `data.dtau_dq`, `data.dtau_dqd` |
-//! | [`aba_derivatives`] ([`_with_forces`](aba_derivatives_with_forces)) | ∂q̈/∂q, ∂q̈/∂q̇, M⁻¹ = ∂q̈/∂τ | `data.dqdd_dq`, `data.dqdd_dqd`, `data.minv` |
+//! | [`rnea_derivatives`](fn@rnea_derivatives) ([`_with_forces`](rnea_derivatives_with_forces)) | ∂τ/∂q, ∂τ/∂q̇ (analytical; ∂τ/∂q̈ = M) | `data.dtau_dq`, `data.dtau_dqd` |
+//! | [`aba_derivatives`](fn@aba_derivatives) ([`_with_forces`](aba_derivatives_with_forces)) | ∂q̈/∂q, ∂q̈/∂q̇, M⁻¹ = ∂q̈/∂τ | `data.dqdd_dq`, `data.dqdd_dqd`, `data.minv` |
 //! | [`kinetic_energy`], [`potential_energy`] | ½ q̇ᵀ M q̇, −Σ mᵢ gᵀ cᵢ | return value |
-//! | [`kinetic_energy_gradient`] | ∂K/∂q at fixed q̇ | `out` |
-//! | [`regressor`], [`pseudo_inertia_regressor`] | Y with τ = Y π ([`Model::parameters`](crate::Model::parameters)), Y_J with τ = Y_J vec(J) | `data.regressor` |
+//! | [`kinetic_energy_gradient`](fn@kinetic_energy_gradient) | ∂K/∂q at fixed q̇ | `out` |
+//! | [`regressor`](fn@regressor), [`pseudo_inertia_regressor`] | Y with τ = Y π ([`Model::parameters`](crate::Model::parameters)), Y_J with τ = Y_J vec(J) | `data.regressor` |
 //!
 //! **Inputs** q, q̇, q̈, τ are slices of length nv, in model joint order (rad or m, and their
 //! time derivatives; τ in N·m or N). The functions assume it (checked by `debug_assert!` only):

@@ -29,7 +29,7 @@
 //!
 //! The lecture's parametrisation: τ = Y_J vec(J), vec(J) = [J44, J14, J24, J34, J11, J12, J22,
 //! J13, J23, J33] per body. Since I_xx = J22 + J33, I_xy = −J12, …, the columns of Y_J are
-//! those of Y combined: Y_J[J11] = Y[I_yy] + Y[I_zz], Y_J[J12] = −Y[I_xy], and so on.
+//! those of Y combined: Y_J\[J11\] = Y\[I_yy\] + Y\[I_zz\], Y_J\[J12\] = −Y\[I_xy\], and so on.
 
 use super::jcalc::{add_s_times, cross_s_times, pose_in_parent, s_motion};
 use super::sincos::sin_cos_all;

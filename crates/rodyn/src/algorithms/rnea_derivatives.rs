@@ -97,7 +97,7 @@ impl DerivativeBuffers {
 
 /// The partial derivatives of inverse dynamics, ∂τ/∂q and ∂τ/∂q̇ (entry (i, j) = ∂τ_i/∂x_j),
 /// into `data.dtau_dq` and `data.dtau_dqd`; also leaves τ itself in `data.tau`. ∂τ/∂q̈ is the mass
-/// matrix ([`crba`](super::crba)).
+/// matrix ([`crba`](fn@super::crba)).
 ///
 /// `q` (rad or m), `qd`, `qdd` have length nv (only debug-checked). Units: N·m/rad, N/m, … for
 /// ∂τ/∂q; N·m·s/rad, N·s/m, … for ∂τ/∂q̇.

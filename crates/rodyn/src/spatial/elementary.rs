@@ -138,8 +138,8 @@ impl ElementaryTransform {
     }
 }
 
-/// An [`ElementaryTransform`] with a joint's motion at one q: [pre] · T(a, b, 0) · Rx(α) ·
-/// Rz(θ) · [Tz(t_z)], θ = θ₂ + q for a revolute joint.
+/// An [`ElementaryTransform`] with a joint's motion at one q: (pre) · T(a, b, 0) · Rx(α) ·
+/// Rz(θ) · (Tz(t_z)), θ = θ₂ + q for a revolute joint.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct ElementaryAt<'a> {
     x: &'a ElementaryTransform,

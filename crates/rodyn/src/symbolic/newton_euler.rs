@@ -114,7 +114,7 @@ fn rot_z(g: &mut Dag, j: usize, v: V, transpose: bool) -> V {
     }
 }
 
-/// U = [ω̇]× + [ω]×[ω]× times `p`.
+/// U = \[ω̇\]× + \[ω\]×\[ω\]× times `p`.
 fn u_times(g: &mut Dag, w: V, wd: V, p: V) -> V {
     let wp = cross(g, w, p);
     let wwp = cross(g, w, wp);

@@ -250,7 +250,7 @@ impl Document {
         }
     }
 
-    /// Where the reader is, for messages: "joint `j`", "link `a` <inertial>", "<robot>".
+    /// Where the reader is, for messages: "joint `j`", "link `a` `<inertial>`", "`<robot>`".
     fn context(&self) -> String {
         let mut out = String::from("<robot>");
         for open in &self.stack {
