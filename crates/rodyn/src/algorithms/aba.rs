@@ -12,7 +12,7 @@
 //! ```
 
 use super::jcalc::{add_s_times, cross_s_times, pose_in_parent, s_tr_mul};
-use super::sincos::sin_cos_all;
+use super::sincos::joint_sin_cos;
 use crate::data::Data;
 use crate::model::{JointType, Model};
 use crate::spatial::{ArticulatedInertia, Force, Motion};
@@ -86,7 +86,7 @@ fn aba_pass(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], tau: &[f64], 
         qdd,
         ..
     } = data;
-    sin_cos_all(q, sin, cos);
+    joint_sin_cos(model, q, sin, cos);
     // Slices of the known length n + 1 (slots): lets the compiler drop bounds checks.
     let (x, v, a, c, ia, pa) = (
         &mut x[..=n],

@@ -29,7 +29,7 @@
 
 use super::cholesky::{inverse_from_mass_matrix, neg_combination, Ancestors};
 use super::rnea_derivatives::{entries, forward_pass, DerivativeBuffers};
-use super::sincos::sin_cos_all;
+use super::sincos::joint_sin_cos;
 use crate::data::Data;
 use crate::model::{CanonicalTree, Model};
 use crate::spatial::{Force, Motion};
@@ -97,7 +97,7 @@ fn aba_derivatives_pass(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], t
         deriv: bufs,
         ..
     } = data;
-    sin_cos_all(q, sin, cos);
+    joint_sin_cos(model, q, sin, cos);
     // Pass 1.
     forward_pass(model, bufs, sin, cos, q, qd, None, fext);
     let DerivativeBuffers {

@@ -23,7 +23,7 @@
 //! h: first moment), so a composite B is one 3×3 block and one momentum vector.
 
 use super::jcalc::pose_in_parent;
-use super::sincos::sin_cos_all;
+use super::sincos::joint_sin_cos;
 use crate::data::Data;
 use crate::model::{JointType, Model};
 use crate::spatial::{CoriolisBlock, Motion};
@@ -52,7 +52,7 @@ pub fn coriolis_matrix<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f
         coriolis: cm,
         ..
     } = data;
-    sin_cos_all(q, sin, cos);
+    joint_sin_cos(model, q, sin, cos);
     // Slices of the known length n + 1 (slots): lets the compiler drop bounds checks.
     let (ox, v, ic) = (&mut ox[..=n], &mut v[..=n], &mut ic[..=n]);
     let (os, ods, ob) = (&mut os[..=n], &mut ods[..=n], &mut ob[..=n]);

@@ -30,7 +30,7 @@
 //! (`model::canonical::LeafTerms`).
 
 use super::jcalc::{s_motion, s_tr_mul};
-use super::sincos::sin_cos_all;
+use super::sincos::joint_sin_cos;
 use crate::data::Data;
 use crate::model::{JointType, Model};
 use crate::spatial::{ElementaryAt, PairForce, X2};
@@ -57,8 +57,7 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
         m_root,
         ..
     } = data;
-    // (Only revolute joints read them.)
-    sin_cos_all(&q[..tree.trig_len], sin, cos);
+    joint_sin_cos(model, q, sin, cos);
     // Entries of joints on different branches are zero and written by nobody below.
     tree.clear_branch_zeros(m);
     // Column-major: M_jk (0-based) at k n + j.

@@ -6,7 +6,7 @@
 //! ```
 
 use super::jcalc::{add_s_times, pose_in_parent};
-use super::sincos::sin_cos_all;
+use super::sincos::joint_sin_cos;
 use crate::data::Data;
 use crate::model::Model;
 use crate::spatial::Motion;
@@ -21,7 +21,7 @@ pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]) -> 
     debug_assert!(q.len() == n && qd.len() == n);
     let joints = &model.tree().joints[..=n];
     let Data { sin, cos, v, .. } = data;
-    sin_cos_all(q, sin, cos);
+    joint_sin_cos(model, q, sin, cos);
     let v = &mut v[..=n];
     v[0] = Motion::zero();
     let mut t = 0.0;
@@ -47,7 +47,7 @@ pub fn potential_energy(model: &Model, data: &mut Data, q: &[f64]) -> f64 {
     debug_assert_eq!(q.len(), n);
     let joints = &model.tree().joints[..=n];
     let Data { sin, cos, ox, .. } = data;
-    sin_cos_all(q, sin, cos);
+    joint_sin_cos(model, q, sin, cos);
     let ox = &mut ox[..=n];
     let g = model.gravity();
     let mut p = 0.0;

@@ -15,7 +15,7 @@
 //! term alone, Σ h_i · (S_k × (v_i − v_k)), misses the inertias turning with the bodies.)
 
 use super::jcalc::pose_in_parent;
-use super::sincos::sin_cos_all;
+use super::sincos::joint_sin_cos;
 use crate::data::Data;
 use crate::model::{JointType, Model};
 use crate::spatial::Motion;
@@ -40,7 +40,7 @@ pub fn kinetic_energy_gradient(model: &Model, data: &mut Data, q: &[f64], qd: &[
         f,
         ..
     } = data;
-    sin_cos_all(q, sin, cos);
+    joint_sin_cos(model, q, sin, cos);
     let (ox, v, ods) = (&mut ox[..=n], &mut v[..=n], &mut ods[..=n]);
     // The momenta h_i, then the subtrees' P_i, in `f` (base frame).
     let momentum = &mut f[..=n];

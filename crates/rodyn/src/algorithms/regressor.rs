@@ -32,7 +32,7 @@
 //! those of Y combined: Y_J\[J11\] = Y\[I_yy\] + Y\[I_zz\], Y_J\[J12\] = −Y\[I_xy\], and so on.
 
 use super::jcalc::{add_s_times, cross_s_times, pose_in_parent, s_motion};
-use super::sincos::sin_cos_all;
+use super::sincos::joint_sin_cos;
 use crate::data::Data;
 use crate::model::Model;
 use crate::spatial::{Motion, Transform};
@@ -87,7 +87,7 @@ fn regressor_pass<const PSEUDO: bool>(model: &Model, data: &mut Data, q: &[f64],
         regressor: y,
         ..
     } = data;
-    sin_cos_all(q, sin, cos);
+    joint_sin_cos(model, q, sin, cos);
     let (ox, v, a, os) = (&mut ox[..=n], &mut v[..=n], &mut a[..=n], &mut os[..=n]);
     ox[0] = Transform::identity();
     v[0] = Motion::zero();

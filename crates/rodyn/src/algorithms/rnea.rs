@@ -11,7 +11,7 @@
 //! Backward pass, from the leaves in:  τ_i = S_iᵀ f_i,  f_λ += ^λX_i* f_i.
 
 use super::jcalc::{add_s_times, cross_s_times, pose_in_parent, s_tr_mul};
-use super::sincos::sin_cos_all;
+use super::sincos::joint_sin_cos;
 use crate::data::Data;
 use crate::model::Model;
 use crate::spatial::{Force, Motion};
@@ -85,7 +85,7 @@ pub(crate) fn rnea_pass<const VEL: bool, const ACC: bool, const OUT: u8>(
         nle,
         ..
     } = data;
-    sin_cos_all(q, sin, cos);
+    joint_sin_cos(model, q, sin, cos);
     let (x, v, a, f) = (&mut x[..=n], &mut v[..=n], &mut a[..=n], &mut f[..=n]);
     let out = match OUT {
         OUT_TAU => tau,

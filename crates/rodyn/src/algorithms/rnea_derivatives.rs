@@ -37,7 +37,7 @@
 
 use super::cholesky::Ancestors;
 use super::jcalc::pose_in_parent;
-use super::sincos::sin_cos_all;
+use super::sincos::joint_sin_cos;
 use crate::data::Data;
 use crate::model::{CanonicalJoint, JointType, Model};
 use crate::spatial::{CoriolisBlock, Force, Motion, SpatialInertia, Transform};
@@ -174,7 +174,7 @@ fn derivatives_pass(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], qdd: 
         deriv: b,
         ..
     } = data;
-    sin_cos_all(q, sin, cos);
+    joint_sin_cos(model, q, sin, cos);
     forward_pass(model, b, sin, cos, q, qd, Some(qdd), fext);
     tree.clear_branch_zeros(dtau_dq);
     tree.clear_branch_zeros(dtau_dqd);

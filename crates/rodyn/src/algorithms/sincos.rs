@@ -13,6 +13,8 @@
 //! Accuracy: absolute error ≤ 1.2e-16 (about 1 ulp) against `f64::sin_cos` for |x| ≤ 2¹⁶
 //! (tested below); larger or non-finite arguments are handed to `f64::sin_cos`.
 
+use crate::model::Model;
+
 /// π/2 in three parts: P1 has 33 significant bits (k·P1/16 is exact for |k| < 2²⁰), P2 and P3
 /// are the next bits (P1 + P2 + P3 = π/2 to ~2⁻¹⁴⁰). Computed from a rational approximation
 /// of π (Machin's formula, exact rational arithmetic).
@@ -102,6 +104,15 @@ fn sin_cos_x2(x: [f64; 2]) -> ([f64; 2], [f64; 2]) {
         cos[l] = ca + (ca * cm1 - sa * sr);
     }
     (sin, cos)
+}
+
+/// [`sin_cos_all`] of the joints whose sines and cosines are read: the algorithms read them
+/// for revolute joints only (through `jcalc::pose_in_parent` or the CRBA's joint steps), so
+/// the prismatic joints after the last revolute one (a gripper's fingers) are skipped
+/// (`CanonicalTree::trig_len`). `q` has length nv.
+#[inline(always)]
+pub(crate) fn joint_sin_cos(model: &Model, q: &[f64], sin: &mut [f64], cos: &mut [f64]) {
+    sin_cos_all(&q[..model.tree().trig_len], sin, cos);
 }
 
 /// `sin[k], cos[k] = sin q[k], cos q[k]` for every k (`sin` and `cos` at least as long as `q`).

@@ -10,7 +10,7 @@
 
 use super::KinematicsData;
 use crate::algorithms::jcalc::{pose_in_parent, s_motion};
-use crate::algorithms::sincos::sin_cos_all;
+use crate::algorithms::sincos::{joint_sin_cos, sin_cos_all};
 use crate::model::{FrameSource, Model};
 use crate::spatial::{Motion, Transform};
 
@@ -34,7 +34,7 @@ pub fn forward_kinematics<'a>(model: &Model, kd: &'a mut KinematicsData, q: &[f6
         frame_poses,
         ..
     } = kd;
-    sin_cos_all(q, sin, cos);
+    joint_sin_cos(model, q, sin, cos);
     let oxc = &mut oxc[..=n];
     oxc[0] = Transform::identity();
     for i in 1..=n {

@@ -60,15 +60,11 @@ pub(crate) struct CanonicalTree {
     /// The subtree of slot i (i included, ascending) is `subtree[subtree_range[i].0..subtree_range[i].1]`.
     pub subtree_range: Vec<(usize, usize)>,
     /// The entries of M and C that are zero for every q are those of joints on different branches
-    /// (neither an ancestor of the other). For a depth-first order they are, for each listed
-    /// `(r, c0)` (0-based joint indices; only rows that have any), the columns `c0..nv` of row r
-    /// and their transposes — none for a serial chain. `None` for other orders: the whole matrix
-    /// is cleared.
-    pub zeros_from: Option<Vec<(usize, usize)>>,
-    /// The same entries (depth-first orders) as runs `a..b` of consecutive entries of the
-    /// column-major nv × nv matrix: column r from row c0, and for each column c the rows r < c
-    /// whose zeros reach c, grouped — so that clearing them is a few short fills.
-    pub zero_runs: Vec<(usize, usize)>,
+    /// (neither an ancestor of the other). For a depth-first order they are the listed runs
+    /// `a..b` of consecutive entries of the column-major nv × nv matrix (see [`zero_runs`]) —
+    /// none for a serial chain — so clearing them is a few short fills. `None` for other orders:
+    /// the whole matrix is cleared.
+    pub zero_runs: Option<Vec<(usize, usize)>>,
     /// Per slot: is it the last child of its parent in slot order, the first of its siblings a
     /// backward pass (n … 1) reaches? (Such a pass sets the parent's sums there, then adds.)
     pub first_backward: Vec<bool>,
@@ -199,7 +195,7 @@ impl CanonicalTree {
     #[inline(always)]
     pub(crate) fn subtree_run(&self, i: usize) -> Option<std::ops::Range<usize>> {
         let (start, end) = self.subtree_range[i];
-        self.zeros_from.is_some().then_some(start..end)
+        self.zero_runs.is_some().then_some(start..end)
     }
 
     /// Has slot `i` no children?
@@ -212,11 +208,10 @@ impl CanonicalTree {
     /// Sets to zero the entries of the nv × nv matrix `m` (M or C) of joints on different branches.
     #[inline]
     pub(crate) fn clear_branch_zeros(&self, m: &mut nalgebra::DMatrix<f64>) {
-        match &self.zeros_from {
-            Some(rows) => {
-                debug_assert!(rows.is_empty() == self.zero_runs.is_empty());
+        match &self.zero_runs {
+            Some(runs) => {
                 let ms = m.as_mut_slice();
-                for &(a, b) in &self.zero_runs {
+                for &(a, b) in runs {
                     ms[a..b].fill(0.0);
                 }
             }
@@ -225,9 +220,10 @@ impl CanonicalTree {
     }
 }
 
-/// The zero entries of [`CanonicalTree::zeros_from`] as runs of the column-major n × n slice:
-/// column r from row c0 (contiguous), then each column c's rows r < c with c0(r) ≤ c, grouped
-/// into runs of consecutive rows.
+/// The entries between branches of a depth-first order, given per row r (0-based, only rows that
+/// have any) as `(r, c0)`: the columns `c0..n` of row r and their transposes, as runs of the
+/// column-major n × n slice — column r from row c0 (contiguous), then each column c's rows r < c
+/// with c0(r) ≤ c, grouped into runs of consecutive rows.
 fn zero_runs(rows: &[(usize, usize)], n: usize) -> Vec<(usize, usize)> {
     let mut runs: Vec<(usize, usize)> = rows.iter().map(|&(r, c0)| (r * n + c0, (r + 1) * n)).collect();
     if rows.is_empty() {
@@ -330,14 +326,14 @@ impl CanonicalTree {
                 path.len() > 1
             })
         };
-        let (subtree, subtree_range, zeros_from) = if depth_first {
+        let (subtree, subtree_range, zero_runs) = if depth_first {
             let ranges = (0..count).map(|i| (i, i + size[i])).collect();
             // Row r (slot r + 1): the joints after its subtree are on other branches.
-            let zeros_from = (1..count)
+            let rows: Vec<(usize, usize)> = (1..count)
                 .map(|i| (i - 1, i + size[i] - 1))
                 .filter(|&(_, c0)| c0 < n)
                 .collect();
-            ((0..count).collect(), ranges, Some(zeros_from))
+            ((0..count).collect(), ranges, Some(zero_runs(&rows, n)))
         } else {
             let mut subtree = Vec::new();
             let mut ranges = Vec::with_capacity(count);
@@ -357,7 +353,6 @@ impl CanonicalTree {
             }
             (subtree, ranges, None)
         };
-        let zero_runs = zero_runs(zeros_from.as_deref().unwrap_or(&[]), n);
         // Slots visited backwards: the first child of each parent met is its last child.
         let mut seen = vec![false; count];
         let mut first_backward = vec![false; count];
@@ -393,7 +388,6 @@ impl CanonicalTree {
             joints: slots,
             subtree,
             subtree_range,
-            zeros_from,
             zero_runs,
             first_backward,
         }
@@ -552,7 +546,7 @@ mod tests {
                     );
                 }
             }
-            assert_eq!(tree.zeros_from.is_some(), depth_first, "{parents:?}");
+            assert_eq!(tree.zero_runs.is_some(), depth_first, "{parents:?}");
         }
     }
 }
