@@ -110,11 +110,27 @@ fn row(v: &[f64], k: usize, n: usize) -> &[f64] {
     &v[k * n..(k + 1) * n]
 }
 
-/// Writes a matrix row-major.
+/// Writes a matrix row-major into `out` (entry (i, j) at `out[i * ncols + j]`): the layout of
+/// every matrix in rodyn's flat outputs (batches, CSV columns `m1_1..mn_n`, NumPy arrays).
+/// nalgebra stores matrices column-major, so this is the one place that turns them.
+///
+/// # Panics
+/// If `out.len()` is not `m.nrows() * m.ncols()`.
+///
+/// ```
+/// let m = nalgebra::DMatrix::from_row_slice(2, 3, &[1.0, 2.0, 3.0, 4.0, 5.0, 6.0]);
+/// let mut out = [0.0; 6];
+/// rodyn::batch::copy_row_major(&m, &mut out);
+/// assert_eq!(out, [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]);
+/// ```
 #[inline(always)]
-fn copy_row_major(m: &DMatrix<f64>, out: &mut [f64]) {
-    let n = m.ncols();
-    for (i, out_row) in out.chunks_exact_mut(n).enumerate() {
+pub fn copy_row_major(m: &DMatrix<f64>, out: &mut [f64]) {
+    let (rows, cols) = m.shape();
+    assert_eq!(out.len(), rows * cols, "copy_row_major: output length");
+    if cols == 0 {
+        return;
+    }
+    for (i, out_row) in out.chunks_exact_mut(cols).enumerate() {
         for (j, x) in out_row.iter_mut().enumerate() {
             *x = m[(i, j)];
         }
