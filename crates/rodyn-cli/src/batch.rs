@@ -2,10 +2,11 @@
 //! then parsed, computed and formatted in parallel (rayon) and streamed out in order. Where the
 //! output goes (and how a failure leaves nothing half-written) is `outfile.rs`.
 
-use crate::compute::{Block, Quantity, Workspace};
+use crate::args::Block;
+use crate::compute::{Quantity, Workspace};
+use crate::loads::Loads;
 use crate::outfile::Sink;
 use crate::text::{clean, clean_bytes};
-use crate::wrench::Loads;
 use anyhow::{anyhow, bail, Context, Result};
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;

@@ -213,3 +213,15 @@ impl Sink {
         }
     }
 }
+
+/// Writes `bytes` to `output` through a [`Sink`] (a temporary file renamed over it).
+pub fn write_bytes(bytes: &[u8], output: &Path, input: &Path) -> Result<()> {
+    let mut sink = Sink::new(Some(output), input)?;
+    match sink.write_all(bytes) {
+        Ok(()) => sink.finish(),
+        Err(e) => {
+            sink.abandon();
+            Err(e)
+        }
+    }
+}

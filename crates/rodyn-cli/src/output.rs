@@ -1,14 +1,24 @@
-//! Human-readable and JSON output: formatting only (everything is computed in `compute.rs`).
-//! Every function writes to `w` and returns its I/O error, so that a closed or full stdout
-//! ends the program cleanly (see `main`). Names from model files are escaped (`text::clean`)
-//! in text output; JSON escapes them itself.
+//! Every printer of the commands, human-readable and JSON: formatting only (everything is
+//! computed in `compute.rs`). Every function writes to `w` and returns its I/O error, so that a
+//! closed or full stdout ends the program cleanly (see `main`). Names from model files are
+//! escaped (`text::clean`) in text output; JSON escapes them itself.
+//!
+//! Numbers in text: [`num`] in the tables of results (fixed width, 6 decimals), [`short`]
+//! everywhere else (shortest round-trip form, with an exponent where large or small).
 
-use crate::compute::{Quantity, Terms};
-use crate::text::clean;
-use nalgebra::DMatrix;
-use rodyn::{JointType, Model};
-use serde_json::{json, Value};
+use crate::compute::{Dynamics, Params, Quantity, Terms};
+use crate::text::{clean, clean_line};
+use anyhow::Context;
+use nalgebra::{DMatrix, DVector, Matrix3};
+use rodyn::kinematics::{quaternion_xyzw, roll_pitch_yaw, FrameConvention};
+use rodyn::{JointType, Model, Transform};
+use serde_json::{json, Map, Value};
 use std::io::{self, Write};
+
+/// The result of writing to stdout, naming it in the error.
+pub fn stdout_result<T>(r: io::Result<T>) -> anyhow::Result<T> {
+    r.context("writing to stdout")
+}
 
 /// A number for a person: fixed-point when of ordinary size, scientific otherwise.
 pub fn num(x: f64) -> String {
@@ -42,7 +52,8 @@ fn rows(m: &DMatrix<f64>) -> Value {
     )
 }
 
-fn print_json(w: &mut dyn Write, v: &Value) -> io::Result<()> {
+/// One JSON object, pretty, on its own lines.
+pub fn print_json(w: &mut dyn Write, v: &Value) -> io::Result<()> {
     serde_json::to_writer_pretty(&mut *w, v)?;
     writeln!(w)
 }
@@ -141,7 +152,7 @@ pub fn print_info(w: &mut dyn Write, model: &Model, json: bool) -> io::Result<()
             "gravity": g.as_slice(),
             "total_mass": total,
             "joints": js,
-            "frames": crate::kinematics::frames_json(model),
+            "frames": frames_json(model),
             "notes": model.notes(),
             "warnings": model.warnings(),
             }),
@@ -149,7 +160,13 @@ pub fn print_info(w: &mut dyn Write, model: &Model, json: bool) -> io::Result<()
     }
     writeln!(w, "model    {}", clean(model.name()))?;
     writeln!(w, "dof      {}", model.nv())?;
-    writeln!(w, "gravity  [{}, {}, {}] m/s^2 (base frame)", g[0], g[1], g[2])?;
+    writeln!(
+        w,
+        "gravity  [{}, {}, {}] m/s^2 (base frame)",
+        short(g[0]),
+        short(g[1]),
+        short(g[2])
+    )?;
     writeln!(w, "mass     {} kg in the moving links", num(total))?;
     writeln!(w)?;
     let names: Vec<String> = joints.iter().map(|j| clean(&j.name)).collect();
@@ -189,10 +206,10 @@ pub fn print_info(w: &mut dyn Write, model: &Model, json: bool) -> io::Result<()
             num(b.mass)
         )?;
     }
-    crate::kinematics::print_frame_list(w, model)?;
+    print_frame_list(w, model)?;
     print_joint_dynamics(w, model, &names, nw)?;
     for note in model.notes() {
-        writeln!(w, "note: {}", crate::text::clean_line(note))?;
+        writeln!(w, "note: {}", clean_line(note))?;
     }
     Ok(())
 }
@@ -225,14 +242,16 @@ fn print_joint_dynamics(w: &mut dyn Write, model: &Model, names: &[String], nw: 
     Ok(())
 }
 
-fn short(x: f64) -> String {
-    let s = format!("{x:.4}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" {
-        "0".into()
-    } else {
-        s.to_string()
+/// A number in text, compactly: its shortest round-trip decimal form (the digits that read
+/// back as exactly `x`), with an exponent where it is large (≥ 1e17) or small (< 1e-5):
+/// `9.81`, `0.3`, `-1200`, `1e308`, `1.5e-12`; `0` for ±0, `inf`, `-inf`, `NaN`.
+pub fn short(x: f64) -> String {
+    if x == 0.0 {
+        return "0".into();
     }
+    let mut buf = ryu::Buffer::new();
+    let s = buf.format(x);
+    s.strip_suffix(".0").unwrap_or(s).to_string()
 }
 
 /// The result of a single-state command. Text labels use the field's names (M, C(q, q̇), g);
@@ -273,8 +292,8 @@ pub fn print_quantity(w: &mut dyn Write, model: &Model, q: Quantity, out: &[f64]
             writeln!(w, "Lagrangian    K - P = {} J", num(out[0] - out[1]))
         }
         // `rodyn kinematics` and `rodyn jacobian` print their own; this is the batch's columns.
-        (Quantity::Frame(f), json) => crate::kinematics::print_values(w, &f.output_header(n), out, json),
-        (Quantity::Derivatives(d), _) => crate::derivatives::print(w, model, d, out, json),
+        (Quantity::Frame(f), json) => print_values(w, &f.output_header(n), out, json),
+        (Quantity::Derivatives(d), _) => print_derivatives(w, model, d, out, json),
     }
 }
 
@@ -330,5 +349,379 @@ pub fn print_terms(w: &mut dyn Write, model: &Model, input: &[f64], t: &Terms, j
 }
 
 fn list(v: &[f64]) -> String {
-    v.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(", ")
+    v.iter().map(|&x| short(x)).collect::<Vec<_>>().join(", ")
+}
+
+/// The frame's parent body as a joint name, "(base)" for the fixed base.
+fn parent_name(model: &Model, parent: Option<usize>) -> &str {
+    parent.map_or("(base)", |b| model.joints()[b].name.as_str())
+}
+
+/// The frames for `rodyn info --json`: name, kind, parent joint (null: the base) and the
+/// placement in that body's frame.
+fn frames_json(model: &Model) -> Value {
+    Value::from(
+        model
+            .frames()
+            .iter()
+            .map(|f| {
+                json!({
+                    "name": f.name,
+                    "kind": f.kind.name(),
+                    "parent": f.parent.map(|b| model.joints()[b].name.clone()),
+                    "position": f.placement.trans.as_slice(),
+                    "rpy": roll_pitch_yaw(&f.placement.rot),
+                })
+            })
+            .collect::<Vec<_>>(),
+    )
+}
+
+/// The frame list of `rodyn info`: name, kind, parent body and placement in it.
+fn print_frame_list(w: &mut dyn Write, model: &Model) -> io::Result<()> {
+    let frames = model.frames();
+    writeln!(w)?;
+    let names: Vec<String> = frames.iter().map(|f| clean(&f.name)).collect();
+    let parents: Vec<String> = frames.iter().map(|f| clean(parent_name(model, f.parent))).collect();
+    let nw = names.iter().map(|s| s.chars().count()).max().unwrap_or(0).max(5);
+    let pw = parents.iter().map(|s| s.chars().count()).max().unwrap_or(0).max(6);
+    writeln!(
+        w,
+        "  #  {:<nw$}  {:<5}  {:<pw$}  placement in the parent body: xyz (m), rpy (rad)",
+        "frame", "kind", "parent"
+    )?;
+    for (k, f) in frames.iter().enumerate() {
+        let t = &f.placement.trans;
+        let r = roll_pitch_yaw(&f.placement.rot);
+        writeln!(
+            w,
+            "  {:>2} {:<nw$}  {:<5}  {:<pw$}  [{}, {}, {}]  [{}, {}, {}]",
+            k + 1,
+            names[k],
+            f.kind.name(),
+            parents[k],
+            short(t.x),
+            short(t.y),
+            short(t.z),
+            short(r[0]),
+            short(r[1]),
+            short(r[2])
+        )?;
+    }
+    Ok(())
+}
+
+/// Named values, one per line (or one JSON object).
+fn print_values(w: &mut dyn Write, names: &[String], values: &[f64], json: bool) -> io::Result<()> {
+    if json {
+        let map: serde_json::Map<String, Value> = names.iter().cloned().zip(values.iter().map(|&v| json!(v))).collect();
+        return print_json(w, &Value::Object(map));
+    }
+    for (name, v) in names.iter().zip(values) {
+        writeln!(w, "  {name:<8} {}", num(*v))?;
+    }
+    Ok(())
+}
+
+/// A pose as JSON: position, rotation rows, quaternion, roll-pitch-yaw.
+fn pose_json(pose: &Transform) -> Value {
+    let rot: Vec<Vec<f64>> = (0..3).map(|i| (0..3).map(|j| pose.rot[(i, j)]).collect()).collect();
+    json!({
+        "position": pose.trans.as_slice(),
+        "rotation": rot,
+        "quaternion_xyzw": quaternion_xyzw(&pose.rot),
+        "rpy": roll_pitch_yaw(&pose.rot),
+    })
+}
+
+/// The world pose of frame `f`.
+pub fn print_frame_pose(w: &mut dyn Write, model: &Model, f: usize, pose: &Transform, json: bool) -> io::Result<()> {
+    let frame = &model.frames()[f];
+    if json {
+        let mut v = pose_json(pose);
+        v["model"] = json!(model.name());
+        v["frame"] = json!(frame.name);
+        v["kind"] = json!(frame.kind.name());
+        v["parent"] = json!(frame.parent.map(|b| model.joints()[b].name.clone()));
+        return print_json(w, &v);
+    }
+    let [x, y, z, qw] = quaternion_xyzw(&pose.rot);
+    let rpy = roll_pitch_yaw(&pose.rot);
+    writeln!(
+        w,
+        "frame `{}` ({}, on {}) in the world frame",
+        clean(&frame.name),
+        frame.kind.name(),
+        clean(parent_name(model, frame.parent))
+    )?;
+    let p = &pose.trans;
+    writeln!(w, "  position (m)         [{}, {}, {}]", num(p.x), num(p.y), num(p.z))?;
+    write_rotation(w, &pose.rot)?;
+    writeln!(
+        w,
+        "  quaternion (x y z w) [{}, {}, {}, {}]",
+        num(x),
+        num(y),
+        num(z),
+        num(qw)
+    )?;
+    writeln!(
+        w,
+        "  roll pitch yaw (rad) [{}, {}, {}]  (R = Rz(yaw) Ry(pitch) Rx(roll))",
+        num(rpy[0]),
+        num(rpy[1]),
+        num(rpy[2])
+    )
+}
+
+fn write_rotation(w: &mut dyn Write, r: &Matrix3<f64>) -> io::Result<()> {
+    for i in 0..3 {
+        let label = if i == 0 { "  rotation" } else { "" };
+        writeln!(
+            w,
+            "{label:<23}[{:>10}, {:>10}, {:>10}]",
+            num(r[(i, 0)]),
+            num(r[(i, 1)]),
+            num(r[(i, 2)])
+        )?;
+    }
+    Ok(())
+}
+
+/// The world poses of every frame.
+pub fn print_frame_poses(w: &mut dyn Write, model: &Model, poses: &[Transform], json: bool) -> io::Result<()> {
+    let frames = model.frames();
+    if json {
+        let list: Vec<Value> = frames
+            .iter()
+            .zip(poses)
+            .map(|(f, p)| {
+                let mut v = pose_json(p);
+                v["name"] = json!(f.name);
+                v["kind"] = json!(f.kind.name());
+                v["parent"] = json!(f.parent.map(|b| model.joints()[b].name.clone()));
+                v
+            })
+            .collect();
+        return print_json(w, &json!({"model": model.name(), "frames": list}));
+    }
+    writeln!(w, "world poses of the frames of {}", clean(model.name()))?;
+    if frames.is_empty() {
+        return writeln!(w, "  (no frames)");
+    }
+    let names: Vec<String> = frames.iter().map(|f| clean(&f.name)).collect();
+    let nw = names.iter().map(|s| s.chars().count()).max().unwrap_or(0).max(5);
+    writeln!(
+        w,
+        "  {:<nw$}  {:<5}  {:>12} {:>12} {:>12}  {:>10} {:>10} {:>10}",
+        "frame", "kind", "x (m)", "y (m)", "z (m)", "roll", "pitch", "yaw (rad)"
+    )?;
+    for ((f, p), name) in frames.iter().zip(poses).zip(&names) {
+        let r = roll_pitch_yaw(&p.rot);
+        writeln!(
+            w,
+            "  {name:<nw$}  {:<5}  {:>12} {:>12} {:>12}  {:>10} {:>10} {:>10}",
+            f.kind.name(),
+            num(p.trans.x),
+            num(p.trans.y),
+            num(p.trans.z),
+            num(r[0]),
+            num(r[1]),
+            num(r[2])
+        )?;
+    }
+    Ok(())
+}
+
+/// The result of one state: the matrices as JSON rows (keys of [`Dynamics::output_header`]'s
+/// prefixes, with `joints`) or as text tables.
+fn print_derivatives(w: &mut dyn Write, model: &Model, d: Dynamics, out: &[f64], json: bool) -> io::Result<()> {
+    let n = model.nv();
+    let nn = n * n;
+    let matrix = |k: usize| DMatrix::from_row_slice(n, n, &out[k * nn..(k + 1) * nn]);
+    if json {
+        let mut obj = Map::new();
+        let names: Vec<&str> = model.joints().iter().map(|j| j.name.as_str()).collect();
+        obj.insert("joints".into(), json!(names));
+        for (k, o) in d.outputs().iter().enumerate() {
+            let m = matrix(k);
+            let rows: Vec<Vec<f64>> = (0..n).map(|i| (0..n).map(|j| m[(i, j)]).collect()).collect();
+            obj.insert(o.key.into(), json!(rows));
+        }
+        return print_json(w, &Value::Object(obj));
+    }
+    let names: Vec<String> = model.joints().iter().map(|j| clean(&j.name)).collect();
+    writeln!(w, "joints (rows and columns in this order): {}", names.join(", "))?;
+    for (k, o) in d.outputs().iter().enumerate() {
+        writeln!(w, "{}", o.title)?;
+        let m = matrix(k);
+        if n == 0 {
+            writeln!(w, "  (0 × 0: no joints)")?;
+        }
+        for i in 0..n {
+            let row: Vec<String> = (0..n).map(|j| format!("{:>14}", num(m[(i, j)]))).collect();
+            writeln!(w, "  {}", row.join(" "))?;
+        }
+    }
+    Ok(())
+}
+
+/// Row labels of a Jacobian.
+const ROWS: [&str; 6] = ["vx", "vy", "vz", "wx", "wy", "wz"];
+
+/// The Jacobian `j` of `frame` (and with `qd` its derivative `jd` and the frame velocity J q̇).
+#[allow(clippy::too_many_arguments)]
+pub fn print_jacobian(
+    w: &mut dyn Write,
+    model: &Model,
+    frame: usize,
+    convention: FrameConvention,
+    j: &DMatrix<f64>,
+    jd: Option<&DMatrix<f64>>,
+    qd: Option<&DVector<f64>>,
+    json: bool,
+) -> io::Result<()> {
+    let name = &model.frames()[frame].name;
+    let velocity = qd.map(|qd| j * qd);
+    if json {
+        let mut v = json!({
+            "model": model.name(),
+            "frame": name,
+            "convention": convention.name(),
+            "rows": ROWS,
+            "joints": model.joints().iter().map(|j| j.name.as_str()).collect::<Vec<_>>(),
+            "jacobian": rows(j),
+        });
+        if let (Some(jd), Some(vel)) = (jd, &velocity) {
+            v["jacobian_dot"] = json!(rows(jd));
+            v["velocity"] = json!(vel.as_slice());
+        }
+        return print_json(w, &v);
+    }
+    writeln!(
+        w,
+        "J(q) of frame `{}`, {} (rows: linear velocity m/s, then angular velocity rad/s, per unit joint rate)",
+        clean(name),
+        describe(convention)
+    )?;
+    print_jacobian_matrix(w, model, j)?;
+    if let (Some(jd), Some(vel)) = (jd, &velocity) {
+        writeln!(w, "dJ/dt(q, qd) (same rows, per second)")?;
+        print_jacobian_matrix(w, model, jd)?;
+        writeln!(w, "frame velocity J qd")?;
+        for (label, x) in ROWS.iter().zip(vel.iter()) {
+            let unit = if label.starts_with('v') { "m/s" } else { "rad/s" };
+            writeln!(w, "  {label}  {:>16} {unit}", num(*x))?;
+        }
+    }
+    Ok(())
+}
+
+fn describe(c: FrameConvention) -> &'static str {
+    match c {
+        FrameConvention::WorldAligned => "world-aligned (at the frame origin, world axes)",
+        FrameConvention::Local => "local (at the frame origin, frame axes)",
+        FrameConvention::World => "world (spatial: at the world origin, world axes)",
+    }
+}
+
+fn print_jacobian_matrix(w: &mut dyn Write, model: &Model, m: &DMatrix<f64>) -> io::Result<()> {
+    if m.ncols() == 0 {
+        return writeln!(w, "  (6 × 0: no joints)");
+    }
+    let names: Vec<String> = model.joints().iter().map(|j| clean(&j.name)).collect();
+    let width = names.iter().map(|s| s.chars().count()).max().unwrap_or(0).clamp(12, 24);
+    let head: Vec<String> = names
+        .iter()
+        .map(|s| {
+            let s: String = s.chars().take(width).collect();
+            format!("{s:>width$}")
+        })
+        .collect();
+    writeln!(w, "      {}", head.join(" "))?;
+    for (i, label) in ROWS.iter().enumerate() {
+        let row: Vec<String> = (0..m.ncols()).map(|c| format!("{:>width$}", num(m[(i, c)]))).collect();
+        writeln!(w, "  {label}  {}", row.join(" "))?;
+    }
+    Ok(())
+}
+
+/// The regressor `y` of one state, the model's parameters `pi` and τ = Y π.
+pub fn print_regressor(
+    w: &mut dyn Write,
+    model: &Model,
+    params: Params,
+    y: &DMatrix<f64>,
+    pi: &[f64],
+    tau: &[f64],
+    json: bool,
+) -> io::Result<()> {
+    if json {
+        print_regressor_json(w, model, params, y, pi, tau)
+    } else {
+        print_regressor_text(w, model, params, y, pi, tau)
+    }
+}
+
+fn print_regressor_json(
+    w: &mut dyn Write,
+    model: &Model,
+    params: Params,
+    y: &DMatrix<f64>,
+    pi: &[f64],
+    tau: &[f64],
+) -> io::Result<()> {
+    let rows: Vec<Vec<f64>> = (0..y.nrows()).map(|i| y.row(i).iter().copied().collect()).collect();
+    let v = json!({
+        "model": model.name(),
+        "parametrisation": params.key(),
+        "parameter_names": params.names(),
+        "bodies": model.joints().iter().map(|j| j.name.as_str()).collect::<Vec<_>>(),
+        "regressor": rows,
+        "parameters": pi,
+        "tau": tau,
+    });
+    print_json(w, &v)
+}
+
+/// Per body: its parameters, then its 10 columns of Y (one row per joint), then τ = Y π.
+fn print_regressor_text(
+    w: &mut dyn Write,
+    model: &Model,
+    params: Params,
+    y: &DMatrix<f64>,
+    pi: &[f64],
+    tau: &[f64],
+) -> io::Result<()> {
+    let n = model.nv();
+    writeln!(
+        w,
+        "regressor Y ({n} × {}), τ = Y π, parameters: {} (body frames; kg, kg·m, kg·m²)",
+        10 * n,
+        params.key()
+    )?;
+    if n == 0 {
+        return writeln!(w, "  (no joints)");
+    }
+    let names: Vec<String> = model.joints().iter().map(|j| clean(&j.name)).collect();
+    let width = names.iter().map(|s| s.chars().count()).max().unwrap_or(4).max(5);
+    for (b, body) in names.iter().enumerate() {
+        writeln!(w, "body {} (moved by joint `{body}`)", b + 1)?;
+        let head: Vec<String> = params.names().iter().map(|p| format!("{p:>14}")).collect();
+        writeln!(w, "  {:<width$}  {}", "", head.join(" "))?;
+        let values: Vec<String> = pi[10 * b..10 * b + 10]
+            .iter()
+            .map(|x| format!("{:>14}", num(*x)))
+            .collect();
+        writeln!(w, "  {:<width$}  {}", "π", values.join(" "))?;
+        for (i, joint) in names.iter().enumerate() {
+            let row: Vec<String> = (0..10).map(|c| format!("{:>14}", num(y[(i, 10 * b + c)]))).collect();
+            writeln!(w, "  {joint:<width$}  {}", row.join(" "))?;
+        }
+    }
+    writeln!(w, "τ = Y π (N·m or N)")?;
+    for (name, t) in names.iter().zip(tau) {
+        writeln!(w, "  {name:<width$}  {:>16}", num(*t))?;
+    }
+    Ok(())
 }

@@ -1,5 +1,6 @@
-//! `rodyn plot RUN.csv --output FIG.png|FIG.svg` and `rodyn simulate … --plot`: the columns of
-//! any CSV rodyn writes, drawn against time (or against the row number when there is no `t`).
+//! The figures of `rodyn plot RUN.csv --output FIG.png|FIG.svg` and `rodyn simulate … --plot`
+//! (drawing only): the columns of any CSV rodyn writes, drawn against time (or against the row
+//! number when there is no `t`).
 //!
 //! Panels, one above the other, each with its own legend on the right: joint positions `q1..`,
 //! velocities `qd1..`, accelerations `qdd1..`, torques `tau1..`, gravity torques `g1..`, the
@@ -9,17 +10,16 @@
 //!
 //! Text is drawn with DejaVu Sans, shipped inside the binary (`assets/fonts`, Bitstream Vera
 //! licence) and registered with plotters' `ab_glyph` support: no system font is needed. PNG is
-//! rendered into memory and encoded with `png`, SVG into a string; both are written through
-//! [`Sink`], so a failed run leaves no file.
+//! rendered into memory and encoded with `png`, SVG into a string; the callers write them
+//! through `outfile::write_bytes`, so a failed run leaves no file.
 
-use crate::outfile::Sink;
+use crate::text::clean;
 use anyhow::{anyhow, bail, Context as _, Result};
-use clap::Args;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use rodyn::simulation::Reference;
 use rodyn::{JointType, Model};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// DejaVu Sans 2.37 (Debian fonts-dejavu-core), licence in assets/fonts/LICENSE-DejaVu.txt.
 pub const FONT: &[u8] = include_bytes!("../assets/fonts/DejaVuSans.ttf");
@@ -52,28 +52,6 @@ const COLOURS: [RGBColor; 10] = [
     RGBColor(188, 189, 34),
     RGBColor(23, 190, 207),
 ];
-
-/// The arguments of `rodyn plot`.
-#[derive(Args)]
-pub struct PlotArgs {
-    /// A CSV rodyn wrote: `simulate`, `trajectory`, or a batch of `inverse`, `forward`,
-    /// `gravity`, `mass-matrix`, `coriolis`, `energy`
-    #[arg(value_name = "RUN.csv")]
-    csv: PathBuf,
-    /// The figure: PNG or SVG, by the file's extension
-    #[arg(long, short, value_name = "FIG.png|FIG.svg")]
-    output: PathBuf,
-    /// The model the CSV belongs to (a bundled name or a file): joint names in the legends and
-    /// units per joint type (rad or m)
-    #[arg(long, value_name = "MODEL")]
-    model: Option<String>,
-    /// A trajectory CSV (t, q1.., qd1.., qdd1..) the run tracked: adds the tracking error q − q_ref
-    #[arg(long, value_name = "TRAJ.csv")]
-    reference: Option<PathBuf>,
-    /// The figure's title (default: the CSV's file name)
-    #[arg(long)]
-    title: Option<String>,
-}
 
 /// The image formats.
 #[derive(Copy, Clone, Debug, PartialEq, Eq)]
@@ -131,7 +109,7 @@ impl Table {
             bail!(
                 "{shown}: nothing to plot: no column named t, q1.., qd1.., qdd1.., tau1.., g1.., m1_1.., c1_1.., \
                  kinetic or potential (header: {})",
-                crate::text::clean(&names.join(","))
+                clean(&names.join(","))
             );
         }
         let mut columns = vec![Vec::new(); names.len()];
@@ -143,15 +121,12 @@ impl Table {
                 let x: f64 = s.parse().map_err(|_| {
                     anyhow!(
                         "{shown}: line {line}, column `{}`: `{}` is not a number",
-                        crate::text::clean(&names[c]),
-                        crate::text::clean(s)
+                        clean(&names[c]),
+                        clean(s)
                     )
                 })?;
                 if !x.is_finite() {
-                    bail!(
-                        "{shown}: line {line}, column `{}`: {x} is not finite",
-                        crate::text::clean(&names[c])
-                    );
+                    bail!("{shown}: line {line}, column `{}`: {x} is not finite", clean(&names[c]));
                 }
                 col.push(x);
             }
@@ -166,7 +141,8 @@ impl Table {
         self.columns.iter().map(Vec::len).max().unwrap_or(0)
     }
 
-    fn column(&self, name: &str) -> Option<&[f64]> {
+    /// The values of the column called `name`.
+    pub fn column(&self, name: &str) -> Option<&[f64]> {
         self.names
             .iter()
             .position(|n| n == name)
@@ -308,7 +284,7 @@ fn unit_of(model: Option<&Model>, (rev, pri): (&'static str, &'static str), join
 fn joint_label(prefix: &str, i: usize, model: Option<&Model>) -> String {
     match model {
         Some(m) => {
-            let name = crate::text::clean(&m.joints()[i - 1].name);
+            let name = clean(&m.joints()[i - 1].name);
             let short: String = if name.chars().count() > 24 {
                 name.chars().take(23).chain(['…']).collect()
             } else {
@@ -352,7 +328,7 @@ pub fn figure(table: &Table, ctx: &Setting) -> Result<Figure> {
         if let Some(i) = highest.filter(|&i| i > n) {
             bail!(
                 "the CSV has a column for joint {i}, but the model {} has {n} joints",
-                crate::text::clean(model.name())
+                clean(model.name())
             );
         }
     }
@@ -736,180 +712,6 @@ fn draw_legend<DB: DrawingBackend>(
         ))?;
     }
     Ok(())
-}
-
-/// Writes `bytes` to `output` through a [`Sink`] (a temporary file renamed over it).
-pub fn write_bytes(bytes: &[u8], output: &Path, input: &Path) -> Result<()> {
-    let mut sink = Sink::new(Some(output), input)?;
-    match sink.write_all(bytes) {
-        Ok(()) => sink.finish(),
-        Err(e) => {
-            sink.abandon();
-            Err(e)
-        }
-    }
-}
-
-/// What `rodyn simulate --plot/--html` writes besides the CSV: the samples are kept in memory
-/// during the run (only when asked for), drawn after it, and written after the CSV.
-pub struct RunOutputs {
-    plot: Option<(PathBuf, Format)>,
-    html: Option<PathBuf>,
-    input: PathBuf,
-    times: Vec<f64>,
-    /// Per kept sample: q, q̇, q̈, τ (4n values), then K and P.
-    values: Vec<f64>,
-    rendered: Vec<(PathBuf, Vec<u8>)>,
-}
-
-impl RunOutputs {
-    /// Checks the file names before the run: the figure's extension names its format, and
-    /// neither file may be the CSV `output` or the other.
-    pub fn new(
-        plot: Option<PathBuf>,
-        html: Option<PathBuf>,
-        output: Option<&Path>,
-        input: &Path,
-    ) -> Result<RunOutputs> {
-        let plot = match plot {
-            Some(p) => {
-                let f = Format::of(&p, "--plot")?;
-                Some((p, f))
-            }
-            None => None,
-        };
-        let same = |a: &Path, b: &Path| a == b || same_file::is_same_file(a, b).unwrap_or(false);
-        for (flag, path) in [
-            ("--plot", plot.as_ref().map(|p| p.0.as_path())),
-            ("--html", html.as_deref()),
-        ] {
-            if let (Some(p), Some(o)) = (path, output) {
-                if same(p, o) {
-                    bail!("{flag} {}: is also the --output file", p.display());
-                }
-            }
-        }
-        if let (Some((p, _)), Some(h)) = (&plot, &html) {
-            if same(p, h) {
-                bail!("--plot and --html name the same file {}", p.display());
-            }
-        }
-        Ok(RunOutputs {
-            plot,
-            html,
-            input: input.to_path_buf(),
-            times: Vec::new(),
-            values: Vec::new(),
-            rendered: Vec::new(),
-        })
-    }
-
-    fn wanted(&self) -> bool {
-        self.plot.is_some() || self.html.is_some()
-    }
-
-    /// Keeps one sample (when a figure or a page was asked for).
-    pub fn keep(&mut self, t: f64, blocks: &[&[f64]; 4], energies: [f64; 2]) {
-        if !self.wanted() {
-            return;
-        }
-        self.times.push(t);
-        for b in blocks {
-            self.values.extend_from_slice(b);
-        }
-        self.values.extend_from_slice(&energies);
-    }
-
-    /// Draws the figure and the page into memory (nothing is written yet).
-    pub fn render(&mut self, model: &Model, reference: Option<&rodyn::simulation::Sampled>) -> Result<()> {
-        if !self.wanted() {
-            return Ok(());
-        }
-        let n = model.nv();
-        let width = 4 * n + 2;
-        let mut names = vec!["t".to_string()];
-        names.extend(
-            crate::simulate::header(n)
-                .trim_end()
-                .split(',')
-                .skip(1)
-                .map(str::to_string),
-        );
-        let mut columns = vec![self.times.clone()];
-        for c in 0..width {
-            columns.push(self.values.iter().skip(c).step_by(width).copied().collect());
-        }
-        let table = Table { names, columns };
-        let title = format!("{} — simulation", crate::text::clean(model.name()));
-        let ctx = Setting {
-            title,
-            model: Some(model),
-            reference: reference.map(|r| r as &dyn Reference),
-        };
-        let fig = figure(&table, &ctx)?;
-        if let Some((path, format)) = &self.plot {
-            self.rendered.push((path.clone(), render(&fig, *format)?));
-        }
-        if let Some(path) = &self.html {
-            let q: Vec<f64> = (0..self.times.len())
-                .flat_map(|k| self.values[k * width..k * width + n].iter().copied())
-                .collect();
-            let page = crate::view::page(model, &fig.title, &self.times, &q, &fig.panels)?;
-            self.rendered.push((path.clone(), page.into_bytes()));
-        }
-        Ok(())
-    }
-
-    /// Writes what [`RunOutputs::render`] drew, each file whole or not at all.
-    pub fn write(self) -> Result<()> {
-        for (path, bytes) in &self.rendered {
-            write_bytes(bytes, path, &self.input)?;
-        }
-        Ok(())
-    }
-}
-
-/// Runs `rodyn plot`.
-pub fn run(a: PlotArgs) -> Result<()> {
-    let format = Format::of(&a.output, "--output")?;
-    let model = match &a.model {
-        Some(m) => Some(crate::load(&crate::ModelArgs {
-            model: m.clone(),
-            gravity: None,
-            json: false,
-        })?),
-        None => None,
-    };
-    let table = Table::read(&a.csv)?;
-    let reference = match &a.reference {
-        Some(path) => {
-            let n = match &model {
-                Some(m) => m.nv(),
-                None => (1..).take_while(|i| table.column(&format!("q{i}")).is_some()).count(),
-            };
-            Some(crate::simulate::read_trajectory(path, n)?)
-        }
-        None => None,
-    };
-    let title = a.title.clone().unwrap_or_else(|| {
-        let file = a
-            .csv
-            .file_name()
-            .map(|f| f.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        match &model {
-            Some(m) => format!("{} — {file}", crate::text::clean(m.name())),
-            None => file,
-        }
-    });
-    let ctx = Setting {
-        title: crate::text::clean(&title),
-        model: model.as_ref(),
-        reference: reference.as_ref().map(|r| r as &dyn Reference),
-    };
-    let fig = figure(&table, &ctx).with_context(|| format!("{}", a.csv.display()))?;
-    let bytes = render(&fig, format)?;
-    write_bytes(&bytes, &a.output, &a.csv)
 }
 
 #[cfg(test)]

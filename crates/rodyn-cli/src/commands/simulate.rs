@@ -1,17 +1,22 @@
 //! `rodyn simulate`: a forward-dynamics run written as CSV
 //! `t,q1..qn,qd1..qdn,qdd1..qddn,tau1..taun,kinetic,potential` (one row per kept sample).
 
+use crate::args::{parse_gravity, parse_numbers, parse_vector, ModelArgs, Values, MODEL_HELP};
+use crate::load::load;
 use crate::outfile::Sink;
+use crate::output::short;
+use crate::run_outputs::RunOutputs;
+use crate::text::clean;
+use crate::trajectory_csv::{header, read_torque_profile, read_trajectory};
 use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 use rodyn::simulation::{
-    sample_count, simulate, ComputedTorque, ConstantTorque, Controller, Integrator, Limits, Options, Passive,
-    PdGravity, Sampled, TorqueProfile,
+    sample_count, simulate, ComputedTorque, ConstantTorque, Controller, Integrator, Limits, Options, Passive, PdGravity,
 };
 use rodyn::Model;
 use std::io::IsTerminal;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Gains of `--control computed-torque:…` (1/s², 1/s: critically damped, 2 rad/s … 10 rad/s).
 const CT_KP: f64 = 100.0;
@@ -49,10 +54,10 @@ pub enum LimitsMode {
 
 #[derive(Args)]
 pub struct SimulateArgs {
-    #[arg(help = crate::MODEL_HELP)]
+    #[arg(help = MODEL_HELP)]
     model: String,
     /// Gravity in the base frame, m/s² (default: the model's)
-    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true, value_parser = crate::parse_gravity)]
+    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true, value_parser = parse_gravity)]
     gravity: Option<[f64; 3]>,
     /// Duration, s (≥ 0)
     #[arg(long, value_name = "T", allow_hyphen_values = true)]
@@ -61,11 +66,11 @@ pub struct SimulateArgs {
     #[arg(long, value_name = "H", allow_hyphen_values = true)]
     dt: f64,
     /// Initial joint positions, rad or m (default: zeros)
-    #[arg(long, value_name = "Q1,..,QN", allow_hyphen_values = true, value_parser = crate::parse_vector)]
-    q0: Option<crate::Values>,
+    #[arg(long, value_name = "Q1,..,QN", allow_hyphen_values = true, value_parser = parse_vector)]
+    q0: Option<Values>,
     /// Initial joint velocities, rad/s or m/s (default: zeros)
-    #[arg(long, value_name = "QD1,..,QDN", allow_hyphen_values = true, value_parser = crate::parse_vector)]
-    qd0: Option<crate::Values>,
+    #[arg(long, value_name = "QD1,..,QDN", allow_hyphen_values = true, value_parser = parse_vector)]
+    qd0: Option<Values>,
     #[arg(long, value_enum, default_value = "rk4")]
     integrator: IntegratorName,
     /// Relative tolerance of rk45
@@ -85,11 +90,11 @@ pub struct SimulateArgs {
     #[arg(long, value_enum, default_value = "model")]
     friction: FrictionSource,
     /// Viscous joint damping per joint, N·m·s/rad or N·s/m (≥ 0); replaces the model's
-    #[arg(long, value_name = "B1,..,BN", allow_hyphen_values = true, value_parser = crate::parse_vector)]
-    damping: Option<crate::Values>,
+    #[arg(long, value_name = "B1,..,BN", allow_hyphen_values = true, value_parser = parse_vector)]
+    damping: Option<Values>,
     /// Coulomb joint friction per joint, N·m or N (≥ 0); replaces the model's
-    #[arg(long, value_name = "C1,..,CN", allow_hyphen_values = true, value_parser = crate::parse_vector)]
-    coulomb: Option<crate::Values>,
+    #[arg(long, value_name = "C1,..,CN", allow_hyphen_values = true, value_parser = parse_vector)]
+    coulomb: Option<Values>,
     /// Saturate the controller's torques at the model's effort limits (URDF <limit effort>, DH
     /// effort; a joint without one is not saturated), or at the limits given, N·m or N (≥ 0)
     #[arg(long, value_name = "E1,..,EN", num_args = 0..=1, default_missing_value = "model")]
@@ -112,166 +117,6 @@ pub struct SimulateArgs {
     html: Option<PathBuf>,
 }
 
-/// The CSV header of a run of n joints.
-pub fn header(n: usize) -> String {
-    let mut cols = vec!["t".to_string()];
-    for p in ["q", "qd", "qdd", "tau"] {
-        cols.extend((1..=n).map(|i| format!("{p}{i}")));
-    }
-    cols.push("kinetic".into());
-    cols.push("potential".into());
-    cols.join(",") + "\n"
-}
-
-/// Reads a trajectory CSV: the columns t, q1..qn, qd1..qdn, qdd1..qddn found by name (others
-/// ignored; a duplicate or a joint the model lacks is an error).
-pub fn read_trajectory(path: &Path, n: usize) -> Result<Sampled> {
-    let shown = path.display();
-    let mut reader = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .from_path(path)
-        .with_context(|| format!("{shown}: cannot read the trajectory file"))?;
-    let headers = reader
-        .headers()
-        .with_context(|| format!("{shown}: cannot read the header line"))?
-        .clone();
-    // Column of t and of each q_i, qd_i, qdd_i (3n).
-    let mut t_col = None;
-    let mut cols: Vec<Option<usize>> = vec![None; 3 * n];
-    for (c, name) in headers.iter().enumerate() {
-        let slot = if name == "t" {
-            &mut t_col
-        } else {
-            let (block, rest) = if let Some(r) = name.strip_prefix("qdd") {
-                (2, r)
-            } else if let Some(r) = name.strip_prefix("qd") {
-                (1, r)
-            } else if let Some(r) = name.strip_prefix('q') {
-                (0, r)
-            } else {
-                continue;
-            };
-            let Ok(i) = rest.parse::<usize>() else { continue };
-            if i == 0 || i > n {
-                bail!(
-                    "{shown}: column `{name}` names joint {i}, but the model has {n} joints ({}1..{}{n})",
-                    ["q", "qd", "qdd"][block],
-                    ["q", "qd", "qdd"][block]
-                );
-            }
-            &mut cols[block * n + i - 1]
-        };
-        if slot.is_some() {
-            bail!("{shown}: column `{}` appears twice", crate::text::clean(name));
-        }
-        *slot = Some(c);
-    }
-    let t_col = t_col.with_context(|| format!("{shown}: no `t` column (time, s)"))?;
-    let missing: Vec<String> = (0..3 * n)
-        .filter(|&k| cols[k].is_none())
-        .map(|k| format!("{}{}", ["q", "qd", "qdd"][k / n], k % n + 1))
-        .collect();
-    if !missing.is_empty() {
-        bail!("{shown}: missing column(s) {}", missing.join(", "));
-    }
-    let cols: Vec<usize> = cols.into_iter().flatten().collect();
-    let (mut times, mut rows) = (Vec::new(), Vec::new());
-    for (k, rec) in reader.records().enumerate() {
-        let line = k + 2;
-        let rec = rec.with_context(|| format!("{shown}: line {line}"))?;
-        let field = |c: usize| -> Result<f64> {
-            let s = rec.get(c).unwrap_or("");
-            let x: f64 = s.parse().map_err(|_| {
-                anyhow::anyhow!(
-                    "{shown}: line {line}, column `{}`: `{}` is not a number",
-                    &headers[c],
-                    crate::text::clean(s)
-                )
-            })?;
-            if !x.is_finite() {
-                bail!("{shown}: line {line}, column `{}`: {x} is not finite", &headers[c]);
-            }
-            Ok(x)
-        };
-        let t = field(t_col)?;
-        if let Some(&prev) = times.last() {
-            if t <= prev {
-                bail!(
-                    "{shown}: line {line}: t = {t} s is not after the previous line's {prev} s (times must increase)"
-                );
-            }
-        }
-        times.push(t);
-        for &c in &cols {
-            rows.push(field(c)?);
-        }
-    }
-    Sampled::new(n, times, rows).with_context(|| format!("{shown}"))
-}
-
-/// Reads a torque profile CSV: the columns t and tau1..taun (exactly these; extra columns are
-/// refused so that a misnamed one is not silently ignored).
-pub fn read_torque_profile(path: &Path, model: &Model) -> Result<TorqueProfile> {
-    let n = model.nv();
-    let shown = path.display();
-    let mut reader = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .from_path(path)
-        .with_context(|| format!("{shown}: cannot read the torque profile"))?;
-    let headers = reader
-        .headers()
-        .with_context(|| format!("{shown}: cannot read the header line"))?
-        .clone();
-    let expected: Vec<String> = std::iter::once("t".to_string())
-        .chain((1..=n).map(|i| format!("tau{i}")))
-        .collect();
-    let got: Vec<&str> = headers.iter().collect();
-    if got != expected {
-        let shown_got: Vec<String> = got.iter().map(|h| crate::text::clean(h)).collect();
-        bail!(
-            "{shown}: the header must be `{}` (time in s, then one torque per joint, N·m or N), got `{}`",
-            expected.join(","),
-            shown_got.join(",")
-        );
-    }
-    let (mut times, mut torques) = (Vec::new(), Vec::new());
-    for (k, rec) in reader.records().enumerate() {
-        let line = k + 2;
-        let rec = rec.with_context(|| format!("{shown}: line {line}"))?;
-        if rec.len() != n + 1 {
-            bail!("{shown}: line {line}: expected {} values, got {}", n + 1, rec.len());
-        }
-        for (c, s) in rec.iter().enumerate() {
-            let x: f64 = s.parse().map_err(|_| {
-                anyhow::anyhow!(
-                    "{shown}: line {line}, column `{}`: `{}` is not a number",
-                    &expected[c],
-                    crate::text::clean(s)
-                )
-            })?;
-            if !x.is_finite() {
-                bail!("{shown}: line {line}, column `{}`: {x} is not finite", &expected[c]);
-            }
-            if c == 0 {
-                if let Some(&prev) = times.last() {
-                    if x <= prev {
-                        bail!(
-                            "{shown}: line {line}: t = {x} s is not after the previous line's {prev} s (times must increase)"
-                        );
-                    }
-                }
-                times.push(x);
-            } else {
-                torques.push(x);
-            }
-        }
-    }
-    if times.is_empty() {
-        bail!("{shown}: no samples after the header");
-    }
-    TorqueProfile::new(model, times, torques).with_context(|| format!("{shown}"))
-}
-
 fn vector(model: &Model, what: &str, v: Option<Vec<f64>>) -> Result<Vec<f64>> {
     let v = v.unwrap_or_else(|| vec![0.0; model.nv()]);
     model.check_vector(what, &v)?;
@@ -280,19 +125,15 @@ fn vector(model: &Model, what: &str, v: Option<Vec<f64>>) -> Result<Vec<f64>> {
 
 /// Runs `rodyn simulate`.
 pub fn run(a: SimulateArgs) -> Result<()> {
-    let model = crate::load(&crate::ModelArgs {
-        model: a.model.clone(),
-        gravity: a.gravity,
-        json: false,
-    })?;
+    let model = load(&ModelArgs::named(&a.model, a.gravity))?;
     let n = model.nv();
     let q0 = vector(&model, "--q0", a.q0.map(|v| v.0))?;
     let qd0 = vector(&model, "--qd0", a.qd0.map(|v| v.0))?;
     if !(a.dt.is_finite() && a.dt > 0.0) {
-        bail!("--dt: must be a finite step > 0 s, got {}", a.dt);
+        bail!("--dt: must be a finite step > 0 s, got {}", short(a.dt));
     }
     if !(a.duration.is_finite() && a.duration >= 0.0) {
-        bail!("--duration: must be finite and ≥ 0 s, got {}", a.duration);
+        bail!("--duration: must be finite and ≥ 0 s, got {}", short(a.duration));
     }
     if a.every == 0 {
         bail!("--every: must be ≥ 1, got 0");
@@ -304,7 +145,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
         IntegratorName::Rk45 => {
             for (flag, v) in [("--rtol", a.rtol), ("--atol", a.atol)] {
                 if !(v.is_finite() && v > 0.0) {
-                    bail!("{flag}: must be finite and > 0, got {v}");
+                    bail!("{flag}: must be finite and > 0, got {}", short(v));
                 }
             }
             Integrator::Rk45 {
@@ -322,10 +163,10 @@ pub fn run(a: SimulateArgs) -> Result<()> {
         Some("model") => Some(Options::model_effort_limits(&model).with_context(|| {
             format!(
                 "--saturate: the model `{}` gives no effort limits; give them: --saturate E1,..,E{n}",
-                crate::text::clean(model.name())
+                clean(model.name())
             )
         })?),
-        Some(v) => Some(crate::parse_numbers(v).map_err(|e| anyhow::anyhow!("--saturate: {e}"))?),
+        Some(v) => Some(parse_numbers(v).map_err(|e| anyhow::anyhow!("--saturate: {e}"))?),
     };
     let options = Options {
         damping: a.damping.map(|v| v.0).unwrap_or(from_model.damping),
@@ -342,7 +183,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
         if !v.is_empty() {
             model.check_vector(flag, v)?;
             if let Some((i, x)) = v.iter().enumerate().find(|(_, x)| **x < 0.0) {
-                bail!("{flag}: value {} must be ≥ 0, got {x}", i + 1);
+                bail!("{flag}: value {} must be ≥ 0, got {}", i + 1, short(*x));
             }
         }
     }
@@ -351,7 +192,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
             bail!("--saturate: expected {n} values (one per joint), got {}", e.len());
         }
         if let Some((i, x)) = e.iter().enumerate().find(|(_, x)| x.is_nan() || **x < 0.0) {
-            bail!("--saturate: value {} must be ≥ 0, got {x}", i + 1);
+            bail!("--saturate: value {} must be ≥ 0, got {}", i + 1, short(*x));
         }
     }
     let (kind, spec) = a.control.split_once(':').unwrap_or((a.control.as_str(), ""));
@@ -360,7 +201,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
     let mut controller: Box<dyn Controller + '_> = match kind {
         "none" if spec.is_empty() => Box::new(Passive),
         "constant" => {
-            let tau = crate::parse_numbers(spec).map_err(|e| anyhow::anyhow!("--control constant: {e}"))?;
+            let tau = parse_numbers(spec).map_err(|e| anyhow::anyhow!("--control constant: {e}"))?;
             Box::new(ConstantTorque::new(&model, tau)?)
         }
         "torque" if !spec.is_empty() => {
@@ -370,7 +211,7 @@ pub fn run(a: SimulateArgs) -> Result<()> {
             Box::new(profile)
         }
         "pd" => {
-            let v = crate::parse_numbers(spec).map_err(|e| anyhow::anyhow!("--control pd: {e}"))?;
+            let v = parse_numbers(spec).map_err(|e| anyhow::anyhow!("--control pd: {e}"))?;
             if v.len() != n + 2 {
                 bail!(
                     "--control pd:KP,KD,Q1*,..,QN*: expected {} values (2 gains and {n} set-point values), got {}",
@@ -389,13 +230,13 @@ pub fn run(a: SimulateArgs) -> Result<()> {
         }
         _ => bail!(
             "--control `{}`: expected none, constant:TAU1,..,TAUN, torque:PROFILE.csv, pd:KP,KD,Q1*,..,QN* or computed-torque:TRAJ.csv",
-            crate::text::clean(&a.control)
+            clean(&a.control)
         ),
     };
     // Refuse to overwrite the trajectory or profile file (or a model file) with the run.
     let input = input_path.unwrap_or_else(|| PathBuf::from(&a.model));
     let mut sink = Sink::new(a.output.as_deref(), &input)?;
-    let mut extras = crate::plot::RunOutputs::new(a.plot, a.html, a.output.as_deref(), &input)?;
+    let mut extras = RunOutputs::new(a.plot, a.html, a.output.as_deref(), &input)?;
     let total = sample_count(a.duration, a.dt);
     let bar = if std::io::stderr().is_terminal() && a.output.is_some() && total >= 10_000 {
         let bar = ProgressBar::new(total);

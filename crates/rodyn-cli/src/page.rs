@@ -1,5 +1,5 @@
-//! `rodyn view MODEL --q ..` and `rodyn simulate … --html`: one self-contained HTML page that
-//! draws the robot in 3D and works offline.
+//! The page of `rodyn view MODEL --q ..` and `rodyn simulate … --html`: one self-contained HTML
+//! page that draws the robot in 3D and works offline.
 //!
 //! The page inlines three.js with its OrbitControls (`assets/three`, MIT licence, bundled by
 //! `assets/three/build.sh`), the viewer's script and style (`assets/viewer`) and the data as JSON.
@@ -17,12 +17,10 @@
 //! times (t, s), so the speed is right whatever k is. Coordinates are rounded to 10 µm, joint
 //! values to 1e-5 rad or m.
 
-use crate::plot::{Panel, Table};
+use crate::plot::Panel;
 use anyhow::{bail, Result};
-use clap::Args;
 use rodyn::{Frame, JointType, Model, Transform};
 use serde_json::{json, Value};
-use std::path::{Path, PathBuf};
 
 /// three.js and its OrbitControls, bundled (see `assets/three/build.sh`).
 const THREE: &str = include_str!("../assets/three/three.bundle.min.js");
@@ -33,23 +31,6 @@ const VIEWER: &str = include_str!("../assets/viewer/viewer.js");
 
 /// At most this many samples go into a page.
 pub const MAX_FRAMES: usize = 1500;
-
-/// The arguments of `rodyn view`.
-#[derive(Args)]
-pub struct ViewArgs {
-    #[arg(help = crate::MODEL_HELP)]
-    model: String,
-    /// Joint positions, rad or m (default: zeros)
-    #[arg(long, value_name = "Q1,..,QN", allow_hyphen_values = true, value_parser = crate::parse_vector)]
-    q: Option<crate::Values>,
-    /// Replay a CSV with t and q1..qn columns (from `rodyn simulate` or `rodyn trajectory`)
-    /// instead of showing one pose
-    #[arg(long, value_name = "RUN.csv", conflicts_with = "q")]
-    run: Option<PathBuf>,
-    /// The page; a regular file is written whole or not at all
-    #[arg(long, short, value_name = "VIEW.html", default_value = "view.html")]
-    output: PathBuf,
-}
 
 /// The indices of the samples a page of `len` samples keeps (see the module documentation).
 pub fn decimation(len: usize) -> Vec<usize> {
@@ -207,79 +188,6 @@ pub fn page(model: &Model, title: &str, times: &[f64], q: &[f64], panels: &[Pane
 
 fn html_escape(s: &str) -> String {
     s.replace('&', "&amp;").replace('<', "&lt;").replace('>', "&gt;")
-}
-
-/// The t and q1..qn columns of a CSV as (times, rows of q).
-fn read_run(path: &Path, n: usize) -> Result<(Vec<f64>, Vec<f64>, Table)> {
-    let table = Table::read(path)?;
-    let column = |name: &str| table.names.iter().position(|c| c == name);
-    let shown = path.display();
-    let Some(t) = column("t") else {
-        bail!("{shown}: no `t` column (time, s)");
-    };
-    let cols: Vec<usize> = (1..=n)
-        .map(|i| {
-            column(&format!("q{i}"))
-                .ok_or_else(|| anyhow::anyhow!("{shown}: no column q{i} (the model has {n} joints)"))
-        })
-        .collect::<Result<_>>()?;
-    let times = table.columns[t].clone();
-    if let Some(k) = (1..times.len()).find(|&k| times[k] < times[k - 1]) {
-        bail!(
-            "{shown}: line {}: t = {} s is before the previous line's {} s",
-            k + 2,
-            times[k],
-            times[k - 1]
-        );
-    }
-    let q = (0..times.len())
-        .flat_map(|k| cols.iter().map(move |&c| (c, k)))
-        .map(|(c, k)| table.columns[c][k])
-        .collect();
-    Ok((times, q, table))
-}
-
-/// Runs `rodyn view`.
-pub fn run(a: ViewArgs) -> Result<()> {
-    let model = crate::load(&crate::ModelArgs {
-        model: a.model.clone(),
-        gravity: None,
-        json: false,
-    })?;
-    let n = model.nv();
-    let name = crate::text::clean(model.name());
-    let (times, q, panels, input) = match &a.run {
-        Some(path) => {
-            let (times, q, table) = read_run(path, n)?;
-            let file = path
-                .file_name()
-                .map(|f| f.to_string_lossy().into_owned())
-                .unwrap_or_default();
-            let ctx = crate::plot::Setting {
-                title: format!("{name} — {file}"),
-                model: Some(&model),
-                reference: None,
-            };
-            let fig = crate::plot::figure(&table, &ctx)?;
-            (times, q, fig.panels, path.clone())
-        }
-        None => {
-            let q = a.q.map(|v| v.0).unwrap_or_else(|| vec![0.0; n]);
-            model.check_vector("--q", &q)?;
-            (vec![0.0], q, Vec::new(), PathBuf::from(&a.model))
-        }
-    };
-    let title = match &a.run {
-        Some(path) => format!(
-            "{name} — {}",
-            path.file_name()
-                .map(|f| f.to_string_lossy().into_owned())
-                .unwrap_or_default()
-        ),
-        None => format!("{name} — pose"),
-    };
-    let html = page(&model, &crate::text::clean(&title), &times, &q, &panels)?;
-    crate::plot::write_bytes(html.as_bytes(), &a.output, &input)
 }
 
 #[cfg(test)]

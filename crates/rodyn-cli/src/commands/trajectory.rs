@@ -2,7 +2,10 @@
 //! `t,q1..qn,qd1..qdn,qdd1..qddn` (read directly by `rodyn inverse --states` and by
 //! `rodyn simulate --control computed-torque:`).
 
+use crate::args::{parse_numbers, parse_vector, ModelArgs, Values, MODEL_HELP};
+use crate::load::load;
 use crate::outfile::Sink;
+use crate::output::short;
 use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 use rodyn::simulation::{Profile, Reference, Trajectory};
@@ -20,14 +23,14 @@ pub enum ProfileName {
 
 #[derive(Args)]
 pub struct TrajectoryArgs {
-    #[arg(help = crate::MODEL_HELP)]
+    #[arg(help = MODEL_HELP)]
     model: String,
     /// Way points, `;`-separated, each one value per joint (rad or m): "0,0;1,-0.5;0.2,0.3"
     #[arg(long, value_name = "Q_A;Q_B;..", allow_hyphen_values = true)]
     via: String,
     /// The time of each way point, s, strictly increasing (default: 0, 1, 2, ...)
-    #[arg(long, value_name = "T_A,T_B,..", allow_hyphen_values = true, value_parser = crate::parse_vector)]
-    times: Option<crate::Values>,
+    #[arg(long, value_name = "T_A,T_B,..", allow_hyphen_values = true, value_parser = parse_vector)]
+    times: Option<Values>,
     #[arg(long, value_enum, default_value = "quintic")]
     profile: ProfileName,
     /// Sample rate, Hz (> 0); the last way point's time is always a sample
@@ -40,24 +43,20 @@ pub struct TrajectoryArgs {
 
 /// Runs `rodyn trajectory`.
 pub fn run(a: TrajectoryArgs) -> Result<()> {
-    let model = crate::load(&crate::ModelArgs {
-        model: a.model.clone(),
-        gravity: None,
-        json: false,
-    })?;
+    let model = load(&ModelArgs::named(&a.model, None))?;
     let n = model.nv();
     let via: Vec<Vec<f64>> = a
         .via
         .split(';')
         .enumerate()
-        .map(|(k, p)| crate::parse_numbers(p).map_err(|e| anyhow::anyhow!("--via: way point {}: {e}", k + 1)))
+        .map(|(k, p)| parse_numbers(p).map_err(|e| anyhow::anyhow!("--via: way point {}: {e}", k + 1)))
         .collect::<Result<_>>()?;
     let times = match a.times {
         Some(t) => t.0,
         None => (0..via.len()).map(|k| k as f64).collect(),
     };
     if !(a.rate.is_finite() && a.rate > 0.0) {
-        bail!("--rate: must be finite and > 0 Hz, got {}", a.rate);
+        bail!("--rate: must be finite and > 0 Hz, got {}", short(a.rate));
     }
     let profile = match a.profile {
         ProfileName::Cubic => Profile::Cubic,

@@ -2,8 +2,11 @@
 //! the median ns per call of thread CPU time (the method of the Pinocchio anchor's bench, so
 //! the two can be compared on one states file).
 
+use crate::args::ModelArgs;
 use crate::batch::StatesReader;
 use crate::clock::Clock;
+use crate::load::load;
+use crate::output::print_json;
 use crate::text::clean;
 use anyhow::{bail, Context, Result};
 use rand::{rngs::StdRng, Rng, SeedableRng};
@@ -13,7 +16,7 @@ use rodyn::{Data, Model};
 use serde_json::{json, Map, Value};
 use std::hint::black_box;
 use std::io::Write;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// An algorithm that `rodyn bench` times.
 #[derive(Copy, Clone, Debug, PartialEq, Eq, clap::ValueEnum)]
@@ -171,7 +174,7 @@ fn time<F: FnMut(&[f64], &[f64], &[f64], &[f64])>(
 }
 
 /// What `rodyn bench` measures.
-pub struct Options {
+struct Options {
     /// Repetitions (≥ 1); the median is reported.
     pub reps: usize,
     /// Minimum time of one repetition, ms.
@@ -211,8 +214,46 @@ fn throughput(model: &Model, states: &[f64], calls: usize, threads: usize) -> Re
 /// The context of an error writing the report.
 const OUT: &str = "writing to stdout";
 
+/// The arguments of `rodyn bench`.
+#[derive(clap::Args)]
+pub struct BenchArgs {
+    #[command(flatten)]
+    m: ModelArgs,
+    /// States CSV (q, qd, qdd, tau columns); default: 1000 random states
+    #[arg(long, value_name = "IN.csv")]
+    states: Option<PathBuf>,
+    /// Repetitions, 1 to 1000000 (the median is reported)
+    #[arg(long, default_value_t = 10, value_parser = clap::value_parser!(u32).range(1..=1_000_000))]
+    reps: u32,
+    /// Minimum CPU time of one repetition, ms, 0 to 600000 (10 minutes)
+    #[arg(long, default_value_t = 50, value_parser = clap::value_parser!(u64).range(0..=600_000))]
+    min_rep_ms: u64,
+    /// Only these algorithms (comma-separated)
+    #[arg(long, value_enum, value_delimiter = ',')]
+    only: Vec<Algorithm>,
+    /// Also measure batch throughput: this many RNEA calls (cycling over the states), in
+    /// memory, on 1 thread and on every core (rayon); states per second of wall time;
+    /// 0 (none) to 10^12
+    #[arg(long, value_name = "CALLS", default_value_t = 0,
+          value_parser = clap::value_parser!(u64).range(0..=1_000_000_000_000))]
+    throughput: u64,
+}
+
+/// Runs `rodyn bench`, writing the report to `w`.
+pub fn run(w: &mut dyn Write, a: BenchArgs) -> Result<()> {
+    let model = load(&a.m)?;
+    let opts = Options {
+        reps: a.reps as usize,
+        min_rep_ms: a.min_rep_ms,
+        only: a.only,
+        throughput: usize::try_from(a.throughput).context("--throughput: too large for this machine")?,
+        json: a.m.json,
+    };
+    bench(w, &model, a.states.as_deref(), &opts).with_context(|| format!("bench {}", a.m.model))
+}
+
 /// Times the algorithms of `opts` on `model` and writes the report to `w` (stdout).
-pub fn run(w: &mut dyn Write, model: &Model, states: Option<&Path>, opts: &Options) -> Result<()> {
+fn bench(w: &mut dyn Write, model: &Model, states: Option<&Path>, opts: &Options) -> Result<()> {
     let Options {
         reps,
         min_rep_ms,
@@ -350,10 +391,7 @@ pub fn run(w: &mut dyn Write, model: &Model, states: Option<&Path>, opts: &Optio
         results.insert("dof".into(), Value::from(n));
         results.insert("states".into(), Value::from(count));
         results.insert("clock".into(), Value::from(clock.key()));
-        serde_json::to_writer_pretty(&mut *w, &Value::Object(results))
-            .map_err(std::io::Error::from)
-            .context(OUT)?;
-        writeln!(w).context(OUT)?;
+        print_json(w, &Value::Object(results)).context(OUT)?;
     }
     Ok(())
 }

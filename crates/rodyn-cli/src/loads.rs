@@ -1,41 +1,15 @@
-//! `--wrench FRAME:fx,fy,fz,mx,my,mz`: external wrenches that the environment applies on the
-//! robot at frames, for `inverse`, `forward` and `derivatives`. Each becomes the external force
-//! on the frame's body ([`rodyn::kinematics::wrench_at_frame`]), fed to `rnea_with_forces`,
+//! The parsed `--wrench FRAME:fx,fy,fz,mx,my,mz` flags ([`WrenchArgs`]): external wrenches that
+//! the environment applies on the robot at frames, for `inverse`, `forward` and `derivatives`.
+//! Each becomes the external force on the frame's body ([`rodyn::kinematics::wrench_at_frame`]), fed to `rnea_with_forces`,
 //! `aba_with_forces` or the `_with_forces` derivatives; τ = rnea − Σ J_fᵀ w_f.
 
-use crate::jacobian::Convention;
-use crate::kinematics::find_frame;
+use crate::args::WrenchArgs;
+use crate::load::find_frame;
 use crate::text::clean;
 use anyhow::{bail, Context, Result};
-use clap::Args;
 use rodyn::kinematics::{wrench_at_frame, FrameConvention, KinematicsData};
 use rodyn::spatial::Force;
 use rodyn::Model;
-
-/// The `--wrench` and `--wrench-convention` flags.
-#[derive(Args, Clone, Debug)]
-pub struct WrenchArgs {
-    /// An external wrench on the robot at a frame (a name that `rodyn info MODEL` lists): the
-    /// force fx,fy,fz (N) and the moment mx,my,mz (N·m) that the environment applies; repeat the
-    /// flag for several frames. The same wrenches act in every state of a --states batch
-    #[arg(long = "wrench", value_name = "FRAME:FX,FY,FZ,MX,MY,MZ")]
-    pub wrench: Vec<String>,
-    /// Coordinates of the --wrench values: world axes with the moment about the frame origin,
-    /// the frame's own axes (moment about its origin), or world axes with the moment about the
-    /// world origin (a spatial force)
-    #[arg(long, value_enum, default_value = "world-aligned", value_name = "CONVENTION")]
-    pub wrench_convention: Convention,
-}
-
-impl WrenchArgs {
-    /// No wrenches.
-    pub fn none() -> Self {
-        WrenchArgs {
-            wrench: Vec::new(),
-            wrench_convention: Convention::WorldAligned,
-        }
-    }
-}
 
 /// The parsed wrenches of a command, with the buffers that turn them into body forces at a q.
 #[derive(Clone, Debug)]
@@ -59,7 +33,7 @@ impl Loads {
         }
         Ok(Some(Loads {
             wrenches,
-            convention: args.wrench_convention.into(),
+            convention: args.wrench_convention,
             kd: KinematicsData::new(model),
             fext: vec![Force::zero(); model.nv()],
         }))

@@ -2,6 +2,9 @@
 //! derived symbolically by the Lagrange–Euler engine, as text, LaTeX, Python (SymPy) or JSON,
 //! and with `--steps` the derivation the lecture does by hand.
 
+use crate::args::MODEL_HELP;
+use crate::load::warn;
+use crate::text::clean_line;
 use anyhow::{Context, Result};
 use clap::{Args, ValueEnum};
 use rodyn::symbolic::codegen::Form;
@@ -14,7 +17,7 @@ use std::io::Write;
 /// `rodyn equations` arguments.
 #[derive(Args, Clone)]
 pub struct EquationsArgs {
-    #[arg(help = crate::MODEL_HELP)]
+    #[arg(help = MODEL_HELP)]
     model: String,
     /// numeric: the model's numbers as exact rationals; symbolic: named parameters (DH models;
     /// a URDF keeps its numbers)
@@ -90,7 +93,7 @@ impl From<What> for W {
 pub fn run(w: &mut dyn Write, a: &EquationsArgs) -> Result<()> {
     let model = rodyn::bundled::load_model(&a.model)?;
     for warning in model.warnings() {
-        crate::warn(warning);
+        warn(warning);
     }
     let mode = match a.params {
         Params::Numeric => ParamMode::Numeric,
@@ -145,7 +148,7 @@ pub fn run(w: &mut dyn Write, a: &EquationsArgs) -> Result<()> {
     };
     let eq = doc::derive_for(&model, dh, &req)?;
     for note in &eq.setup.notes {
-        let _ = writeln!(std::io::stderr(), "note: {}", crate::text::clean_line(note));
+        let _ = writeln!(std::io::stderr(), "note: {}", clean_line(note));
     }
     let out = if a.format == Format::Json && !a.steps {
         serde_json::to_string_pretty(&to_json(&eq, a.what.into(), mode))? + "\n"
