@@ -725,3 +725,51 @@ fn print_regressor_text(
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::short;
+    use proptest::prelude::*;
+
+    #[test]
+    fn short_examples() {
+        for (x, want) in [
+            (9.81, "9.81"),
+            (0.3, "0.3"),
+            (-1200.0, "-1200"),
+            (1e308, "1e308"),
+            (-1e308, "-1e308"),
+            (1.5e-12, "1.5e-12"),
+            (f64::MIN_POSITIVE, "2.2250738585072014e-308"),
+            (5e-324, "5e-324"),
+            (0.0, "0"),
+            (-0.0, "0"),
+            (1.0, "1"),
+            (0.1 + 0.2, "0.30000000000000004"),
+            (f64::INFINITY, "inf"),
+            (f64::NEG_INFINITY, "-inf"),
+            (f64::NAN, "NaN"),
+        ] {
+            assert_eq!(short(x), want, "{x:e}");
+        }
+    }
+
+    proptest! {
+        /// Exactly the value, in the fewest digits: the significant digits are those of the
+        /// standard library's shortest round-trip `{:e}` form, and never more than 25 characters.
+        #[test]
+        fn short_round_trips_in_the_fewest_digits(bits in any::<u64>()) {
+            let x = f64::from_bits(bits);
+            prop_assume!(x.is_finite() && x != 0.0);
+            let s = short(x);
+            prop_assert_eq!(s.parse::<f64>().unwrap(), x, "{}", s);
+            prop_assert!(s.len() <= 25, "{}", s);
+            let digits = |t: &str| -> String {
+                let mantissa = t.split('e').next().unwrap();
+                let d: String = mantissa.chars().filter(|c| c.is_ascii_digit()).collect();
+                d.trim_start_matches('0').trim_end_matches('0').to_string()
+            };
+            prop_assert_eq!(digits(&s), digits(&format!("{x:e}")), "{}", s);
+        }
+    }
+}

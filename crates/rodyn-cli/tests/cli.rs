@@ -224,6 +224,57 @@ fn gravity_override() {
     close(&floats(&g["gravity"]), &[2.2 + 0.42, 0.42], 1e-12);
 }
 
+/// Defect 4 of issue 15: text output prints numbers compactly, with an exponent where they are
+/// large or small, never as the 309 digits of 1e308 (nor a tiny value rounded to 0).
+#[test]
+fn text_output_prints_huge_and_tiny_numbers_compactly() {
+    let text = ok(&["info", "two-link", "--gravity", "1.5e-12,-1200,1e308"]);
+    let line = text.lines().find(|l| l.starts_with("gravity")).unwrap();
+    assert_eq!(line, "gravity  [1.5e-12, -1200, 1e308] m/s^2 (base frame)");
+    let text = ok(&["info", "two-link"]);
+    assert!(text.contains("gravity  [0, -9.81, 0] m/s^2"), "{text}");
+    // Joint dynamics and limits of a model file, the frame placements.
+    let dir = tempfile::tempdir().unwrap();
+    let urdf = write(
+        dir.path(),
+        "extreme.urdf",
+        r#"<robot name="x"><link name="a"/><link name="b"><inertial><mass value="1"/>
+           <inertia ixx="1" iyy="1" izz="1" ixy="0" ixz="0" iyz="0"/></inertial></link><link name="c"/>
+           <joint name="j" type="revolute"><parent link="a"/><child link="b"/><axis xyz="0 0 1"/>
+           <dynamics damping="1.5e-12" friction="0.3"/>
+           <limit lower="-1e308" upper="1e308" effort="1e300" velocity="2.175"/></joint>
+           <joint name="tool" type="fixed"><parent link="b"/><child link="c"/>
+           <origin xyz="2.5e-9 0.3 1e20" rpy="0 0 1e-7"/></joint></robot>"#,
+    );
+    let text = ok(&["info", s(&urdf)]);
+    for needle in [
+        "[-1e308, 1e308] rad",
+        "1.5e-12 N·m·s/rad",
+        "0.3 N·m",
+        "1e300 N·m",
+        "2.175 rad/s",
+        "[2.5e-9, 0.3, 1e20]  [0, 0, 1e-7]",
+    ] {
+        assert!(text.contains(needle), "`{needle}` not in:\n{text}");
+    }
+    assert!(text.lines().all(|l| l.chars().count() < 200), "{text}");
+    assert!(!text.contains("00000000000"), "{text}");
+    // The JSON keeps the numbers as numbers.
+    let v = json(&["info", "two-link", "--gravity", "1.5e-12,-1200,1e308", "--json"]);
+    assert_eq!(floats(&v["gravity"]), [1.5e-12, -1200.0, 1e308]);
+    // The state that `terms` echoes, and messages.
+    let text = ok(&["terms", "two-link", "--q", "1e-7,1e300", "--qd", "0,0"]);
+    assert!(text.contains("  q   = [1e-7, 1e300]"), "{text}");
+    fails(
+        &["simulate", "two-link", "--duration", "1", "--dt", "-1e300"],
+        &["--dt", "got -1e300"],
+    );
+    fails(
+        &["trajectory", "two-link", "--via", "0,0;1,1", "--rate", "-1e300"],
+        &["--rate", "got -1e300\n"],
+    );
+}
+
 #[test]
 fn models_and_info() {
     let m = ok(&["models"]);
