@@ -541,27 +541,16 @@ fn print_derivatives(w: &mut dyn Write, model: &Model, d: Dynamics, out: &[f64],
     let matrix = |k: usize| DMatrix::from_row_slice(n, n, &out[k * nn..(k + 1) * nn]);
     if json {
         let mut obj = Map::new();
-        let names: Vec<&str> = model.joints().iter().map(|j| j.name.as_str()).collect();
-        obj.insert("joints".into(), json!(names));
+        obj.insert("joints".into(), json!(joint_names(model)));
         for (k, o) in d.outputs().iter().enumerate() {
-            let m = matrix(k);
-            let rows: Vec<Vec<f64>> = (0..n).map(|i| (0..n).map(|j| m[(i, j)]).collect()).collect();
-            obj.insert(o.key.into(), json!(rows));
+            obj.insert(o.key.into(), rows(&matrix(k)));
         }
         return print_json(w, &Value::Object(obj));
     }
     let names: Vec<String> = model.joints().iter().map(|j| clean(&j.name)).collect();
     writeln!(w, "joints (rows and columns in this order): {}", names.join(", "))?;
     for (k, o) in d.outputs().iter().enumerate() {
-        writeln!(w, "{}", o.title)?;
-        let m = matrix(k);
-        if n == 0 {
-            writeln!(w, "  (0 × 0: no joints)")?;
-        }
-        for i in 0..n {
-            let row: Vec<String> = (0..n).map(|j| format!("{:>14}", num(m[(i, j)]))).collect();
-            writeln!(w, "  {}", row.join(" "))?;
-        }
+        print_matrix(w, o.title, &matrix(k))?;
     }
     Ok(())
 }
@@ -589,7 +578,7 @@ pub fn print_jacobian(
             "frame": name,
             "convention": convention.name(),
             "rows": ROWS,
-            "joints": model.joints().iter().map(|j| j.name.as_str()).collect::<Vec<_>>(),
+            "joints": joint_names(model),
             "jacobian": rows(j),
         });
         if let (Some(jd), Some(vel)) = (jd, &velocity) {
@@ -671,13 +660,12 @@ fn print_regressor_json(
     pi: &[f64],
     tau: &[f64],
 ) -> io::Result<()> {
-    let rows: Vec<Vec<f64>> = (0..y.nrows()).map(|i| y.row(i).iter().copied().collect()).collect();
     let v = json!({
         "model": model.name(),
         "parametrisation": params.key(),
         "parameter_names": params.names(),
-        "bodies": model.joints().iter().map(|j| j.name.as_str()).collect::<Vec<_>>(),
-        "regressor": rows,
+        "bodies": joint_names(model),
+        "regressor": rows(y),
         "parameters": pi,
         "tau": tau,
     });

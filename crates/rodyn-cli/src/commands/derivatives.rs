@@ -1,6 +1,6 @@
 //! `rodyn derivatives`: the analytical derivatives of inverse dynamics (∂τ/∂q, ∂τ/∂q̇, from q,
 //! q̇, q̈) or of forward dynamics (∂q̈/∂q, ∂q̈/∂q̇ and M⁻¹ = ∂q̈/∂τ, from q, q̇, τ), for one state
-//! or a CSV of states. Matrices are n × n, entry [i][j] = ∂out_i/∂in_j; batch columns are
+//! or a CSV of states. Matrices are n × n, entry \[i\]\[j\] = ∂out_i/∂in_j; batch columns are
 //! row-major, `{name}{i}_{j}`.
 
 use crate::args::{BatchArgs, ModelArgs, QArg, QdArg, QddArg, StateArgs, TauArg, WrenchArgs};

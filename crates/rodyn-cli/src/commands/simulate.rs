@@ -36,7 +36,10 @@ pub enum IntegratorName {
 
 #[derive(Copy, Clone, ValueEnum, PartialEq, Eq, Debug)]
 pub enum FrictionSource {
-    /// The model's joint damping and Coulomb friction (URDF <dynamics damping friction>, DH damping/friction)
+    // The help names URDF tags, written as they are (a doc comment would read them as HTML).
+    #[value(
+        help = "The model's joint damping and Coulomb friction (URDF <dynamics damping friction>, DH damping/friction)"
+    )]
     Model,
     /// No joint friction from the model (--damping / --coulomb still apply)
     None,
@@ -95,9 +98,15 @@ pub struct SimulateArgs {
     /// Coulomb joint friction per joint, N·m or N (≥ 0); replaces the model's
     #[arg(long, value_name = "C1,..,CN", allow_hyphen_values = true, value_parser = parse_vector)]
     coulomb: Option<Values>,
-    /// Saturate the controller's torques at the model's effort limits (URDF <limit effort>, DH
-    /// effort; a joint without one is not saturated), or at the limits given, N·m or N (≥ 0)
-    #[arg(long, value_name = "E1,..,EN", num_args = 0..=1, default_missing_value = "model")]
+    // Saturate the controller's torques at the model's effort limits, or at the limits given.
+    #[arg(
+        long,
+        value_name = "E1,..,EN",
+        num_args = 0..=1,
+        default_missing_value = "model",
+        help = "Saturate the controller's torques at the model's effort limits (URDF <limit effort>, DH \
+                effort; a joint without one is not saturated), or at the limits given, N·m or N (≥ 0)"
+    )]
     saturate: Option<String>,
     /// Joint position limits: ignore them, stop at the first one reached, or clamp with a stiff
     /// spring-damper
