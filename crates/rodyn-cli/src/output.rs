@@ -44,6 +44,11 @@ fn joint_names(model: &Model) -> Vec<&str> {
     model.joints().iter().map(|j| j.name.as_str()).collect()
 }
 
+/// Joint names escaped for text.
+fn shown_joint_names(model: &Model) -> Vec<String> {
+    model.joints().iter().map(|j| clean(&j.name)).collect()
+}
+
 fn rows(m: &DMatrix<f64>) -> Value {
     Value::from(
         (0..m.nrows())
@@ -70,7 +75,7 @@ fn print_vector(
     if v.is_empty() {
         return writeln!(w, "  (no joints)");
     }
-    let names: Vec<String> = model.joints().iter().map(|j| clean(&j.name)).collect();
+    let names = shown_joint_names(model);
     let width = names.iter().map(|s| s.chars().count()).max().unwrap_or(4).max(5);
     for ((j, name), x) in model.joints().iter().zip(&names).zip(v) {
         writeln!(
@@ -547,7 +552,7 @@ fn print_derivatives(w: &mut dyn Write, model: &Model, d: Dynamics, out: &[f64],
         }
         return print_json(w, &Value::Object(obj));
     }
-    let names: Vec<String> = model.joints().iter().map(|j| clean(&j.name)).collect();
+    let names = shown_joint_names(model);
     writeln!(w, "joints (rows and columns in this order): {}", names.join(", "))?;
     for (k, o) in d.outputs().iter().enumerate() {
         print_matrix(w, o.title, &matrix(k))?;
@@ -618,7 +623,7 @@ fn print_jacobian_matrix(w: &mut dyn Write, model: &Model, m: &DMatrix<f64>) -> 
     if m.ncols() == 0 {
         return writeln!(w, "  (6 × 0: no joints)");
     }
-    let names: Vec<String> = model.joints().iter().map(|j| clean(&j.name)).collect();
+    let names = shown_joint_names(model);
     let width = names.iter().map(|s| s.chars().count()).max().unwrap_or(0).clamp(12, 24);
     let head: Vec<String> = names
         .iter()
@@ -635,7 +640,8 @@ fn print_jacobian_matrix(w: &mut dyn Write, model: &Model, m: &DMatrix<f64>) -> 
     Ok(())
 }
 
-/// The regressor `y` of one state, the model's parameters `pi` and τ = Y π.
+/// The regressor `y` of one state, the model's parameters `pi` and τ = Y π: one JSON object, or
+/// per body its parameters, then its 10 columns of Y (one row per joint), then τ.
 pub fn print_regressor(
     w: &mut dyn Write,
     model: &Model,
@@ -646,41 +652,17 @@ pub fn print_regressor(
     json: bool,
 ) -> io::Result<()> {
     if json {
-        print_regressor_json(w, model, params, y, pi, tau)
-    } else {
-        print_regressor_text(w, model, params, y, pi, tau)
+        let v = json!({
+            "model": model.name(),
+            "parametrisation": params.key(),
+            "parameter_names": params.names(),
+            "bodies": joint_names(model),
+            "regressor": rows(y),
+            "parameters": pi,
+            "tau": tau,
+        });
+        return print_json(w, &v);
     }
-}
-
-fn print_regressor_json(
-    w: &mut dyn Write,
-    model: &Model,
-    params: Params,
-    y: &DMatrix<f64>,
-    pi: &[f64],
-    tau: &[f64],
-) -> io::Result<()> {
-    let v = json!({
-        "model": model.name(),
-        "parametrisation": params.key(),
-        "parameter_names": params.names(),
-        "bodies": joint_names(model),
-        "regressor": rows(y),
-        "parameters": pi,
-        "tau": tau,
-    });
-    print_json(w, &v)
-}
-
-/// Per body: its parameters, then its 10 columns of Y (one row per joint), then τ = Y π.
-fn print_regressor_text(
-    w: &mut dyn Write,
-    model: &Model,
-    params: Params,
-    y: &DMatrix<f64>,
-    pi: &[f64],
-    tau: &[f64],
-) -> io::Result<()> {
     let n = model.nv();
     writeln!(
         w,
@@ -691,7 +673,7 @@ fn print_regressor_text(
     if n == 0 {
         return writeln!(w, "  (no joints)");
     }
-    let names: Vec<String> = model.joints().iter().map(|j| clean(&j.name)).collect();
+    let names = shown_joint_names(model);
     let width = names.iter().map(|s| s.chars().count()).max().unwrap_or(4).max(5);
     for (b, body) in names.iter().enumerate() {
         writeln!(w, "body {} (moved by joint `{body}`)", b + 1)?;

@@ -7,7 +7,8 @@ use crate::text::clean;
 use anyhow::{bail, Context, Result};
 use rodyn::simulation::{Sampled, TorqueProfile};
 use rodyn::Model;
-use std::path::Path;
+use std::fs::File;
+use std::path::{Display, Path};
 
 /// The CSV header of a run of n joints.
 pub fn header(n: usize) -> String {
@@ -20,18 +21,38 @@ pub fn header(n: usize) -> String {
     cols.join(",") + "\n"
 }
 
-/// Reads a trajectory CSV: the columns t, q1..qn, qd1..qdn, qdd1..qddn found by name (others
-/// ignored; a duplicate or a joint the model lacks is an error).
-pub fn read_trajectory(path: &Path, n: usize) -> Result<Sampled> {
+/// Opens the CSV `path` (called `what` in messages) and reads its header line; fields are
+/// trimmed.
+fn open(path: &Path, what: &str) -> Result<(csv::Reader<File>, csv::StringRecord)> {
     let shown = path.display();
     let mut reader = csv::ReaderBuilder::new()
         .trim(csv::Trim::All)
         .from_path(path)
-        .with_context(|| format!("{shown}: cannot read the trajectory file"))?;
+        .with_context(|| format!("{shown}: cannot read {what}"))?;
     let headers = reader
         .headers()
         .with_context(|| format!("{shown}: cannot read the header line"))?
         .clone();
+    Ok((reader, headers))
+}
+
+/// `Err` unless the time `t` of line `line` comes after the last of `times`.
+fn after_the_last(shown: &Display, line: usize, times: &[f64], t: f64) -> Result<()> {
+    match times.last() {
+        Some(&prev) if t <= prev => bail!(
+            "{shown}: line {line}: t = {} s is not after the previous line's {} s (times must increase)",
+            short(t),
+            short(prev)
+        ),
+        _ => Ok(()),
+    }
+}
+
+/// Reads a trajectory CSV: the columns t, q1..qn, qd1..qdn, qdd1..qddn found by name (others
+/// ignored; a duplicate or a joint the model lacks is an error).
+pub fn read_trajectory(path: &Path, n: usize) -> Result<Sampled> {
+    let shown = path.display();
+    let (mut reader, headers) = open(path, "the trajectory file")?;
     // Column of t and of each q_i, qd_i, qdd_i (3n).
     let mut t_col = None;
     let mut cols: Vec<Option<usize>> = vec![None; 3 * n];
@@ -91,15 +112,7 @@ pub fn read_trajectory(path: &Path, n: usize) -> Result<Sampled> {
             Ok(x)
         };
         let t = field(t_col)?;
-        if let Some(&prev) = times.last() {
-            if t <= prev {
-                bail!(
-                    "{shown}: line {line}: t = {} s is not after the previous line's {} s (times must increase)",
-                    short(t),
-                    short(prev)
-                );
-            }
-        }
+        after_the_last(&shown, line, &times, t)?;
         times.push(t);
         for &c in &cols {
             rows.push(field(c)?);
@@ -113,14 +126,7 @@ pub fn read_trajectory(path: &Path, n: usize) -> Result<Sampled> {
 pub fn read_torque_profile(path: &Path, model: &Model) -> Result<TorqueProfile> {
     let n = model.nv();
     let shown = path.display();
-    let mut reader = csv::ReaderBuilder::new()
-        .trim(csv::Trim::All)
-        .from_path(path)
-        .with_context(|| format!("{shown}: cannot read the torque profile"))?;
-    let headers = reader
-        .headers()
-        .with_context(|| format!("{shown}: cannot read the header line"))?
-        .clone();
+    let (mut reader, headers) = open(path, "the torque profile")?;
     let expected: Vec<String> = std::iter::once("t".to_string())
         .chain((1..=n).map(|i| format!("tau{i}")))
         .collect();
@@ -152,15 +158,7 @@ pub fn read_torque_profile(path: &Path, model: &Model) -> Result<TorqueProfile> 
                 bail!("{shown}: line {line}, column `{}`: {x} is not finite", &expected[c]);
             }
             if c == 0 {
-                if let Some(&prev) = times.last() {
-                    if x <= prev {
-                        bail!(
-                            "{shown}: line {line}: t = {} s is not after the previous line's {} s (times must increase)",
-                            short(x),
-                            short(prev)
-                        );
-                    }
-                }
+                after_the_last(&shown, line, &times, x)?;
                 times.push(x);
             } else {
                 torques.push(x);
