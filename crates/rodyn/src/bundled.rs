@@ -62,6 +62,21 @@ pub const MODELS: &[Bundled] = &[
         description: "double pendulum, 2 continuous joints (URDF, example-robot-data 6.0.0)",
         source: Source::Urdf(model_file!("urdf/double_pendulum_continuous.urdf")),
     },
+    Bundled {
+        name: "puma560",
+        description: "Unimation Puma 560, 6R (standard DH; Corke's mdl_puma560, Corke & Armstrong-Hélouvry 1994)",
+        source: Source::Dh(model_file!("puma560.toml")),
+    },
+    Bundled {
+        name: "puma560-akb",
+        description: "Unimation Puma 560, 6R (modified DH; Armstrong, Khatib & Burdick 1986, Corke's mdl_puma560akb)",
+        source: Source::Dh(model_file!("puma560-akb.toml")),
+    },
+    Bundled {
+        name: "stanford",
+        description: "the Stanford arm, RRPRRR (standard DH; Corke's mdl_stanford, Paul 1981)",
+        source: Source::Dh(model_file!("stanford.toml")),
+    },
 ];
 
 /// The bundled model called `name`, if there is one.
