@@ -87,7 +87,8 @@ fn regressor_matches_pinocchio_and_its_products_are_rnea() {
 }
 
 /// Every body of every bundled model (and of the synthetic fixtures) is physically consistent:
-/// J ⪰ 0.
+/// J ⪰ 0, except exactly those the loader warned about: the published inertias of the textbook
+/// arms (Puma 560, Stanford) that break the triangle inequality, bundled as published.
 #[test]
 fn every_bundled_body_is_physically_consistent() {
     let mut models: Vec<(String, rodyn::Model)> = rodyn::bundled::MODELS
@@ -95,16 +96,22 @@ fn every_bundled_body_is_physically_consistent() {
         .map(|b| (b.name.to_string(), rodyn::bundled::load_model(b.name).unwrap()))
         .collect();
     models.extend(all_robots().into_iter().map(|r| (r.to_string(), load_robot(r))));
-    let mut proper = 0;
+    let (mut proper, mut inconsistent) = (0, 0);
     for (name, model) in &models {
         for (j, b) in model.joints().iter().zip(model.bodies()) {
             let location = format!("{name}: body of joint `{}`", j.name);
+            let body = format!("body of joint `{}`: inertia breaks the triangle inequality", j.name);
+            let warned = model.warnings().iter().any(|w| w.contains(&body));
             match consistency(&b.parameters(), &location) {
+                Ok(_) if warned => panic!("{location}: warned about, yet consistent"),
                 Ok(Consistency::Proper) => proper += 1,
                 Ok(Consistency::Degenerate) => {}
+                Err(_) if warned => inconsistent += 1,
                 Err(e) => panic!("{e}"),
             }
         }
     }
     assert!(proper > 20, "only {proper} proper bodies");
+    // Puma 560 links 1 and 3 (standard DH), link 1 (AKB), Stanford link 5.
+    assert_eq!(inconsistent, 4, "bodies inconsistent as published");
 }
