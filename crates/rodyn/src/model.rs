@@ -286,6 +286,7 @@ impl Model {
                 warnings.push(w);
             }
         }
+        check_sums(&name, &bodies)?;
         let tree = CanonicalTree::new(&joints, &bodies);
         // One Body frame per joint, named after the joint; loaders replace them (with_frames).
         // Joint names may repeat in a model built by hand: the first one keeps the name.
@@ -412,6 +413,7 @@ impl Model {
                 warnings.push(w);
             }
         }
+        check_sums(&self.name, &bodies)?;
         let mut model = self.clone();
         model.tree = CanonicalTree::new(&model.joints, &bodies);
         model.bodies = bodies;
@@ -489,6 +491,41 @@ pub(crate) fn checked_nonneg(location: &str, field: &str, value: f64) -> Result<
 
 // The checks of a model's numbers, one function each; `Model::new` and every loader call them
 // (the loaders first, with the file, entry and field in `location`).
+
+/// Checks the model-level sums of the bodies' numbers, each finite in f64 (finite terms do not
+/// make the sum so): the total mass Σ m_i and the total rotational inertia Σ tr I_i (about each
+/// centre of mass), which bound the composite inertias of every algorithm. Sums that also depend
+/// on distances, q or gravity (the inertia about a joint, g(q), the potential energy) are left
+/// to the algorithms' own non-finite checks: a model 1e200 m long, or under a gravity of
+/// 1e308 m/s², still loads. The messages name the quantity and the bodies.
+pub(crate) fn check_sums(location: &str, bodies: &[Inertia]) -> Result<()> {
+    let sums: [(&str, &str, &str, fn(&Inertia) -> f64); 2] = [
+        ("mass", "total mass", "kg", |b| b.mass),
+        ("inertia", "total rotational inertia (Σ of the trace of each body's inertia tensor)", "kg m^2", |b| {
+            b.inertia.trace()
+        }),
+    ];
+    for (field, what, unit, term) in sums {
+        let mut total = 0.0_f64;
+        for (i, b) in bodies.iter().enumerate() {
+            total += term(b);
+            if !total.is_finite() {
+                let largest = bodies.iter().map(term).fold(0.0, f64::max);
+                return Err(Error::invalid(
+                    location,
+                    field,
+                    format!(
+                        "the {what} of the model overflows f64: bodies 1..{} add up past {:e} {unit} \
+                         (the largest {largest:e} {unit})",
+                        i + 1,
+                        f64::MAX
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
+}
 
 /// Checks a gravity vector (m/s², base frame): every component finite.
 pub(crate) fn check_gravity(location: &str, g: &Vector3<f64>) -> Result<()> {
