@@ -48,9 +48,21 @@ fn models_lists_every_bundled_model_with_its_dof() {
 #[test]
 fn info_names_the_textbook_arms_joints() {
     for (name, kinds, joints) in [
-        ("puma560", "RRRRRR", ["waist", "shoulder", "elbow", "wrist1", "wrist2", "wrist3"]),
-        ("puma560-akb", "RRRRRR", ["waist", "shoulder", "elbow", "wrist1", "wrist2", "wrist3"]),
-        ("stanford", "RRPRRR", ["waist", "shoulder", "boom", "wrist1", "wrist2", "wrist3"]),
+        (
+            "puma560",
+            "RRRRRR",
+            ["waist", "shoulder", "elbow", "wrist1", "wrist2", "wrist3"],
+        ),
+        (
+            "puma560-akb",
+            "RRRRRR",
+            ["waist", "shoulder", "elbow", "wrist1", "wrist2", "wrist3"],
+        ),
+        (
+            "stanford",
+            "RRPRRR",
+            ["waist", "shoulder", "boom", "wrist1", "wrist2", "wrist3"],
+        ),
     ] {
         let info = json(&["info", name, "--json"]);
         assert_eq!(info["dof"], 6, "{name}");
@@ -85,11 +97,20 @@ fn textbook_arms_match_the_robotics_toolbox_from_the_command_line() {
         for line in text.lines().skip(1).take(2) {
             let v: Vec<f64> = line.split(',').map(|x| x.parse().unwrap()).collect();
             let n = 6;
-            let csv = |k: usize| v[k * n..(k + 1) * n].iter().map(|x| format!("{x:e}")).collect::<Vec<_>>().join(",");
+            let csv = |k: usize| {
+                v[k * n..(k + 1) * n]
+                    .iter()
+                    .map(|x| format!("{x:e}"))
+                    .collect::<Vec<_>>()
+                    .join(",")
+            };
             let (q, qd, qdd) = (csv(0), csv(1), csv(2));
             let close = |what: &str, got: &[f64], want: &[f64]| {
                 for (a, b) in got.iter().zip(want) {
-                    assert!((a - b).abs() <= 1e-9 * b.abs().max(1.0), "{name} {what}: {got:?} vs {want:?}");
+                    assert!(
+                        (a - b).abs() <= 1e-9 * b.abs().max(1.0),
+                        "{name} {what}: {got:?} vs {want:?}"
+                    );
                 }
             };
             let tau = floats(&json(&["inverse", name, "--q", &q, "--qd", &qd, "--qdd", &qdd, "--json"])["tau"]);
@@ -108,13 +129,20 @@ fn heavy_dh(mass: &str) -> String {
         "[[links]]\njoint = \"revolute\"\na = 0.3\nalpha = 0.0\nd = 0.0\ntheta = 0.0\nmass = {mass}\n\
          com = [-0.15, 0.0, 0.0]\ninertia = [0.1, 0.1, 0.1, 0.0, 0.0, 0.0]\n"
     );
-    format!("convention = \"standard\"\ngravity = [0.0, 0.0, -9.81]\n{}", link.repeat(6))
+    format!(
+        "convention = \"standard\"\ngravity = [0.0, 0.0, -9.81]\n{}",
+        link.repeat(6)
+    )
 }
 
 fn heavy_urdf(mass: &str) -> String {
     let mut s = String::from("<robot name=\"heavy\"><link name=\"base\"/>");
     for i in 1..=6 {
-        let parent = if i == 1 { "base".to_string() } else { format!("l{}", i - 1) };
+        let parent = if i == 1 {
+            "base".to_string()
+        } else {
+            format!("l{}", i - 1)
+        };
         s += &format!(
             "<link name=\"l{i}\"><inertial><mass value=\"{mass}\"/>\
              <inertia ixx=\"0.1\" iyy=\"0.1\" izz=\"0.1\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial></link>\
@@ -145,10 +173,17 @@ fn a_model_whose_total_mass_overflows_is_refused() {
             let o = rodyn(&args);
             let err = stderr(&o);
             assert_eq!(o.status.code(), Some(1), "rodyn {args:?}: {err}");
-            assert!(o.stdout.is_empty(), "rodyn {args:?} printed {}", String::from_utf8_lossy(&o.stdout));
+            assert!(
+                o.stdout.is_empty(),
+                "rodyn {args:?} printed {}",
+                String::from_utf8_lossy(&o.stdout)
+            );
             assert!(!err.contains("panicked"), "{err}");
             for needle in [file, "total mass of the model overflows f64", "1e308 kg"] {
-                assert!(err.contains(needle), "rodyn {args:?}: error should mention `{needle}`: {err}");
+                assert!(
+                    err.contains(needle),
+                    "rodyn {args:?}: error should mention `{needle}`: {err}"
+                );
             }
         }
         // Ten times lighter: it fits, and `info` prints a finite total.

@@ -499,11 +499,16 @@ pub(crate) fn checked_nonneg(location: &str, field: &str, value: f64) -> Result<
 /// to the algorithms' own non-finite checks: a model 1e200 m long, or under a gravity of
 /// 1e308 m/s², still loads. The messages name the quantity and the bodies.
 pub(crate) fn check_sums(location: &str, bodies: &[Inertia]) -> Result<()> {
-    let sums: [(&str, &str, &str, fn(&Inertia) -> f64); 2] = [
+    /// The field to blame, the quantity, its unit and each body's term.
+    type Sum = (&'static str, &'static str, &'static str, fn(&Inertia) -> f64);
+    let sums: [Sum; 2] = [
         ("mass", "total mass", "kg", |b| b.mass),
-        ("inertia", "total rotational inertia (Σ of the trace of each body's inertia tensor)", "kg m^2", |b| {
-            b.inertia.trace()
-        }),
+        (
+            "inertia",
+            "total rotational inertia (Σ of the trace of each body's inertia tensor)",
+            "kg m^2",
+            |b| b.inertia.trace(),
+        ),
     ];
     for (field, what, unit, term) in sums {
         let mut total = 0.0_f64;

@@ -36,7 +36,8 @@ fn plucker(rot: &Matrix3<f64>, p: &Vector3<f64>) -> Matrix6<f64> {
 fn spatial_inertia(m: f64, c: &Vector3<f64>, ic: &Matrix3<f64>) -> Matrix6<f64> {
     let cx = skew(c);
     let mut i = Matrix6::zeros();
-    i.fixed_view_mut::<3, 3>(0, 0).copy_from(&(ic + cx * cx.transpose() * m));
+    i.fixed_view_mut::<3, 3>(0, 0)
+        .copy_from(&(ic + cx * cx.transpose() * m));
     i.fixed_view_mut::<3, 3>(0, 3).copy_from(&(cx * m));
     i.fixed_view_mut::<3, 3>(3, 0).copy_from(&(cx.transpose() * m));
     i.fixed_view_mut::<3, 3>(3, 3).copy_from(&(Matrix3::identity() * m));
@@ -108,7 +109,9 @@ fn compare(what: &str, model: &Model, q: &[f64]) -> Result<f64, String> {
             let (a, b) = (tuned[(r, c)], reference[(r, c)]);
             let related = model.is_ancestor(r, c) || model.is_ancestor(c, r);
             if !related && (a != 0.0 || b != 0.0) {
-                return Err(format!("{what}: M[{r}][{c}] on different branches: tuned {a:e}, textbook {b:e}"));
+                return Err(format!(
+                    "{what}: M[{r}][{c}] on different branches: tuned {a:e}, textbook {b:e}"
+                ));
             }
             worst = worst.max((a - b).abs() / scale);
         }

@@ -33,7 +33,12 @@ fn model_new_refuses_a_total_mass_that_overflows() {
     let (joints, bodies) = chain(&[1e308; 6], 0.1);
     refused(
         Model::new("heavy", joints, bodies, g),
-        &["heavy: field `mass`", "total mass of the model overflows f64", "1e308 kg", "bodies 1..2"],
+        &[
+            "heavy: field `mass`",
+            "total mass of the model overflows f64",
+            "1e308 kg",
+            "bodies 1..2",
+        ],
     );
     // Masses that each and together fit: accepted, and the total is what `info` prints.
     let (joints, bodies) = chain(&[2.9e307; 6], 0.1);
@@ -50,7 +55,12 @@ fn model_new_refuses_a_total_rotational_inertia_that_overflows() {
     let (joints, bodies) = chain(&[1.0; 3], 1e308);
     refused(
         Model::new("spinning", joints, bodies, Vector3::zeros()),
-        &["spinning: field `inertia`", "total rotational inertia", "overflows f64", "kg m^2"],
+        &[
+            "spinning: field `inertia`",
+            "total rotational inertia",
+            "overflows f64",
+            "kg m^2",
+        ],
     );
     let (joints, bodies) = chain(&[1.0; 3], 1e306);
     assert!(Model::new("spinning", joints, bodies, Vector3::zeros()).is_ok());
@@ -73,7 +83,11 @@ fn urdf(mass: &str, links: usize) -> String {
              <inertia ixx=\"0.1\" iyy=\"0.1\" izz=\"0.1\" ixy=\"0\" ixz=\"0\" iyz=\"0\"/></inertial></link>\
              <joint name=\"j{i}\" type=\"revolute\"><parent link=\"{}\"/><child link=\"l{i}\"/>\
              <axis xyz=\"0 0 1\"/><limit lower=\"-1\" upper=\"1\" effort=\"1\" velocity=\"1\"/></joint>",
-            if i == 1 { "base".to_string() } else { format!("l{}", i - 1) }
+            if i == 1 {
+                "base".to_string()
+            } else {
+                format!("l{}", i - 1)
+            }
         );
     }
     s + "</robot>"
@@ -93,14 +107,22 @@ fn dh(mass: &str, links: usize) -> String {
         "[[links]]\njoint = \"revolute\"\na = 0.3\nalpha = 0.0\nd = 0.0\ntheta = 0.0\nmass = {mass}\n\
          com = [-0.15, 0.0, 0.0]\ninertia = [0.1, 0.1, 0.1, 0.0, 0.0, 0.0]\n"
     );
-    format!("convention = \"standard\"\ngravity = [0.0, 0.0, -9.81]\n{}", link.repeat(links))
+    format!(
+        "convention = \"standard\"\ngravity = [0.0, 0.0, -9.81]\n{}",
+        link.repeat(links)
+    )
 }
 
 #[test]
 fn dh_loader_refuses_a_total_mass_that_overflows() {
     refused(
         rodyn::dh::load_dh_str(&dh("1e308", 6), "heavy.toml", "heavy"),
-        &["heavy.toml", "field `mass`", "total mass of the model overflows f64", "1e308 kg"],
+        &[
+            "heavy.toml",
+            "field `mass`",
+            "total mass of the model overflows f64",
+            "1e308 kg",
+        ],
     );
     assert!(rodyn::dh::load_dh_str(&dh("1e307", 6), "heavy.toml", "heavy").is_ok());
 }
@@ -112,5 +134,8 @@ fn with_parameters_refuses_a_total_mass_that_overflows() {
     // [m, m cx, m cy, m cz, Ixx, Ixy, Iyy, Ixz, Iyz, Izz] per body, about the body origin.
     let body = [1e308, 0.0, 0.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0, 1.0];
     let pi: Vec<f64> = body.iter().copied().cycle().take(30).collect();
-    refused(m.with_parameters(&pi), &["field `mass`", "total mass of the model overflows f64"]);
+    refused(
+        m.with_parameters(&pi),
+        &["field `mass`", "total mass of the model overflows f64"],
+    );
 }
