@@ -127,7 +127,16 @@ fn python_tau_of_every_small_bundled_model_matches_rnea() {
         return;
     }
     let mut rng = StdRng::seed_from_u64(5);
-    for name in ["two-link", "scara", "double-pendulum", "finger-edu", "ur5"] {
+    for name in [
+        "two-link",
+        "scara",
+        "double-pendulum",
+        "finger-edu",
+        "ur5",
+        "puma560",
+        "puma560-akb",
+        "stanford",
+    ] {
         let eqs = ok(&["equations", name, "--format", "python"]);
         let info: Value = serde_json::from_str(&ok(&["info", name, "--json"])).expect("json");
         let n = info["dof"].as_u64().or_else(|| info["nv"].as_u64()).expect("dof") as usize;

@@ -134,3 +134,10 @@ fn urdf_robots_obey_lagranges_equation() {
         check(name, 8);
     }
 }
+
+#[test]
+fn textbook_arms_obey_lagranges_equation() {
+    for name in ["puma560", "puma560-akb", "stanford"] {
+        check(name, 8);
+    }
+}
