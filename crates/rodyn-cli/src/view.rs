@@ -90,7 +90,7 @@ fn attachments(model: &Model) -> Vec<&Frame> {
 /// the moved body's origin (m), then the origin of each frame of `attached` (m), all in the base
 /// frame.
 fn poses(model: &Model, attached: &[&Frame], q: &[f64], out: &mut Vec<f64>) {
-    let bodies = model.forward_kinematics(q);
+    let bodies = model.compose_body_poses(q);
     for (i, j) in model.joints().iter().enumerate() {
         let joint_frame = match j.parent {
             Some(p) => bodies[p].compose(&j.placement),

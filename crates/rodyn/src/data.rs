@@ -1,13 +1,17 @@
-//! The workspace of the dynamics algorithms ([`crate::algorithms`]).
+//! The workspace of the dynamics algorithms.
 //!
 //! [`Data::new`] allocates every buffer once; afterwards no algorithm allocates. A `Data` holds
 //! per-call buffers only — the robot (including the canonical joint frames the algorithms run
 //! on, see [`crate::model`]) is read from the [`Model`]. Like Pinocchio's `pinocchio::Data`, a
 //! `Data` belongs to the model it was made from: every algorithm checks that it is given that
-//! model (or a clone of it) and panics otherwise.
+//! model (or a clone of it) and panics otherwise (`data/tag.rs`, which the kinematics'
+//! workspace uses too).
 
-use crate::algorithms::DerivativeBuffers;
-use crate::model::{Model, ModelTag};
+mod tag;
+
+pub(crate) use tag::ModelTag;
+
+use crate::model::Model;
 use crate::spatial::{
     ArticulatedInertia, CompositeInertia, CoriolisBlock, Force, Motion, PairForce, SpatialInertia, Transform,
 };
@@ -134,7 +138,7 @@ impl Data {
             ods: vec![Motion::zero(); slots],
             ob: vec![CoriolisBlock::default(); slots],
             ldl: zero_matrix(n),
-            deriv: DerivativeBuffers::new(n, &model.tree().joints),
+            deriv: DerivativeBuffers::new(n),
         }
     }
 
@@ -153,5 +157,54 @@ impl Data {
     #[inline(always)]
     pub(crate) fn check_model(&self, model: &Model) {
         self.model.check(model, "Data");
+    }
+}
+
+/// Per-body buffers of the derivative algorithms, all in the base frame, per slot (slot 0: the
+/// base). Kept apart from the other algorithms' buffers.
+#[derive(Clone, Debug)]
+pub(crate) struct DerivativeBuffers {
+    /// Body poses ⁰T_i.
+    pub(crate) ox: Vec<Transform>,
+    /// Joint axes S_i.
+    pub(crate) s: Vec<Motion>,
+    /// Velocities v_i and accelerations a_i (a_0 = −g).
+    pub(crate) v: Vec<Motion>,
+    pub(crate) a: Vec<Motion>,
+    /// Ψ̇_i = v_λ × S_i and Ψ̈_i = a_λ × S_i + v_λ × Ψ̇_i.
+    pub(crate) dv_dq: Vec<Motion>,
+    pub(crate) da_dq: Vec<Motion>,
+    /// Body, then composite, inertias, Coriolis operators and forces.
+    pub(crate) ic: Vec<SpatialInertia>,
+    pub(crate) bc: Vec<CoriolisBlock>,
+    pub(crate) fc: Vec<Force>,
+    /// ABA derivatives: G_i = I^c_i S_i, the accelerations α_i = Σ_{j ⪯ i} S_j q̈_j and the
+    /// subtree sums R_i = Σ_{j ⪰ i} G_j q̈_j.
+    pub(crate) g: Vec<Force>,
+    pub(crate) alpha: Vec<Motion>,
+    pub(crate) r: Vec<Force>,
+    /// ABA derivatives: τ − C q̇ − g + Σ Jᵀ f_ext, length nv.
+    pub(crate) rhs: Vec<f64>,
+}
+
+impl DerivativeBuffers {
+    /// The buffers of a model with `n` joints.
+    fn new(n: usize) -> DerivativeBuffers {
+        let slots = n + 1;
+        DerivativeBuffers {
+            ox: vec![Transform::identity(); slots],
+            s: vec![Motion::zero(); slots],
+            v: vec![Motion::zero(); slots],
+            a: vec![Motion::zero(); slots],
+            dv_dq: vec![Motion::zero(); slots],
+            da_dq: vec![Motion::zero(); slots],
+            ic: vec![SpatialInertia::zero(); slots],
+            bc: vec![CoriolisBlock::default(); slots],
+            fc: vec![Force::zero(); slots],
+            g: vec![Force::zero(); slots],
+            alpha: vec![Motion::zero(); slots],
+            r: vec![Force::zero(); slots],
+            rhs: vec![0.0; n],
+        }
     }
 }

@@ -6,11 +6,12 @@
 //!   [`spatial::SpatialInertia`]), in compact 3×3 form.
 //! * [`model`]: the immutable kinematic tree ([`Model`]) of revolute and prismatic joints, with
 //!   [`inertia`] (link mass properties, shapes, the parallel-axis theorem, pseudo-inertia); built
-//!   once per robot, including the canonical joint frames the algorithms run on; [`parameters`]:
-//!   the inertial parameters π, the pseudo-inertia J and physical consistency (J ⪰ 0).
+//!   once per robot, including the canonical joint frames the algorithms run on and the joint
+//!   calculation they share (`model/joint.rs`); [`parameters`]: the inertial parameters π, the
+//!   pseudo-inertia J and physical consistency (J ⪰ 0).
 //! * [`data`]: [`Data`], the reusable per-call buffers of the algorithms for one model.
 //! * [`algorithms`]: Featherstone's O(n) algorithms (RNEA, CRBA, ABA, Coriolis matrix, ...),
-//!   one file each; `jcalc.rs` is the joint calculation they share.
+//!   one file each.
 //! * [`kinematics`]: world poses of the bodies and the model's frames ([`Frame`]: URDF links and
 //!   joints, DH links and tool), frame Jacobians and their time derivatives, frame velocities and
 //!   accelerations, wrenches at frames as external forces, in a [`kinematics::KinematicsData`].

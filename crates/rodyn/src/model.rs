@@ -13,20 +13,30 @@
 //! the base): the URDF loader's links and joints, the DH loader's link frames and tool; a model
 //! built with [`Model::new`] has one per joint until [`Model::with_frames`] replaces them.
 //!
-//! Everything that depends on the robot alone is built here, once: [`Model::new`] also rewrites
-//! the tree in canonical joint frames (every joint about or along its own z axis; see
-//! `model/canonical.rs`), which is what the algorithms of [`crate::algorithms`] run on, so that
-//! a [`Data`](crate::Data) holds per-call buffers only. Each constructed model gets an id that
-//! its `Data` records; clones keep it.
+//! Everything that depends on the robot alone is built here, once, so that a workspace
+//! ([`Data`](crate::Data)) holds per-call buffers only. The files, each using only those before it:
+//!
+//! * `model/joint.rs`: [`JointType`], [`Joint`] and the joint calculation (motion subspace S,
+//!   the pose of a body in its parent) that the algorithms call;
+//! * `model/canonical.rs`: the tree rewritten by [`Model::new`] in canonical joint frames (every
+//!   joint about or along its own z axis) with its sparsity — what every algorithm runs on;
+//! * `model/frames.rs`: the named frames, with their canonical placements;
+//! * `model/crba_plan.rs`: the one precomputation of a single algorithm, the CRBA's, kept with
+//!   the model for speed;
+//! * this file: [`Model`], its checks, and the checks of a model's numbers that the loaders share.
+//!
+//! Each constructed model gets an id that its workspaces record; clones keep it.
 
 mod canonical;
+mod crba_plan;
 mod frames;
-mod tag;
+pub(crate) mod joint;
 
-pub(crate) use canonical::{CanonicalJoint, CanonicalTree};
+pub(crate) use canonical::{Ancestors, CanonicalJoint, CanonicalTree};
+pub(crate) use crba_plan::CrbaPlan;
 pub use frames::{Frame, FrameKind};
 pub(crate) use frames::{FrameSource, FrameTable};
-pub(crate) use tag::ModelTag;
+pub use joint::{Joint, JointType};
 
 use crate::error::{Error, Result};
 use crate::inertia::Inertia;
@@ -36,148 +46,6 @@ use std::sync::atomic::{AtomicU64, Ordering};
 
 /// The source of [`Model`] ids: every constructed model gets the next value.
 static NEXT_MODEL_ID: AtomicU64 = AtomicU64::new(1);
-
-/// What a joint does.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum JointType {
-    /// Rotary: q is an angle (rad), τ a torque (N·m).
-    Revolute,
-    /// Linear: q is a displacement (m), τ a force (N).
-    Prismatic,
-}
-
-impl JointType {
-    /// "revolute" or "prismatic".
-    pub fn name(self) -> &'static str {
-        match self {
-            JointType::Revolute => "revolute",
-            JointType::Prismatic => "prismatic",
-        }
-    }
-}
-
-/// A one-degree-of-freedom joint.
-#[derive(Clone, Debug, PartialEq)]
-pub struct Joint {
-    /// The joint's name (unique in a model loaded from a file).
-    pub name: String,
-    /// Revolute or prismatic.
-    pub kind: JointType,
-    /// Unit vector, in the joint frame.
-    pub axis: Vector3<f64>,
-    /// Index of the parent body, `None` for the fixed base.
-    pub parent: Option<usize>,
-    /// Pose of the joint frame in the parent body frame at q = 0.
-    pub placement: Transform,
-    /// Position limits (rad or m), when the model gives them.
-    pub limits: Option<(f64, f64)>,
-    /// A URDF `continuous` joint: a revolute joint without limits (one coordinate, the angle).
-    pub continuous: bool,
-    /// The joint this one mimics in the URDF; rodyn (like Pinocchio) treats it as independent.
-    pub mimic: Option<String>,
-    /// Viscous damping b (N·m·s/rad revolute, N·s/m prismatic; finite, ≥ 0; default 0): the
-    /// simulation applies τ_b = −b q̇ (URDF `<dynamics damping>`, DH `damping`).
-    pub damping: f64,
-    /// Coulomb friction c (N·m or N; finite, ≥ 0; default 0): the simulation applies
-    /// τ_c = −c sign(q̇) (URDF `<dynamics friction>`, DH `friction`).
-    pub friction: f64,
-    /// Effort limit e (N·m or N; finite, ≥ 0), when the model gives one (URDF `<limit effort>`,
-    /// DH `effort`): the largest |τ| the actuator delivers; the simulation saturates τ at ±e on
-    /// request.
-    pub effort: Option<f64>,
-    /// Velocity limit (rad/s or m/s; finite, ≥ 0), when the model gives one (URDF
-    /// `<limit velocity>`); recorded and shown, not enforced.
-    pub velocity: Option<f64>,
-}
-
-impl Joint {
-    /// A revolute joint about `axis` (joint frame; normalised by [`Model::new`]) mounted at
-    /// `placement` on body `parent` (`None`: the base), without limits.
-    pub fn revolute(name: impl Into<String>, parent: Option<usize>, placement: Transform, axis: Vector3<f64>) -> Joint {
-        Joint::of_kind(JointType::Revolute, name, parent, placement, axis)
-    }
-
-    /// A prismatic joint along `axis` (joint frame; normalised by [`Model::new`]) mounted at
-    /// `placement` on body `parent` (`None`: the base), without limits.
-    pub fn prismatic(
-        name: impl Into<String>,
-        parent: Option<usize>,
-        placement: Transform,
-        axis: Vector3<f64>,
-    ) -> Joint {
-        Joint::of_kind(JointType::Prismatic, name, parent, placement, axis)
-    }
-
-    fn of_kind(
-        kind: JointType,
-        name: impl Into<String>,
-        parent: Option<usize>,
-        placement: Transform,
-        axis: Vector3<f64>,
-    ) -> Joint {
-        Joint {
-            name: name.into(),
-            kind,
-            axis,
-            parent,
-            placement,
-            limits: None,
-            continuous: false,
-            mimic: None,
-            damping: 0.0,
-            friction: 0.0,
-            effort: None,
-            velocity: None,
-        }
-    }
-
-    /// The same joint with viscous damping b (N·m·s/rad or N·s/m) and Coulomb friction c (N·m
-    /// or N), both finite and ≥ 0 (checked by [`Model::new`]).
-    pub fn with_dynamics(mut self, damping: f64, friction: f64) -> Joint {
-        self.damping = damping;
-        self.friction = friction;
-        self
-    }
-
-    /// The same joint with an effort limit (N·m or N, finite, ≥ 0; checked by [`Model::new`]).
-    pub fn with_effort(mut self, effort: f64) -> Joint {
-        self.effort = Some(effort);
-        self
-    }
-
-    /// The same joint with a velocity limit (rad/s or m/s, finite, ≥ 0; checked by [`Model::new`]).
-    pub fn with_velocity(mut self, velocity: f64) -> Joint {
-        self.velocity = Some(velocity);
-        self
-    }
-
-    /// The same joint with position limits `lower ≤ q ≤ upper` (rad or m).
-    pub fn with_limits(mut self, lower: f64, upper: f64) -> Joint {
-        self.limits = Some((lower, upper));
-        self
-    }
-
-    /// The same joint marked as a URDF `continuous` joint: a revolute joint without limits.
-    pub fn with_continuous(mut self) -> Joint {
-        self.continuous = true;
-        self.limits = None;
-        self
-    }
-
-    /// The same joint recorded as mimicking joint `of` in the URDF (treated as independent).
-    pub fn with_mimic(mut self, of: impl Into<String>) -> Joint {
-        self.mimic = Some(of.into());
-        self
-    }
-
-    /// The motion of the joint, as a pose of the moved frame in the joint frame.
-    pub fn motion(&self, q: f64) -> Transform {
-        match self.kind {
-            JointType::Revolute => Transform::rotation(&self.axis, q),
-            JointType::Prismatic => Transform::new(nalgebra::Matrix3::identity(), self.axis * q),
-        }
-    }
-}
 
 /// Non-fatal findings of a loader, handed to [`Model::with_findings`].
 #[derive(Clone, Debug, Default, PartialEq)]
@@ -204,6 +72,8 @@ pub struct Model {
     id: u64,
     /// The canonical joint frames the algorithms run on.
     tree: CanonicalTree,
+    /// What the CRBA precomputes from the robot (see [`CrbaPlan`]).
+    crba: CrbaPlan,
     /// Named frames on the bodies (see [`Frame`]), with their canonical placements.
     frames: FrameTable,
 }
@@ -287,6 +157,7 @@ impl Model {
             }
         }
         let tree = CanonicalTree::new(&joints, &bodies);
+        let crba = CrbaPlan::new(&tree);
         // One Body frame per joint, named after the joint; loaders replace them (with_frames).
         // Joint names may repeat in a model built by hand: the first one keeps the name.
         let frames: Vec<Frame> = joints
@@ -305,6 +176,7 @@ impl Model {
             notes,
             id: NEXT_MODEL_ID.fetch_add(1, Ordering::Relaxed),
             tree,
+            crba,
             frames,
         })
     }
@@ -414,6 +286,7 @@ impl Model {
         }
         let mut model = self.clone();
         model.tree = CanonicalTree::new(&model.joints, &bodies);
+        model.crba = CrbaPlan::new(&model.tree);
         model.bodies = bodies;
         model.warnings = warnings;
         model.id = NEXT_MODEL_ID.fetch_add(1, Ordering::Relaxed);
@@ -432,6 +305,12 @@ impl Model {
         &self.tree
     }
 
+    /// What the CRBA precomputes from the robot (see [`crba_plan`]).
+    #[inline(always)]
+    pub(crate) fn crba_plan(&self) -> &CrbaPlan {
+        &self.crba
+    }
+
     /// Checks that a joint-space vector has n finite entries.
     pub fn check_vector(&self, what: &str, v: &[f64]) -> Result<()> {
         if v.len() != self.nv() {
@@ -446,8 +325,15 @@ impl Model {
         Ok(())
     }
 
-    /// Pose of every body in the base frame.
-    pub fn forward_kinematics(&self, q: &[f64]) -> Vec<Transform> {
+    /// The pose of every body in the base frame at `q` (rad or m, length nv), composed joint by
+    /// joint in the model's own frames, ⁰T_i = ⁰T_parent · placement_i · motion_i(q_i). Allocates:
+    /// the plain definition, for one-off use and as an independent reference;
+    /// [`forward_kinematics`](crate::kinematics::forward_kinematics) is the fast path (canonical
+    /// frames, a reusable workspace) and also poses the named frames.
+    ///
+    /// # Panics
+    /// On a `q` shorter than nv.
+    pub fn compose_body_poses(&self, q: &[f64]) -> Vec<Transform> {
         let mut out: Vec<Transform> = Vec::with_capacity(self.nv());
         for (i, j) in self.joints.iter().enumerate() {
             let local = j.placement.compose(&j.motion(q[i]));
@@ -646,39 +532,6 @@ mod tests {
     use super::*;
 
     #[test]
-    fn joint_constructors_set_every_field() {
-        let p = Transform::translation(0.1, 0.2, 0.3);
-        let j = Joint::revolute("a", Some(2), p, Vector3::y()).with_limits(-1.0, 2.0);
-        assert_eq!(
-            j,
-            Joint {
-                name: "a".into(),
-                kind: JointType::Revolute,
-                axis: Vector3::y(),
-                parent: Some(2),
-                placement: p,
-                limits: Some((-1.0, 2.0)),
-                continuous: false,
-                mimic: None,
-                damping: 0.0,
-                friction: 0.0,
-                effort: None,
-                velocity: None,
-            }
-        );
-        let d = j.clone().with_dynamics(0.5, 1.5).with_effort(20.0).with_velocity(3.0);
-        assert_eq!(
-            (d.damping, d.friction, d.effort, d.velocity),
-            (0.5, 1.5, Some(20.0), Some(3.0))
-        );
-        let c = j.clone().with_continuous().with_mimic("b");
-        assert!(c.continuous && c.limits.is_none());
-        assert_eq!(c.mimic.as_deref(), Some("b"));
-        let s = Joint::prismatic("s", None, p, Vector3::x());
-        assert_eq!((s.kind, s.limits, s.continuous), (JointType::Prismatic, None, false));
-    }
-
-    #[test]
     fn findings_come_first_and_validation_warnings_are_appended() {
         // Principal moments 1, 1, 3 break the triangle inequality: a validation warning.
         let odd = Inertia::new(1.0, Vector3::zeros(), Inertia::tensor(1.0, 1.0, 3.0, 0.0, 0.0, 0.0));
@@ -734,7 +587,7 @@ mod tests {
 
     /// A tree: 0 on the base, 1 and 2 on 0, 3 on 2.
     #[test]
-    fn tree_queries_and_forward_kinematics() {
+    fn tree_queries_and_composed_poses() {
         let t = Transform::translation(1.0, 0.0, 0.0);
         let joints = vec![
             Joint::revolute("a", None, t, Vector3::z()),
@@ -754,7 +607,7 @@ mod tests {
         // Body 3 at q = (π/2, 0, 0.5, 0): rotate by π/2 about z at x = 1, then x + 1, then slide
         // 0.5 along the (rotated) y axis, then x + 1: (1, 2, 0) + (−0.5, 0, 0).
         let q = [std::f64::consts::FRAC_PI_2, 0.0, 0.5, 0.0];
-        let poses = m.forward_kinematics(&q);
+        let poses = m.compose_body_poses(&q);
         let origin = poses[3].apply(&Vector3::zeros());
         assert!((origin - Vector3::new(0.5, 2.0, 0.0)).norm() < 1e-12, "{origin}");
         let slide = m.joints()[2].motion(0.5);

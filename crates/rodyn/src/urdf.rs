@@ -629,7 +629,7 @@ mod tests {
         // Massless links without <inertial>.
         assert!(m.bodies().iter().all(|b| b.mass == 0.0));
         // A rotation about the written axis.
-        let fk = m.forward_kinematics(&[0.5, 0.0]);
+        let fk = m.compose_body_poses(&[0.5, 0.0]);
         let expected = Transform::rotation(&Vector3::new(0.0, -0.6, 0.8), 0.5);
         assert!(close(&fk[0].rot, &expected.rot, 1e-15));
     }

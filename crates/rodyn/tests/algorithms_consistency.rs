@@ -150,13 +150,13 @@ fn check_model(model: &Model, rng: &mut StdRng) -> Result<(), TestCaseError> {
             .map(|_| Force::from_array([0, 1, 2, 3, 4, 5].map(|_| rng.gen_range(-3.0..3.0))))
             .collect();
         let tau_f = rnea_with_forces(model, &mut data, &q, &qd, &qdd, &fext).clone();
-        let t0 = model.forward_kinematics(&q);
+        let t0 = model.compose_body_poses(&q);
         let mut jt_f = vec![0.0; n];
         for (j, jt_f_j) in jt_f.iter_mut().enumerate() {
             let (mut qp, mut qm) = (q.clone(), q.clone());
             qp[j] += h;
             qm[j] -= h;
-            let (tp, tm) = (model.forward_kinematics(&qp), model.forward_kinematics(&qm));
+            let (tp, tm) = (model.compose_body_poses(&qp), model.compose_body_poses(&qm));
             for b in 0..n {
                 let rt = t0[b].rot.transpose();
                 let wx = rt * (tp[b].rot - tm[b].rot) / (2.0 * h); // skew matrix of ω (body frame)

@@ -117,7 +117,7 @@ fn modified_dh_frames_are_craigs_frames() {
     let rows = random_standard_rows(&mut rng, 2);
     let model = build_dh_model("m", Convention::Modified, &rows, Vector3::zeros()).unwrap();
     let q = [0.4, -0.2];
-    let poses = model.forward_kinematics(&q);
+    let poses = model.compose_body_poses(&q);
     let r0 = &rows[0];
     let (th, d) = match r0.kind {
         JointType::Revolute => (r0.theta + q[0], r0.d),

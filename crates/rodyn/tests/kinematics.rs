@@ -2,7 +2,7 @@
 //! random frames (random parents incl. the base, placements, axes incl. oblique ones, revolute
 //! and prismatic joints) and random states:
 //!
-//! * forward kinematics against `Model::forward_kinematics` (plain composition of the model's
+//! * forward kinematics against `Model::compose_body_poses` (plain composition of the model's
 //!   placements and joint motions, no canonical frames) and the frame placements;
 //! * J in the three conventions against central differences of forward kinematics;
 //! * J q̇ = frame velocity; J̇ against central differences of J along q̇;
@@ -89,7 +89,7 @@ fn lin_ang(m: &Motion) -> Vector6<f64> {
 fn frame_pose_reference(model: &Model, q: &[f64], f: usize) -> Transform {
     let frame = &model.frames()[f];
     match frame.parent {
-        Some(b) => model.forward_kinematics(q)[b].compose(&frame.placement),
+        Some(b) => model.compose_body_poses(q)[b].compose(&frame.placement),
         None => frame.placement,
     }
 }
@@ -129,7 +129,7 @@ fn check_model(model: &Model, rng: &mut StdRng) -> Result<(), TestCaseError> {
         let qdd = random_vec(rng, n, 2.0);
 
         // Forward kinematics against plain composition.
-        let reference = model.forward_kinematics(&q);
+        let reference = model.compose_body_poses(&q);
         let poses = forward_kinematics(model, &mut kd, &q).to_vec();
         for (b, want) in reference.iter().enumerate() {
             let got = kd.body_pose(b);

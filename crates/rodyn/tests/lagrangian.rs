@@ -10,7 +10,7 @@ use rodyn::{JointType, Model};
 
 /// K and P from link velocities (geometric Jacobian built from joint axes in the base frame).
 fn energies(model: &Model, q: &[f64], qd: &[f64]) -> (f64, f64) {
-    let poses = model.forward_kinematics(q);
+    let poses = model.compose_body_poses(q);
     let joints = model.joints();
     // Joint frames (before the joint's own motion) in the base frame.
     let frames: Vec<_> = joints

@@ -14,7 +14,7 @@ use rodyn::{JointType, Model};
 fn potential_energy(model: &Model, q: &[f64]) -> f64 {
     let g = model.gravity();
     model
-        .forward_kinematics(q)
+        .compose_body_poses(q)
         .iter()
         .zip(model.bodies())
         .map(|(pose, body)| -body.mass * g.dot(&pose.apply(&body.com)))

@@ -11,9 +11,9 @@
 //!                     q̈_i = D_i⁻¹ (u_i − U_iᵀ a');   a_i = a' + S_i q̈_i
 //! ```
 
-use super::jcalc::{add_s_times, cross_s_times, pose_in_parent, s_tr_mul};
 use super::sincos::joint_sin_cos;
 use crate::data::Data;
+use crate::model::joint::{add_s_times, cross_s_times, s_tr_mul};
 use crate::model::{JointType, Model};
 use crate::spatial::{ArticulatedInertia, Force, Motion};
 use nalgebra::{DVector, Vector3};
@@ -102,7 +102,7 @@ fn aba_pass(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], tau: &[f64], 
     for i in 1..=n {
         let k = i - 1;
         let j = &joints[i];
-        let xi = pose_in_parent(j, q[k], sin[k], cos[k]);
+        let xi = j.pose_in_parent(q[k], sin[k], cos[k]);
         let mut vi = xi.act_inv_motion(&v[j.parent]);
         add_s_times(j.kind, &mut vi, qd[k]);
         c[i] = cross_s_times(j.kind, &vi, qd[k]);

@@ -27,10 +27,10 @@
 //! (F_i: with a_l = a⁰_l + α_l and α_l = α_λ(i) + Σ_{i ⪯ j ⪯ l} S_j q̈_j for l ⪰ i,
 //! Σ_{l ⪰ i} I_l α_l = I^c_i α_λ(i) + Σ_{j ⪰ i} I^c_j S_j q̈_j.)
 
-use super::cholesky::{inverse_from_mass_matrix, neg_combination, Ancestors};
-use super::rnea_derivatives::{entries, forward_pass, DerivativeBuffers};
+use super::cholesky::{inverse_from_mass_matrix, neg_combination};
+use super::rnea_derivatives::{entries, forward_pass};
 use super::sincos::joint_sin_cos;
-use crate::data::Data;
+use crate::data::{Data, DerivativeBuffers};
 use crate::model::{CanonicalTree, Model};
 use crate::spatial::{Force, Motion};
 use nalgebra::DMatrix;
@@ -111,9 +111,9 @@ fn aba_derivatives_pass(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], t
         alpha,
         r,
         rhs,
-        anc,
         ..
     } = bufs;
+    let anc = &tree.ancestors;
     let (s, dv_dq, da_dq) = (&s[..=n], &dv_dq[..=n], &mut da_dq[..=n]);
     let (ic, bc, fc) = (&mut ic[..=n], &mut bc[..=n], &mut fc[..=n]);
     let (g, alpha, r, rhs) = (&mut g[..=n], &mut alpha[..=n], &mut r[..=n], &mut rhs[..n]);
@@ -174,20 +174,14 @@ fn aba_derivatives_pass(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], t
         }
     }
 
-    neg_products(tree, anc, minv, [dtau_dq, dtau_dqd], [dqdd_dq, dqdd_dqd]);
+    neg_products(tree, minv, [dtau_dq, dtau_dqd], [dqdd_dq, dqdd_dqd]);
 }
 
 /// `out[o] = −M⁻¹ b[o]` for the n × n matrices ∂τ/∂q, ∂τ/∂q̇ (`b`), which have the sparsity of
 /// M: column k is zero but in the rows of k's ancestors and of k's subtree (the entries of
 /// [`entries`] and their transposes), so column k of the product is the combination of those
 /// columns of M⁻¹ only. Both products in one sweep over M⁻¹ (column-major; nothing allocates).
-fn neg_products(
-    tree: &CanonicalTree,
-    anc: &Ancestors,
-    minv: &DMatrix<f64>,
-    b: [&DMatrix<f64>; 2],
-    out: [&mut DMatrix<f64>; 2],
-) {
+fn neg_products(tree: &CanonicalTree, minv: &DMatrix<f64>, b: [&DMatrix<f64>; 2], out: [&mut DMatrix<f64>; 2]) {
     let n = minv.nrows();
     let x = minv.as_slice();
     let (b0, b1) = (b[0].as_slice(), b[1].as_slice());
@@ -199,7 +193,7 @@ fn neg_products(
             x,
             n,
             0..n,
-            &[anc.of(k), tree.subtree(k)],
+            &[tree.ancestors.of(k), tree.subtree(k)],
             [&b0[col.clone()], &b1[col.clone()]],
             [&mut o0[col.clone()], &mut o1[col]],
         );

@@ -30,7 +30,7 @@
 use super::crba::crba;
 use super::nle::nonlinear_effects;
 use crate::data::Data;
-use crate::model::{CanonicalJoint, Model};
+use crate::model::{Ancestors, CanonicalJoint, Model};
 use nalgebra::{DMatrix, DVector};
 
 /// Overwrites the upper triangle of `f` (a copy of M, both triangles, exactly zero between
@@ -157,44 +157,9 @@ pub fn forward_dynamics_cholesky<'a>(
 /// If `data` was not made for `model` (see [`Data::new`]); on inputs shorter than nv.
 pub fn mass_matrix_inverse<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64> {
     crba(model, data, q);
-    let Data {
-        m, ldl, minv, deriv, ..
-    } = data;
-    inverse_from_mass_matrix(&deriv.anc, m, ldl, minv);
+    let Data { m, ldl, minv, .. } = data;
+    inverse_from_mass_matrix(&model.tree().ancestors, m, ldl, minv);
     minv
-}
-
-/// The ancestors of every slot, nearest first, in one buffer (each list is the parent followed
-/// by the parent's list; O(Σ depth) entries), built once per [`Data`]: the loops over ancestors
-/// read independent indices instead of chasing parents.
-#[derive(Clone, Debug)]
-pub(crate) struct Ancestors {
-    list: Vec<usize>,
-    /// The ancestors of slot i are `list[start[i]..start[i + 1]]`.
-    start: Vec<usize>,
-}
-
-impl Ancestors {
-    /// The lists of the slots `joints` (slot 0: the base; parents before children).
-    pub(crate) fn new(joints: &[CanonicalJoint]) -> Ancestors {
-        let mut list = Vec::new();
-        let mut start = vec![0; joints.len() + 1];
-        for (i, j) in joints.iter().enumerate().skip(1) {
-            let p = j.parent;
-            if p != 0 {
-                list.push(p);
-                list.extend_from_within(start[p]..start[p + 1]);
-            }
-            start[i + 1] = list.len();
-        }
-        Ancestors { list, start }
-    }
-
-    /// The ancestors of slot i (joints, not the base), nearest first.
-    #[inline(always)]
-    pub(crate) fn of(&self, i: usize) -> &[usize] {
-        &self.list[self.start[i]..self.start[i + 1]]
-    }
 }
 
 /// M⁻¹ into `minv` from M (`m`, both triangles, exactly zero between branches as [`crba`] leaves

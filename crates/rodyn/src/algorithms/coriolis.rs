@@ -22,7 +22,6 @@
 //! and B₁₁ = ½ (w̃ Ī − Ī w̃ − (h̃ ṽ + ṽ h̃) − l̃) (Ī: rotational inertia about the origin,
 //! h: first moment), so a composite B is one 3×3 block and one momentum vector.
 
-use super::jcalc::pose_in_parent;
 use super::sincos::joint_sin_cos;
 use crate::data::Data;
 use crate::model::{JointType, Model};
@@ -63,7 +62,7 @@ pub fn coriolis_matrix<'a>(model: &Model, data: &'a mut Data, q: &[f64], qd: &[f
     for i in 1..=n {
         let j = &joints[i];
         let p = j.parent;
-        let xi = pose_in_parent(j, q[i - 1], sin[i - 1], cos[i - 1]);
+        let xi = j.pose_in_parent(q[i - 1], sin[i - 1], cos[i - 1]);
         let oxi = ox[p].compose(&xi);
         let axis = oxi.rot.column(2).into_owned();
         let si = match j.kind {

@@ -16,7 +16,7 @@
 //! are zero.
 //!
 //! Speed: one backward pass; I^c_λ starts as the first child's contribution plus I_λ instead
-//! of a copy. The CRBA works in its own body frames (`model::canonical::CanonicalTree::crba_steps`):
+//! of a copy. The CRBA works in its own body frames, made with the model (`model/crba_plan.rs`):
 //! each canonical frame turned about and shifted along its joint axis so that ^λT_i =
 //! T(a, b, 0) · Rx(α) · Rz(θ + q) (· Tz(q) for a prismatic joint), with a leading z screw only
 //! towards a second child — Denavit–Hartenberg-like, without the common normal's ill
@@ -27,11 +27,11 @@
 //! columns is specialised per joint kind and screw (no branch per column). A leaf body (whose
 //! parent is not a root body) takes ^λX_i* I_i ^iX_λ and ^λX_i* I_i S_i from terms prepared with
 //! the model, harmonics of q_i for a revolute joint and a quadratic in q_i for a prismatic one
-//! (`model::canonical::LeafTerms`).
+//! (`model/crba_plan.rs`).
 
-use super::jcalc::{s_motion, s_tr_mul};
 use super::sincos::joint_sin_cos;
 use crate::data::Data;
+use crate::model::joint::{elementary_pose, inertia_times_s, s_motion, s_tr_mul};
 use crate::model::{JointType, Model};
 use crate::spatial::{ElementaryAt, PairForce, X2};
 use nalgebra::DMatrix;
@@ -46,7 +46,7 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
     data.check_model(model);
     let n = data.nv;
     debug_assert_eq!(q.len(), n);
-    let tree = model.tree();
+    let (tree, plan) = (model.tree(), model.crba_plan());
     let joints = &tree.joints[..=n];
     let Data {
         sin,
@@ -69,8 +69,8 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
         // I^c_i: body i, plus what its children (all after i) added in ic[i]; of a root body
         // only S_iᵀ I^c_i S_i is needed, and its children's part is in m_root[i].
         let leaf = tree.is_leaf(i);
-        let yi = if leaf || p == 0 { &tree.composite[i] } else { &ic[i] };
-        let fi = yi.times_s(ji.kind);
+        let yi = if leaf || p == 0 { &plan.composite[i] } else { &ic[i] };
+        let fi = inertia_times_s(ji.kind, yi);
         let mii = s_tr_mul(ji.kind, &fi);
         cols[i] = fi.into();
         if p == 0 {
@@ -80,13 +80,13 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
         }
         ms[(i - 1) * n + i - 1] = mii;
         let jp = &joints[p];
-        let first = tree.first_backward[i];
+        let first = plan.first_backward[i];
         // Column p of M below the diagonal, rows k ∈ subtree(i), and the same entries of row p.
         let (m_head, m_tail) = ms.split_at_mut(p * n);
         let col_p = &mut m_head[(p - 1) * n..];
         // M_{p−1, k−1} (row p − 1) is at (k − 1) n + p − 1, k − 1 ≥ p: in the tail.
         let row_p = &mut m_tail[p - 1..];
-        if let Some(leaf_terms) = &tree.leaf_terms[i] {
+        if let Some(leaf_terms) = &plan.leaf_terms[i] {
             // A leaf whose parent is not a root body: its column and inertia in frame p as
             // functions of q_i, prepared with the model.
             let (y, f) = leaf_terms.at(ji.kind, q[i - 1], sin[i - 1], cos[i - 1]);
@@ -94,20 +94,18 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
             col_p[i - 1] = s_tr_mul(jp.kind, &f);
             row_p[(i - 1 - p) * n] = col_p[i - 1];
             if first {
-                ic[p] = tree.composite[p] + y;
+                ic[p] = plan.composite[p] + y;
             } else {
                 ic[p] += y;
             }
             continue;
         }
-        let step = &tree.crba_steps[i];
+        let step = &plan.steps[i];
         if jp.parent == 0 {
             // p is a root body: its column is not carried further, so with u = ^iX_p S_p (S_p
             // in frame i), M_pk = S_pᵀ ^pX_i* F_k = uᵀ F_k, and of I^c_p only S_pᵀ I^c_p S_p is
             // needed, which gets S_pᵀ (^pX_i* I^c_i ^iX_p) S_p = uᵀ I^c_i u.
-            let u = step
-                .at(ji.kind, q[i - 1], sin[i - 1], cos[i - 1])
-                .inv_motion(&s_motion(jp.kind));
+            let u = elementary_pose(ji.kind, step, q[i - 1], sin[i - 1], cos[i - 1]).inv_motion(&s_motion(jp.kind));
             // uᵀ F on the lane pairs (n_x, f_x), (n_y, f_y), (n_z, f_z).
             let (ux, uy, uz) = (X2([u.w.x, u.v.x]), X2([u.w.y, u.v.y]), X2([u.w.z, u.v.z]));
             let dot = |f: &PairForce| (f.x * ux + f.y * uy + f.z * uz).sum();
@@ -132,7 +130,7 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
                 m_root[p] += e;
             }
         } else {
-            let xi = step.at(ji.kind, q[i - 1], sin[i - 1], cos[i - 1]);
+            let xi = elementary_pose(ji.kind, step, q[i - 1], sin[i - 1], cos[i - 1]);
             match tree.subtree_run(i) {
                 Some(run) => {
                     let (col, row) = entries(col_p, row_p, n, p, &run);
@@ -160,7 +158,7 @@ pub fn crba<'a>(model: &Model, data: &'a mut Data, q: &[f64]) -> &'a DMatrix<f64
             }
             let y = xi.inertia(yi);
             if first {
-                ic[p] = tree.composite[p] + y;
+                ic[p] = plan.composite[p] + y;
             } else {
                 ic[p] += y;
             }

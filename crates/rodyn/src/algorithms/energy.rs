@@ -5,9 +5,9 @@
 //! P = −Σ_i m_i gᵀ c_i      (c_i: centre of mass of body i in the base frame; 0 at the base origin)
 //! ```
 
-use super::jcalc::{add_s_times, pose_in_parent};
 use super::sincos::joint_sin_cos;
 use crate::data::Data;
+use crate::model::joint::add_s_times;
 use crate::model::Model;
 use crate::spatial::Motion;
 
@@ -27,7 +27,7 @@ pub fn kinetic_energy(model: &Model, data: &mut Data, q: &[f64], qd: &[f64]) -> 
     let mut t = 0.0;
     for i in 1..=n {
         let j = &joints[i];
-        let xi = pose_in_parent(j, q[i - 1], sin[i - 1], cos[i - 1]);
+        let xi = j.pose_in_parent(q[i - 1], sin[i - 1], cos[i - 1]);
         let mut vi = xi.act_inv_motion(&v[j.parent]);
         add_s_times(j.kind, &mut vi, qd[i - 1]);
         t += j.inertia.kinetic_energy(&vi);
@@ -53,7 +53,7 @@ pub fn potential_energy(model: &Model, data: &mut Data, q: &[f64]) -> f64 {
     let mut p = 0.0;
     for i in 1..=n {
         let j = &joints[i];
-        let xi = pose_in_parent(j, q[i - 1], sin[i - 1], cos[i - 1]);
+        let xi = j.pose_in_parent(q[i - 1], sin[i - 1], cos[i - 1]);
         ox[i] = ox[j.parent].compose(&xi);
         // m c in the base frame = R h + m r.
         let y = &j.inertia;

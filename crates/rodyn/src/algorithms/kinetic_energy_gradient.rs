@@ -14,7 +14,6 @@
 //! One forward pass for S, v, h, one backward pass summing the subtrees' momenta. (The velocity
 //! term alone, Σ h_i · (S_k × (v_i − v_k)), misses the inertias turning with the bodies.)
 
-use super::jcalc::pose_in_parent;
 use super::sincos::joint_sin_cos;
 use crate::data::Data;
 use crate::model::{JointType, Model};
@@ -48,7 +47,7 @@ pub fn kinetic_energy_gradient(model: &Model, data: &mut Data, q: &[f64], qd: &[
     for i in 1..=n {
         let j = &joints[i];
         let p = j.parent;
-        let oxi = ox[p].compose(&pose_in_parent(j, q[i - 1], sin[i - 1], cos[i - 1]));
+        let oxi = ox[p].compose(&j.pose_in_parent(q[i - 1], sin[i - 1], cos[i - 1]));
         let axis = oxi.rot.column(2).into_owned();
         let si = match j.kind {
             JointType::Revolute => Motion::new(axis, oxi.trans.cross(&axis)),

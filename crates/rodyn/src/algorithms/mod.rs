@@ -37,7 +37,7 @@
 //! **Speed** (see `benches/dynamics.rs`): every joint is turned, once in
 //! [`Model::new`](crate::Model::new), into a joint about or along the z axis of a rotated body
 //! frame, so the motion subspaces S are unit vectors and the joint transform is
-//! placement · Rz(q) (see [`crate::model`], and `jcalc.rs` for the products with S); transforms are
+//! placement · Rz(q) (see [`crate::model`], and `model/joint.rs` for the products with S); transforms are
 //! (rotation, translation) pairs and inertias compact (mass, first moment, 3×3), never dense
 //! 6×6 products; the sines and cosines of all joints are computed first, two per SIMD register
 //! (`sincos.rs`); the CRBA moves the force columns of a subtree together and skips what a root
@@ -50,7 +50,6 @@ mod coriolis;
 mod crba;
 mod energy;
 mod gravity;
-pub(crate) mod jcalc;
 mod kinetic_energy_gradient;
 mod nle;
 mod regressor;
@@ -72,5 +71,4 @@ pub use kinetic_energy_gradient::kinetic_energy_gradient;
 pub use nle::nonlinear_effects;
 pub use regressor::{pseudo_inertia_regressor, regressor};
 pub use rnea::{rnea, rnea_with_forces};
-pub(crate) use rnea_derivatives::DerivativeBuffers;
 pub use rnea_derivatives::{rnea_derivatives, rnea_derivatives_with_forces};

@@ -31,9 +31,9 @@
 //! J13, J23, J33] per body. Since I_xx = J22 + J33, I_xy = −J12, …, the columns of Y_J are
 //! those of Y combined: Y_J\[J11\] = Y\[I_yy\] + Y\[I_zz\], Y_J\[J12\] = −Y\[I_xy\], and so on.
 
-use super::jcalc::{add_s_times, cross_s_times, pose_in_parent, s_motion};
 use super::sincos::joint_sin_cos;
 use crate::data::Data;
+use crate::model::joint::{add_s_times, cross_s_times, s_motion};
 use crate::model::Model;
 use crate::spatial::{Motion, Transform};
 use nalgebra::{DMatrix, Vector3};
@@ -98,7 +98,7 @@ fn regressor_pass<const PSEUDO: bool>(model: &Model, data: &mut Data, q: &[f64],
         let k = i - 1;
         let j = &joints[i];
         let p = j.parent;
-        let xi = pose_in_parent(j, q[k], sin[k], cos[k]);
+        let xi = j.pose_in_parent(q[k], sin[k], cos[k]);
         let mut vi = xi.act_inv_motion(&v[p]);
         add_s_times(j.kind, &mut vi, qd[k]);
         let mut ai = xi.act_inv_motion(&a[p]);

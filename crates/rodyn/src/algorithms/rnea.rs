@@ -10,9 +10,9 @@
 //!
 //! Backward pass, from the leaves in:  τ_i = S_iᵀ f_i,  f_λ += ^λX_i* f_i.
 
-use super::jcalc::{add_s_times, cross_s_times, pose_in_parent, s_tr_mul};
 use super::sincos::joint_sin_cos;
 use crate::data::Data;
+use crate::model::joint::{add_s_times, cross_s_times, s_tr_mul};
 use crate::model::Model;
 use crate::spatial::{Force, Motion};
 use nalgebra::{DVector, Vector3};
@@ -99,7 +99,7 @@ pub(crate) fn rnea_pass<const VEL: bool, const ACC: bool, const OUT: u8>(
         let k = i - 1;
         let j = &joints[i];
         let p = j.parent;
-        let xi = pose_in_parent(j, q[k], sin[k], cos[k]);
+        let xi = j.pose_in_parent(q[k], sin[k], cos[k]);
         let mut ai = xi.act_inv_motion(&a[p]);
         if ACC {
             add_s_times(j.kind, &mut ai, qdd[k]);

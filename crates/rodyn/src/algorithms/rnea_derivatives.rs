@@ -35,65 +35,11 @@
 //! body, so they enter only through F in the term S_k ×* F_k. One forward and one backward pass:
 //! O(n · depth).
 
-use super::cholesky::Ancestors;
-use super::jcalc::pose_in_parent;
 use super::sincos::joint_sin_cos;
-use crate::data::Data;
-use crate::model::{CanonicalJoint, JointType, Model};
+use crate::data::{Data, DerivativeBuffers};
+use crate::model::{JointType, Model};
 use crate::spatial::{CoriolisBlock, Force, Motion, SpatialInertia, Transform};
 use nalgebra::{DMatrix, Matrix3, Vector3};
-
-/// Per-body buffers of the derivative algorithms, all in the base frame, per slot (slot 0: the
-/// base). Kept apart from the other algorithms' buffers.
-#[derive(Clone, Debug)]
-pub(crate) struct DerivativeBuffers {
-    /// Body poses ⁰T_i.
-    pub(crate) ox: Vec<Transform>,
-    /// Joint axes S_i.
-    pub(crate) s: Vec<Motion>,
-    /// Velocities v_i and accelerations a_i (a_0 = −g).
-    pub(crate) v: Vec<Motion>,
-    pub(crate) a: Vec<Motion>,
-    /// Ψ̇_i = v_λ × S_i and Ψ̈_i = a_λ × S_i + v_λ × Ψ̇_i.
-    pub(crate) dv_dq: Vec<Motion>,
-    pub(crate) da_dq: Vec<Motion>,
-    /// Body, then composite, inertias, Coriolis operators and forces.
-    pub(crate) ic: Vec<SpatialInertia>,
-    pub(crate) bc: Vec<CoriolisBlock>,
-    pub(crate) fc: Vec<Force>,
-    /// ABA derivatives: G_i = I^c_i S_i, the accelerations α_i = Σ_{j ⪯ i} S_j q̈_j and the
-    /// subtree sums R_i = Σ_{j ⪰ i} G_j q̈_j.
-    pub(crate) g: Vec<Force>,
-    pub(crate) alpha: Vec<Motion>,
-    pub(crate) r: Vec<Force>,
-    /// ABA derivatives: τ − C q̇ − g + Σ Jᵀ f_ext, length nv.
-    pub(crate) rhs: Vec<f64>,
-    /// The ancestor lists of the model's slots (M⁻¹, the ABA derivatives' products).
-    pub(crate) anc: Ancestors,
-}
-
-impl DerivativeBuffers {
-    /// The buffers of a model with `n` joints, the slots `joints` (slot 0: the base).
-    pub(crate) fn new(n: usize, joints: &[CanonicalJoint]) -> DerivativeBuffers {
-        let slots = n + 1;
-        DerivativeBuffers {
-            ox: vec![Transform::identity(); slots],
-            s: vec![Motion::zero(); slots],
-            v: vec![Motion::zero(); slots],
-            a: vec![Motion::zero(); slots],
-            dv_dq: vec![Motion::zero(); slots],
-            da_dq: vec![Motion::zero(); slots],
-            ic: vec![SpatialInertia::zero(); slots],
-            bc: vec![CoriolisBlock::default(); slots],
-            fc: vec![Force::zero(); slots],
-            g: vec![Force::zero(); slots],
-            alpha: vec![Motion::zero(); slots],
-            r: vec![Force::zero(); slots],
-            rhs: vec![0.0; n],
-            anc: Ancestors::new(joints),
-        }
-    }
-}
 
 /// The partial derivatives of inverse dynamics, ∂τ/∂q and ∂τ/∂q̇ (entry (i, j) = ∂τ_i/∂x_j),
 /// into `data.dtau_dq` and `data.dtau_dqd`; also leaves τ itself in `data.tau`. ∂τ/∂q̈ is the mass
@@ -185,9 +131,9 @@ fn derivatives_pass(model: &Model, data: &mut Data, q: &[f64], qd: &[f64], qdd: 
         ic,
         bc,
         fc,
-        anc,
         ..
     } = b;
+    let anc = &tree.ancestors;
     let (s, dv_dq, da_dq) = (&s[..=n], &dv_dq[..=n], &da_dq[..=n]);
     let (ic, bc, fc) = (&mut ic[..=n], &mut bc[..=n], &mut fc[..=n]);
 
@@ -251,7 +197,7 @@ pub(crate) fn forward_pass(
         let k = i - 1;
         let j = &joints[i];
         let p = j.parent;
-        let oxi = ox[p].compose(&pose_in_parent(j, q[k], sin[k], cos[k]));
+        let oxi = ox[p].compose(&j.pose_in_parent(q[k], sin[k], cos[k]));
         let si = axis_in_base(j.kind, &oxi);
         let (vp, ap) = (v[p], a[p]);
         let dvi = vp.cross(&si); // Ψ̇_i = v_λ × S_i = Ṡ_i

@@ -107,7 +107,7 @@ fn sin_cos_x2(x: [f64; 2]) -> ([f64; 2], [f64; 2]) {
 }
 
 /// [`sin_cos_all`] of the joints whose sines and cosines are read: the algorithms read them
-/// for revolute joints only (through `jcalc::pose_in_parent` or the CRBA's joint steps), so
+/// for revolute joints only (through `CanonicalJoint::pose_in_parent` or the CRBA's joint steps), so
 /// the prismatic joints after the last revolute one (a gripper's fingers) are skipped
 /// (`CanonicalTree::trig_len`). `q` has length nv.
 #[inline(always)]

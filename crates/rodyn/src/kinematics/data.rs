@@ -1,6 +1,7 @@
 //! The workspace of the kinematics functions.
 
-use crate::model::{Model, ModelTag};
+use crate::data::ModelTag;
+use crate::model::Model;
 use crate::spatial::{Motion, Transform};
 use nalgebra::DMatrix;
 

@@ -9,8 +9,8 @@
 //! and the pass along one body's path from the base that the frame functions share.
 
 use super::KinematicsData;
-use crate::algorithms::jcalc::{pose_in_parent, s_motion};
 use crate::algorithms::sincos::{joint_sin_cos, sin_cos_all};
+use crate::model::joint::s_motion;
 use crate::model::{FrameSource, Model};
 use crate::spatial::{Motion, Transform};
 
@@ -39,7 +39,7 @@ pub fn forward_kinematics<'a>(model: &Model, kd: &'a mut KinematicsData, q: &[f6
     oxc[0] = Transform::identity();
     for i in 1..=n {
         let j = &joints[i];
-        let local = pose_in_parent(j, q[i - 1], sin[i - 1], cos[i - 1]);
+        let local = j.pose_in_parent(q[i - 1], sin[i - 1], cos[i - 1]);
         oxc[i] = oxc[j.parent].compose(&local);
     }
     for ((pose, placement), oxc) in body_poses.iter_mut().zip(&table.bodies).zip(&oxc[1..]) {
@@ -127,7 +127,7 @@ pub(crate) fn frame_pass<const VEL: bool, const ACC: bool>(
         let j = &joints[i];
         let k = i - 1;
         let p = j.parent;
-        let local = pose_in_parent(j, q[k], sin[t], cos[t]);
+        let local = j.pose_in_parent(q[k], sin[t], cos[t]);
         let pose = oxc[p].compose(&local);
         if VEL {
             let s = pose.act_motion(&s_motion(j.kind));

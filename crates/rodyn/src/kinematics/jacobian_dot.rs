@@ -11,7 +11,7 @@
 use super::forward::frame_pass;
 use super::jacobian::{column, write_column};
 use super::{FrameConvention, KinematicsData};
-use crate::algorithms::jcalc::s_motion;
+use crate::model::joint::s_motion;
 use crate::model::Model;
 use crate::spatial::Motion;
 use nalgebra::DMatrix;

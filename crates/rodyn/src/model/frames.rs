@@ -6,7 +6,7 @@
 //! link frame of the joint, the DH body frame; see [`crate::model`]), not in the canonical joint
 //! frames the algorithms run on.
 
-use super::CanonicalTree;
+use super::canonical::CanonicalTree;
 use crate::error::{Error, Result};
 use crate::spatial::Transform;
 use nalgebra::{Matrix3, Vector3};

@@ -4,7 +4,6 @@
 //! general rotation and translation costs about a hundred.
 
 use super::{Force, Motion, SpatialInertia};
-use crate::model::JointType;
 use nalgebra::Vector3;
 use std::ops::{Add, AddAssign, Mul};
 
@@ -65,18 +64,21 @@ impl CompositeInertia {
         }
     }
 
-    /// `I S` for the canonical joint kinds (the column of the 6×6 inertia along the joint):
-    /// revolute (I e_z, −h × e_z) = ((I_xz, I_yz, I_zz), (−h_y, h_x, 0)), prismatic
+    /// I (e_z, 0), the column of the 6×6 inertia along a unit rotation about z:
+    /// (I e_z, −h × e_z) = ((I_xz, I_yz, I_zz), (−h_y, h_x, 0)).
+    #[inline(always)]
+    pub(crate) fn times_rot_z(&self) -> Force {
+        Force::new(
+            Vector3::new(self.ixz, self.iyz, self.izz),
+            Vector3::new(-self.hy, self.hx, 0.0),
+        )
+    }
+
+    /// I (0, e_z), the column of the 6×6 inertia along a unit translation along z:
     /// (h × e_z, m e_z) = ((h_y, −h_x, 0), (0, 0, m)).
     #[inline(always)]
-    pub(crate) fn times_s(&self, kind: JointType) -> Force {
-        match kind {
-            JointType::Revolute => Force::new(
-                Vector3::new(self.ixz, self.iyz, self.izz),
-                Vector3::new(-self.hy, self.hx, 0.0),
-            ),
-            JointType::Prismatic => Force::new(Vector3::new(self.hy, -self.hx, 0.0), Vector3::new(0.0, 0.0, self.m)),
-        }
+    pub(crate) fn times_trans_z(&self) -> Force {
+        Force::new(Vector3::new(self.hy, -self.hx, 0.0), Vector3::new(0.0, 0.0, self.m))
     }
 
     /// uᵀ I u = ωᵀ I ω + 2 ω·(h × v) + m v·v for the motion u = (ω, v) (twice the kinetic
@@ -274,13 +276,15 @@ mod tests {
             &y.transformed(&Transform::translation(0.0, 0.0, -0.7)),
             "Tz",
         );
-        for kind in [JointType::Revolute, JointType::Prismatic] {
-            let s = crate::algorithms::jcalc::s_motion(kind);
+        let (rz, tz) = (
+            Motion::new(Vector3::z(), Vector3::zeros()),
+            Motion::new(Vector3::zeros(), Vector3::z()),
+        );
+        for (got, s) in [(c.times_rot_z(), rz), (c.times_trans_z(), tz)] {
             let want = y.mul_motion(&s);
-            let got = c.times_s(kind);
             assert!(
                 (got.n - want.n).norm() < 1e-15 && (got.f - want.f).norm() < 1e-15,
-                "{kind:?}"
+                "{s:?}"
             );
         }
         let u = Motion::new(Vector3::new(0.3, -0.8, 0.5), Vector3::new(-1.1, 0.4, 0.9));

@@ -5,7 +5,6 @@
 
 use super::composite::double_angle;
 use super::{CompositeInertia, Motion, PairForce, Transform, X2};
-use crate::model::JointType;
 use nalgebra::{Matrix3, Vector3};
 
 /// Rz(θ) · Tz(d) (the two commute): a screw along the z axis, by (cos θ, sin θ) and d (m).
@@ -30,7 +29,7 @@ impl ZScrew {
 /// the rotation in Z-X-Z Euler angles, the translation in the axes after Rz(θ₁) — and none of
 /// its factors is ill conditioned (unlike the Denavit–Hartenberg common normal for nearly
 /// parallel z axes). A joint's motion Rz(q) or Tz(q) about or along B's z axis extends it by
-/// an angle θ₂ + q or a last factor Tz(q) ([`Self::at`]).
+/// an angle θ₂ + q ([`Self::then_rot_z`]) or a last factor Tz(q) ([`Self::then_trans_z`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(crate) struct ElementaryTransform {
     /// The leading z screw, `None` when it is the identity (folded into frame A).
@@ -102,33 +101,28 @@ impl ElementaryTransform {
         }
     }
 
-    /// The same transform, followed by the joint motion of `kind` at q (with its sine and
-    /// cosine).
-    pub(crate) fn transform_at(&self, kind: JointType, q: f64, sin_q: f64, cos_q: f64) -> Transform {
-        let at = self.at(kind, q, sin_q, cos_q);
-        let rest = Transform::new(
-            rot_x(self.alpha[0], self.alpha[1]) * rot_z(at.c, at.s),
-            Vector3::new(self.a, self.b, 0.0),
-        )
-        .then_trans_z(at.tz);
-        match self.pre {
-            Some(pre) => pre.to_transform().compose(&rest),
-            None => rest,
-        }
+    /// The transform followed by Rz(q), given (cos q, sin q): θ₂ + q.
+    #[inline(always)]
+    pub(crate) fn then_rot_z(&self, cos_q: f64, sin_q: f64) -> ElementaryAt<'_> {
+        let [c0, s0] = self.theta;
+        self.then(false, c0 * cos_q - s0 * sin_q, s0 * cos_q + c0 * sin_q, 0.0)
     }
 
-    /// The transform followed by Rz(q) (revolute) or Tz(q) (prismatic).
+    /// The transform followed by Tz(d) (m).
     #[inline(always)]
-    pub(crate) fn at(&self, kind: JointType, q: f64, sin_q: f64, cos_q: f64) -> ElementaryAt<'_> {
+    pub(crate) fn then_trans_z(&self, d: f64) -> ElementaryAt<'_> {
         let [c0, s0] = self.theta;
-        let (c, s, tz) = match kind {
-            JointType::Revolute => (c0 * cos_q - s0 * sin_q, s0 * cos_q + c0 * sin_q, 0.0),
-            JointType::Prismatic => (c0, s0, q),
-        };
+        self.then(true, c0, s0, d)
+    }
+
+    /// The transform with its last rotation Rz(θ) by (c, s) = (cos θ, sin θ), and a last
+    /// factor Tz(t_z) if `prismatic`.
+    #[inline(always)]
+    fn then(&self, prismatic: bool, c: f64, s: f64, tz: f64) -> ElementaryAt<'_> {
         let (c2, s2) = double_angle(c, s);
         ElementaryAt {
             x: self,
-            prismatic: kind == JointType::Prismatic,
+            prismatic,
             c,
             s,
             c2,
@@ -152,6 +146,20 @@ pub(crate) struct ElementaryAt<'a> {
 }
 
 impl ElementaryAt<'_> {
+    /// The same transform as a [`Transform`].
+    pub(crate) fn to_transform(&self) -> Transform {
+        let x = self.x;
+        let rest = Transform::new(
+            rot_x(x.alpha[0], x.alpha[1]) * rot_z(self.c, self.s),
+            Vector3::new(x.a, x.b, 0.0),
+        )
+        .then_trans_z(self.tz);
+        match x.pre {
+            Some(pre) => pre.to_transform().compose(&rest),
+            None => rest,
+        }
+    }
+
     /// An inertia given in frame B, in frame A (ᴬX_B* I ᴮX_A): the factors from the last.
     #[inline(always)]
     pub(crate) fn inertia(&self, y: &CompositeInertia) -> CompositeInertia {
@@ -281,21 +289,30 @@ mod tests {
         for x in transforms() {
             let (pre, rest) = ElementaryTransform::decompose(&x);
             let with_pre = rest.with_pre(pre);
-            for kind in [JointType::Revolute, JointType::Prismatic] {
+            for prismatic in [false, true] {
+                let kind = if prismatic { "Tz" } else { "Rz" };
+                fn at(x: &ElementaryTransform, prismatic: bool, q: f64) -> ElementaryAt<'_> {
+                    if prismatic {
+                        x.then_trans_z(q)
+                    } else {
+                        x.then_rot_z(q.cos(), q.sin())
+                    }
+                }
                 for q in [0.0, 0.37, -2.9f64] {
-                    let want = match kind {
-                        JointType::Revolute => x.then_rot_z(q.cos(), q.sin()),
-                        JointType::Prismatic => x.then_trans_z(q),
+                    let want = if prismatic {
+                        x.then_trans_z(q)
+                    } else {
+                        x.then_rot_z(q.cos(), q.sin())
                     };
-                    let got = with_pre.transform_at(kind, q, q.sin(), q.cos());
-                    assert!((got.rot - want.rot).norm() < 1e-15, "{x:?} {kind:?} {q}");
-                    assert!((got.trans - want.trans).norm() < 1e-15, "{x:?} {kind:?} {q}");
+                    let got = at(&with_pre, prismatic, q).to_transform();
+                    assert!((got.rot - want.rot).norm() < 1e-15, "{x:?} {kind} {q}");
+                    assert!((got.trans - want.trans).norm() < 1e-15, "{x:?} {kind} {q}");
                     // Without the leading screw: the transform from frame A · pre.
                     let after = pre.to_transform().inverse().compose(&want);
-                    let got = rest.transform_at(kind, q, q.sin(), q.cos());
+                    let got = at(&rest, prismatic, q).to_transform();
                     assert!((got.rot - after.rot).norm() < 1e-15 && (got.trans - after.trans).norm() < 1e-15);
 
-                    let at = with_pre.at(kind, q, q.sin(), q.cos());
+                    let at = at(&with_pre, prismatic, q);
                     let (yi, yw) = (
                         at.inertia(&CompositeInertia::from(&y)).to_spatial(),
                         y.transformed(&want),
@@ -303,7 +320,7 @@ mod tests {
                     assert!((yi.mass - yw.mass).abs() < 1e-15 && (yi.h - yw.h).norm() < 1e-15);
                     assert!(
                         (yi.i - yw.i).norm() < 1e-14,
-                        "{x:?} {kind:?} {q}: {:?} vs {:?}",
+                        "{x:?} {kind} {q}: {:?} vs {:?}",
                         yi.i,
                         yw.i
                     );
@@ -312,11 +329,11 @@ mod tests {
                     let (mi, mw) = (at.inv_motion(&m), want.act_inv_motion(&m));
                     assert!(
                         (mi.w - mw.w).norm() < 1e-14 && (mi.v - mw.v).norm() < 1e-14,
-                        "{x:?} {kind:?} {q}"
+                        "{x:?} {kind} {q}"
                     );
                     assert!(
                         (fi.n - fw.n).norm() < 1e-14 && (fi.f - fw.f).norm() < 1e-14,
-                        "{x:?} {kind:?} {q}"
+                        "{x:?} {kind} {q}"
                     );
                 }
             }

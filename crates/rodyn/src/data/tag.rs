@@ -1,7 +1,7 @@
 //! The model a workspace ([`Data`](crate::Data), [`KinematicsData`](crate::kinematics::KinematicsData))
 //! was made for, checked at the top of every call that takes both.
 
-use super::Model;
+use crate::model::Model;
 
 /// A model's identity (its id, kept by clones), with its name and nv for the message.
 #[derive(Clone, Debug)]
