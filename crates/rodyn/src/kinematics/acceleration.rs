@@ -3,8 +3,9 @@
 //! a_i = a_λ + S_i q̈_i + v_i × S_i q̇_i, and then the acceleration of the frame origin p is
 //! p̈ = a.v + a.w × p + ω × ṗ, with ṗ = v.v + ω × p (ω = v.w).
 
+use super::convention::FrameConvention;
+use super::data::KinematicsData;
 use super::forward::frame_pass;
-use super::{FrameConvention, KinematicsData};
 use crate::model::Model;
 use crate::spatial::Motion;
 

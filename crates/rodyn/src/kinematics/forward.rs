@@ -8,7 +8,7 @@
 //!
 //! and the pass along one body's path from the base that the frame functions share.
 
-use super::KinematicsData;
+use super::data::KinematicsData;
 use crate::algorithms::sincos::{joint_sin_cos, sin_cos_all};
 use crate::model::joint::s_motion;
 use crate::model::{FrameSource, Model};

@@ -11,8 +11,9 @@
 //!
 //! and zero for the joints off the path.
 
+use super::convention::FrameConvention;
+use super::data::KinematicsData;
 use super::forward::frame_pass;
-use super::{FrameConvention, KinematicsData};
 use crate::model::{JointType, Model};
 use crate::spatial::Transform;
 use nalgebra::{DMatrix, Vector3};

@@ -8,9 +8,10 @@
 //! local:         J_k = Rᵀ J_k,wa,  J̇_k = Rᵀ (J̇_k,wa − ω × J_k,wa)   (each half; ω: the frame's)
 //! ```
 
+use super::convention::FrameConvention;
+use super::data::KinematicsData;
 use super::forward::frame_pass;
 use super::jacobian::{column, write_column};
-use super::{FrameConvention, KinematicsData};
 use crate::model::joint::s_motion;
 use crate::model::Model;
 use crate::spatial::Motion;

@@ -1,8 +1,9 @@
 //! The velocity of a frame: its body's spatial velocity from one pass along the frame's path,
 //! v_i = v_λ + S_i q̇_i (world coordinates), then expressed at the frame (see the module docs).
 
+use super::convention::FrameConvention;
+use super::data::KinematicsData;
 use super::forward::frame_pass;
-use super::{FrameConvention, KinematicsData};
 use crate::model::Model;
 use crate::spatial::Motion;
 

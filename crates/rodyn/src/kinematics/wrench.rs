@@ -5,8 +5,9 @@
 //! first rotated into the frame's axes (w_f = Rᵀ w), a world one moved from the world origin
 //! (w_f = ᶠX_0* w, from the frame's pose).
 
+use super::convention::FrameConvention;
+use super::data::KinematicsData;
 use super::forward::frame_pass;
-use super::{FrameConvention, KinematicsData};
 use crate::model::Model;
 use crate::spatial::Force;
 

@@ -54,8 +54,8 @@ impl CanonicalJoint {
     }
 }
 
-/// Everything the O(n) algorithms read from the robot: the canonical joints and the tree's
-/// sparsity, per slot.
+/// What the O(n) algorithms read from the robot: the canonical joints and the tree's sparsity,
+/// per slot (the CRBA reads its own precomputation besides, `CrbaPlan` in `model/crba_plan.rs`).
 #[derive(Clone, Debug)]
 pub(crate) struct CanonicalTree {
     /// Slot 0 = base (identity, no inertia), slots 1..=nv = joints.

@@ -1,6 +1,8 @@
 //! Symmetric 6×6 inertias (articulated-body inertias) in 3×3 blocks.
 
-use super::{Force, Motion, Transform};
+use super::force::Force;
+use super::motion::Motion;
+use super::transform::Transform;
 use nalgebra::{Matrix2, Matrix3, Matrix3x2, Vector3};
 use std::ops::{AddAssign, Sub};
 

@@ -1,9 +1,11 @@
 //! The composite rigid-body inertias of the CRBA as ten numbers, and their change of frame
-//! through the elementary transforms of [`super::ElementaryTransform`]: a rotation about the z
+//! through the elementary transforms of [`super::elementary::ElementaryTransform`]: a rotation about the z
 //! or the x axis, a translation in the xy plane or along z — each a few multiplications, where a
 //! general rotation and translation costs about a hundred.
 
-use super::{Force, Motion, SpatialInertia};
+use super::force::Force;
+use super::inertia::SpatialInertia;
+use super::motion::Motion;
 use nalgebra::Vector3;
 use std::ops::{Add, AddAssign, Mul};
 

@@ -1,7 +1,8 @@
 //! The Coriolis/centrifugal operator of a body or subtree (used by
 //! [`coriolis_matrix`](crate::algorithms::coriolis_matrix)).
 
-use super::{Force, Motion};
+use super::force::Force;
+use super::motion::Motion;
 use nalgebra::{Matrix3, Vector3};
 
 /// The Coriolis/centrifugal 6×6 operator B = [[B₁₁, 0], [−p̃, 0]] of a body or subtree, in the

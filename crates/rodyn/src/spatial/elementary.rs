@@ -4,7 +4,10 @@
 //! form that stays well conditioned for parallel and nearly parallel joint axes).
 
 use super::composite::double_angle;
-use super::{CompositeInertia, Motion, PairForce, Transform, X2};
+use super::composite::CompositeInertia;
+use super::lanes::{PairForce, X2};
+use super::motion::Motion;
+use super::transform::Transform;
 use nalgebra::{Matrix3, Vector3};
 
 /// Rz(θ) · Tz(d) (the two commute): a screw along the z axis, by (cos θ, sin θ) and d (m).

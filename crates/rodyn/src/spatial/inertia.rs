@@ -1,6 +1,9 @@
 //! Rigid-body spatial inertia in compact form.
 
-use super::{ArticulatedInertia, Force, Motion, Transform};
+use super::articulated::ArticulatedInertia;
+use super::force::Force;
+use super::motion::Motion;
+use super::transform::Transform;
 use nalgebra::{Matrix3, Vector3};
 use std::ops::{Add, AddAssign};
 

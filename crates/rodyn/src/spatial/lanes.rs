@@ -3,7 +3,7 @@
 //! product (SSE2 on x86-64, NEON on aarch64, both baseline): the layout of the CRBA's force
 //! columns.
 
-use super::Force;
+use super::force::Force;
 use nalgebra::Vector3;
 use std::ops::{Add, Mul, Sub};
 

@@ -1,6 +1,6 @@
 //! Spatial motion vectors.
 
-use super::Force;
+use super::force::Force;
 use nalgebra::Vector3;
 use std::ops::{Add, AddAssign, Mul, Neg, Sub, SubAssign};
 

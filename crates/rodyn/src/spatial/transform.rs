@@ -1,6 +1,7 @@
 //! Plücker transforms stored as (rotation, translation).
 
-use super::{Force, Motion};
+use super::force::Force;
+use super::motion::Motion;
 use nalgebra::{Matrix3, Matrix4, Rotation3, Unit, Vector3};
 
 /// A rigid transform of 3-D space: the pose of a frame B in a frame A, `x_A = rot · x_B + trans`
