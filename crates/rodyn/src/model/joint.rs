@@ -64,13 +64,13 @@ pub struct Joint {
 }
 
 impl Joint {
-    /// A revolute joint about `axis` (joint frame; normalised by [`Model::new`]) mounted at
+    /// A revolute joint about `axis` (joint frame; normalised by [`Model::new`](super::Model::new)) mounted at
     /// `placement` on body `parent` (`None`: the base), without limits.
     pub fn revolute(name: impl Into<String>, parent: Option<usize>, placement: Transform, axis: Vector3<f64>) -> Joint {
         Joint::of_kind(JointType::Revolute, name, parent, placement, axis)
     }
 
-    /// A prismatic joint along `axis` (joint frame; normalised by [`Model::new`]) mounted at
+    /// A prismatic joint along `axis` (joint frame; normalised by [`Model::new`](super::Model::new)) mounted at
     /// `placement` on body `parent` (`None`: the base), without limits.
     pub fn prismatic(
         name: impl Into<String>,
@@ -105,20 +105,20 @@ impl Joint {
     }
 
     /// The same joint with viscous damping b (N·m·s/rad or N·s/m) and Coulomb friction c (N·m
-    /// or N), both finite and ≥ 0 (checked by [`Model::new`]).
+    /// or N), both finite and ≥ 0 (checked by [`Model::new`](super::Model::new)).
     pub fn with_dynamics(mut self, damping: f64, friction: f64) -> Joint {
         self.damping = damping;
         self.friction = friction;
         self
     }
 
-    /// The same joint with an effort limit (N·m or N, finite, ≥ 0; checked by [`Model::new`]).
+    /// The same joint with an effort limit (N·m or N, finite, ≥ 0; checked by [`Model::new`](super::Model::new)).
     pub fn with_effort(mut self, effort: f64) -> Joint {
         self.effort = Some(effort);
         self
     }
 
-    /// The same joint with a velocity limit (rad/s or m/s, finite, ≥ 0; checked by [`Model::new`]).
+    /// The same joint with a velocity limit (rad/s or m/s, finite, ≥ 0; checked by [`Model::new`](super::Model::new)).
     pub fn with_velocity(mut self, velocity: f64) -> Joint {
         self.velocity = Some(velocity);
         self

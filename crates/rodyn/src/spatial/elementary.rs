@@ -150,7 +150,7 @@ pub(crate) struct ElementaryAt<'a> {
 
 impl ElementaryAt<'_> {
     /// The same transform as a [`Transform`].
-    pub(crate) fn to_transform(&self) -> Transform {
+    pub(crate) fn to_transform(self) -> Transform {
         let x = self.x;
         let rest = Transform::new(
             rot_x(x.alpha[0], x.alpha[1]) * rot_z(self.c, self.s),
