@@ -1249,3 +1249,160 @@ fn normal_runs_never_trip_the_energy_criterion() {
         run(&model, &q0, &[0.0; 6], &mut pd, integrator, 3.0, h.min(1e-3), &clamp).unwrap();
     }
 }
+
+// ------------------------------------------------------------------ pinned runs
+
+/// A short run's record pinned bit for bit: every sample's (t, q, q̇, q̈, τ, K, P) folded into
+/// one FNV-1a hash of the bit patterns, the last sample's q and q̇, and the counts.
+struct Pinned {
+    hash: u64,
+    q: Vec<u64>,
+    qd: Vec<u64>,
+    summary: Summary,
+}
+
+fn pinned<C: Controller + ?Sized>(
+    model: &Model,
+    q0: &[f64],
+    c: &mut C,
+    integrator: Integrator,
+    options: &Options,
+) -> Pinned {
+    let mut hash = 0xcbf2_9ce4_8422_2325_u64;
+    let (mut q, mut qd) = (Vec::new(), Vec::new());
+    let summary = simulate(
+        model,
+        q0,
+        &vec![0.5; model.nv()],
+        c,
+        integrator,
+        0.05,
+        1e-3,
+        options,
+        |s| {
+            let all = [s.t].into_iter().chain(s.q.iter().copied()).chain(s.qd.iter().copied());
+            let all = all.chain(s.qdd.iter().copied()).chain(s.tau.iter().copied());
+            for x in all.chain([s.kinetic, s.potential]) {
+                for b in x.to_bits().to_le_bytes() {
+                    hash = (hash ^ b as u64).wrapping_mul(0x0100_0000_01b3);
+                }
+            }
+            q = s.q.iter().map(|x| x.to_bits()).collect();
+            qd = s.qd.iter().map(|x| x.to_bits()).collect();
+            Ok(())
+        },
+    )
+    .unwrap();
+    Pinned { hash, q, qd, summary }
+}
+
+/// The runs of every integrator, passive and with a PD controller under damping, Coulomb
+/// friction, saturation, the limit spring and `every`, and computed-torque tracking, are bit for
+/// bit those of the code before the integrators moved into their own module (values recorded
+/// from it).
+#[test]
+fn short_runs_are_pinned_bit_for_bit_per_integrator() {
+    let model = load_model("ur5").unwrap();
+    let q0 = [0.2, -1.0, 1.2, -0.4, 0.8, 0.3];
+    let (_, traj) = ur5_trajectory(Profile::Quintic);
+    let integrators = [
+        Integrator::SemiImplicitEuler,
+        Integrator::SymplecticEuler,
+        Integrator::Rk4,
+        Integrator::Rk45 { rtol: 1e-6, atol: 1e-8 },
+    ];
+    let busy = Options {
+        damping: vec![0.3; 6],
+        coulomb: vec![0.2; 6],
+        effort_limits: Some(vec![40.0; 6]),
+        limits: Limits::Clamp,
+        every: 3,
+    };
+    let (mut got, mut stops) = (Vec::new(), Vec::new());
+    for integrator in integrators {
+        got.push(pinned(&model, &q0, &mut Passive, integrator, &Options::default()));
+        let mut pd = PdGravity::new(&model, vec![50.0; 6], vec![5.0; 6], vec![0.0, -0.5, 0.5, 0.0, 0.0, 0.0]).unwrap();
+        let o = Options {
+            coulomb: if matches!(integrator, Integrator::Rk45 { .. }) {
+                Vec::new()
+            } else {
+                busy.coulomb.clone()
+            },
+            ..busy.clone()
+        };
+        got.push(pinned(&model, &q0, &mut pd, integrator, &o));
+        let mut ct = ComputedTorque::new(&model, traj.clone(), vec![100.0; 6], vec![20.0; 6]).unwrap();
+        got.push(pinned(&model, &q0, &mut ct, integrator, &Options::default()));
+        // The limit spring on a pendulum pushed past its upper limit by a torque profile.
+        let pendulum = pendulum();
+        let clamp = Options {
+            limits: Limits::Clamp,
+            ..Options::default()
+        };
+        let mut profile = TorqueProfile::new(&pendulum, vec![0.0, 0.02, 0.04], vec![0.0, 3.0, -1.0]).unwrap();
+        got.push(pinned(&pendulum, &[2.49], &mut profile, integrator, &clamp));
+        // And the crossing time of limits: stop.
+        let stop = Options {
+            limits: Limits::Stop,
+            ..Options::default()
+        };
+        let e = simulate(
+            &pendulum,
+            &[2.49],
+            &[0.5],
+            &mut Passive,
+            integrator,
+            0.05,
+            1e-3,
+            &stop,
+            |_| Ok(()),
+        );
+        match e {
+            Err(SimulationError::LimitReached { time, .. }) => stops.push(time.to_bits()),
+            other => panic!("{}: {other:?}", integrator.name()),
+        }
+    }
+    // Per integrator: passive UR5, PD with friction etc., computed torque, pendulum on its limit spring.
+    // (hash, final q bits, final q̇ bits, [samples, steps, rejected, evaluations])
+    #[rustfmt::skip]
+    let want: [(u64, &[u64], &[u64], [u64; 4]); 16] = [
+        (0xae377c02eaadca72, &[4597331627820288075, 13830193090882422427, 4608244093794711419, 13824264828433619445, 4605620906109626394, 4599554585284349986], &[4603221944834617021, 4607690156385874369, 4606142102180457710, 13826011729053243785, 4603237300344033042, 4603260812943783190], [51, 50, 0, 51]),
+        (0x3aa5837aec048335, &[4596668510832893261, 13830015903727018338, 4607696854853320145, 13821777790095776264, 4604225442478692997, 4596118302123864279], &[13810383351677595154, 4610883845718496223, 13838109966963830893, 4615516258334410233, 13840215432880343824, 13834262794233686423], [17, 50, 0, 51]),
+        (0xe29d46531edc648a, &[4596280187383067972, 13830567205648406398, 4608070388731878324, 13823329428157147111, 4605271235272459943, 4598854350208120677], &[13824356162903197603, 13824597140464119904, 13824597140464119895, 4608638436482323782, 13828130768225680290, 13828191012615910864], [51, 50, 0, 51]),
+        (0x2ba1bd8321102c90, &[4612812403887727402], &[13797440656735173558], [51, 50, 0, 51]),
+        (0x80f09d148be68d49, &[4597332194118406345, 13830192921275225539, 4608243745721871770, 13824263751295550106, 4605621007302218901, 4599553598101856096], &[4603219075412614129, 4607695665341674845, 4606116759255475984, 13825984234703753925, 4603234285462445949, 4603262867965228544], [51, 50, 0, 51]),
+        (0x02c15eae8be02349, &[4596668667560771803, 13830016385506040520, 4607697528525095283, 13821779838724562312, 4604225468067002416, 4596123071074373741], &[13810394083974208142, 4610886681659992332, 13838117391184192044, 4615520468398109758, 13840215285855649127, 13834268179774930972], [17, 50, 0, 51]),
+        (0x5550365ada263755, &[4596280450498712139, 13830567267831839226, 4608070491688497441, 13823329531658037718, 4605271279041204499, 4598853533309859556], &[13824357003068071131, 13824595198034392074, 13824601136386908043, 4608639099927993203, 13828131339037099238, 13828198510912881297], [51, 50, 0, 51]),
+        (0x2ba1bd8321102c90, &[4612812403887727402], &[13797440656735173558], [51, 50, 0, 51]),
+        (0xf3992ee5c290402a, &[4597330419818646199, 13830195641483713435, 4608243027780028077, 13824255474574697288, 4605620592468029906, 4599554083527302560], &[4603220564549180014, 4607694593170910994, 4606124387866784258, 13825994750409156328, 4603235734747801795, 4603262397124280539], [51, 50, 0, 201]),
+        (0xd6f4a8f4e7247e2e, &[4596681155166311783, 13830023068431980115, 4607707872712308576, 13821825950167321718, 4604256889965094866, 4596184708105910659], &[13810092390832961000, 4610865278287824243, 13838082253940937038, 4615479611928721742, 13840187436129100064, 13834357326577966712], [17, 50, 0, 201]),
+        (0x3583407c60daa045, &[4596303486227914222, 13830564285484352668, 4608073308895932053, 13823340874701811172, 4605279027594059159, 4598869950468215010], &[13824262890845848894, 13824506760766009128, 13824506760766009123, 4608611468310161983, 13828071347128791758, 13828132314608831821], [51, 50, 0, 201]),
+        (0xed0a4e67460e340e, &[4612812392231024146], &[13797304207189017353], [51, 50, 0, 201]),
+        (0xb00eab5d23117940, &[4597330419791785748, 13830195641502919036, 4608243027780516287, 13824255474531341856, 4605620592461032383, 4599554083512093908], &[4603220564456837400, 4607694592960688857, 4606124389287330580, 13825994752369500493, 4603235734650123259, 4603262397115499324], [51, 2, 0, 64]),
+        (0xc686bd3bf8452a2e, &[4596683853350385922, 13830020598626107031, 4607704324299623720, 13821806656940251247, 4604252682285657025, 4596133611789611021], &[13809843920473490064, 4610911621231893582, 13838145175351666544, 4615550807796963861, 13840210253528280536, 13834471579737300626], [17, 26, 4, 198]),
+        (0xed4518f8e7c4179e, &[4596303486133483792, 13830564285495705131, 4608073308884579592, 13823340874643409983, 4605279027564132547, 4598869950409264461], &[13824262890272900374, 13824506760215954574, 13824506760215954585, 4608611468131421497, 13828071346766470822, 13828132314252234364], [51, 5, 0, 82]),
+        (0xb9912a552bfa9781, &[4612812398131092211], &[13797815681156562801], [51, 47, 19, 448]),
+    ];
+    for (k, (p, w)) in got.iter().zip(&want).enumerate() {
+        let s = p.summary;
+        let name = integrators[k / 4].name();
+        assert_eq!(p.q, w.1, "{name}, run {k}: final q");
+        assert_eq!(p.qd, w.2, "{name}, run {k}: final q̇");
+        assert_eq!(
+            [s.samples, s.steps, s.rejected, s.evaluations],
+            w.3,
+            "{name}, run {k}: counts"
+        );
+        assert_eq!(p.hash, w.0, "{name}, run {k}: the samples");
+    }
+    assert_eq!(
+        stops,
+        [
+            0x3f91e4c8d27e41ea,
+            0x3f91e4c8d27e41ea,
+            0x3f9200d5d3e1f4f1,
+            0x3f92013a7d430143
+        ],
+        "limits: stop crossing times"
+    );
+}
