@@ -6,16 +6,11 @@ use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
 use rodyn::simulation::{
-    sample_count, simulate, ComputedTorque, ConstantTorque, Controller, Integrator, Limits, Options, Passive,
-    PdGravity, Sampled, TorqueProfile,
+    sample_count, simulate, ControllerKind, ControllerSpec, Integrator, Limits, Options, Sampled,
 };
 use rodyn::Model;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-
-/// Gains of `--control computed-torque:…` (1/s², 1/s: critically damped, 2 rad/s … 10 rad/s).
-const CT_KP: f64 = 100.0;
-const CT_KD: f64 = 20.0;
 
 #[derive(Copy, Clone, ValueEnum, PartialEq, Eq, Debug)]
 pub enum IntegratorName {
@@ -210,8 +205,9 @@ pub fn read_trajectory(path: &Path, n: usize) -> Result<Sampled> {
 }
 
 /// Reads a torque profile CSV: the columns t and tau1..taun (exactly these; extra columns are
-/// refused so that a misnamed one is not silently ignored).
-pub fn read_torque_profile(path: &Path, model: &Model) -> Result<TorqueProfile> {
+/// refused so that a misnamed one is not silently ignored). Returns the times and, row after
+/// row, the torques (finite, times increasing) of a [`ControllerSpec::Torque`].
+pub fn read_torque_profile(path: &Path, model: &Model) -> Result<(Vec<f64>, Vec<f64>)> {
     let n = model.nv();
     let shown = path.display();
     let mut reader = csv::ReaderBuilder::new()
@@ -269,7 +265,7 @@ pub fn read_torque_profile(path: &Path, model: &Model) -> Result<TorqueProfile> 
     if times.is_empty() {
         bail!("{shown}: no samples after the header");
     }
-    TorqueProfile::new(model, times, torques).with_context(|| format!("{shown}"))
+    Ok((times, torques))
 }
 
 fn vector(model: &Model, what: &str, v: Option<Vec<f64>>) -> Result<Vec<f64>> {
@@ -357,40 +353,42 @@ pub fn run(a: SimulateArgs) -> Result<()> {
     let (kind, spec) = a.control.split_once(':').unwrap_or((a.control.as_str(), ""));
     let mut input_path = None;
     let mut tracked = None;
-    let mut controller: Box<dyn Controller + '_> = match kind {
-        "none" if spec.is_empty() => Box::new(Passive),
-        "constant" => {
-            let tau = crate::parse_numbers(spec).map_err(|e| anyhow::anyhow!("--control constant: {e}"))?;
-            Box::new(ConstantTorque::new(&model, tau)?)
-        }
-        "torque" if !spec.is_empty() => {
+    let spec = match ControllerKind::from_name(kind) {
+        Some(ControllerKind::Passive) if spec.is_empty() => ControllerSpec::Passive,
+        Some(ControllerKind::Constant) => ControllerSpec::Constant {
+            tau: crate::parse_numbers(spec).map_err(|e| anyhow::anyhow!("--control constant: {e}"))?,
+        },
+        Some(ControllerKind::Torque) if !spec.is_empty() => {
             let path = PathBuf::from(spec);
-            let profile = read_torque_profile(&path, &model)?;
+            let (times, torques) = read_torque_profile(&path, &model)?;
             input_path = Some(path);
-            Box::new(profile)
+            ControllerSpec::Torque { times, torques }
         }
-        "pd" => {
+        Some(ControllerKind::Pd) => {
             let v = crate::parse_numbers(spec).map_err(|e| anyhow::anyhow!("--control pd: {e}"))?;
-            if v.len() != n + 2 {
-                bail!(
-                    "--control pd:KP,KD,Q1*,..,QN*: expected {} values (2 gains and {n} set-point values), got {}",
-                    n + 2,
-                    v.len()
-                );
-            }
-            Box::new(PdGravity::new(&model, vec![v[0]; n], vec![v[1]; n], v[2..].to_vec())?)
+            ControllerSpec::pd_from_values(n, &v).map_err(|e| anyhow::anyhow!("--control {e}"))?
         }
-        "computed-torque" if !spec.is_empty() => {
+        Some(ControllerKind::ComputedTorque) if !spec.is_empty() => {
             let path = PathBuf::from(spec);
             let reference = read_trajectory(&path, n)?;
             tracked = Some(reference.clone());
             input_path = Some(path);
-            Box::new(ComputedTorque::new(&model, reference, vec![CT_KP; n], vec![CT_KD; n])?)
+            ControllerSpec::computed_torque(reference, None)
         }
         _ => bail!(
-            "--control `{}`: expected none, constant:TAU1,..,TAUN, torque:PROFILE.csv, pd:KP,KD,Q1*,..,QN* or computed-torque:TRAJ.csv",
-            crate::text::clean(&a.control)
+            "--control `{}`: expected {}",
+            crate::text::clean(&a.control),
+            ControllerKind::usages()
         ),
+    };
+    let torque_file = input_path.as_ref().filter(|_| spec.kind() == ControllerKind::Torque);
+    let torque_file = torque_file.map(|p| p.display().to_string());
+    let mut controller = match spec.build(&model) {
+        Ok(c) => c,
+        Err(e) => match torque_file {
+            Some(shown) => return Err(anyhow::Error::new(e).context(shown)),
+            None => return Err(e.into()),
+        },
     };
     // Refuse to overwrite the trajectory or profile file (or a model file) with the run.
     let input = input_path.unwrap_or_else(|| PathBuf::from(&a.model));

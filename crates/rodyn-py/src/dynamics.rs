@@ -1,307 +1,209 @@
-//! The O(n) algorithms (RNEA, ABA, CRBA, ...) on one state or a batch.
+//! The O(n) algorithms (RNEA, ABA, CRBA, ...) on one state or a batch, one definition each.
 //!
-//! Each function reads its inputs with [`read`], checks them with
-//! [`check_states`] (GIL held), then runs the single-state algorithm on the model's
-//! workspace or the `rodyn::batch` function with the GIL released.
+//! An algorithm is an [`Algorithm`]: its input names, the shape of its result, and its
+//! computation on one state (the model's workspace) and on a batch (`rodyn::batch`). The
+//! [`algorithm!`] macro writes both that definition and the Python function (docstring,
+//! signature `(model, inputs..., *, out=None)`), whose body is the one generic [`run`]: read
+//! the inputs with [`read`], check them with [`check_states`] (GIL held), then compute with
+//! [`compute`] (one state with the GIL held, a batch with it released). The vectorcall entry
+//! points of [`fastcall`](crate::fastcall) run the same [`run`].
 
-use crate::arrays::{check_states, compute, read, Kind};
+use crate::arrays::{check_states, compute, read, Input, Kind};
 use crate::model::PyModel;
-use nalgebra::DMatrix;
 use pyo3::prelude::*;
-use rodyn::{algorithms as alg, batch};
+use rodyn::{algorithms as alg, batch, Data, Model};
 
-/// Copies a matrix row-major.
-fn row_major(m: &DMatrix<f64>, out: &mut [f64]) {
-    let n = m.ncols();
-    for (i, r) in out.chunks_exact_mut(n).enumerate() {
-        for (j, x) in r.iter_mut().enumerate() {
-            *x = m[(i, j)];
-        }
+/// One algorithm exposed to Python, with its K input arrays.
+pub trait Algorithm<const K: usize> {
+    /// The Python name.
+    const NAME: &'static str;
+    /// The names of the input arrays, in signature order (after `model`).
+    const INPUTS: [&'static str; K];
+    /// The result of one state: a vector, a matrix or a number.
+    const KIND: Kind;
+    /// The result of one state (inputs of shape (n,)) into `out`, on the model's workspace.
+    fn single(model: &Model, data: &mut Data, inputs: [&[f64]; K], out: &mut [f64]);
+    /// The results of N states (inputs of shape (N, n), row-major) into `out`.
+    fn batch(model: &Model, inputs: [&[f64]; K], out: &mut [f64]) -> rodyn::Result<()>;
+}
+
+/// Reads, checks and computes algorithm `A` on `args` (its inputs in signature order), into
+/// `out` if given: the body of every function of this module.
+pub fn run<'py, A: Algorithm<K>, const K: usize>(
+    model: &Bound<'py, PyModel>,
+    args: [&Bound<'py, PyAny>; K],
+    out: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let m = model.get();
+    // In order, stopping at the first error.
+    let mut error = None;
+    let inputs: [Option<Input<'_, 'py>>; K] = std::array::from_fn(|i| match error {
+        Some(_) => None,
+        None => read(args[i], A::INPUTS[i], true).map_err(|e| error = Some(e)).ok(),
+    });
+    if let Some(e) = error {
+        return Err(e);
     }
-}
-
-/// Inverse dynamics by the recursive Newton–Euler algorithm:
-/// tau = M(q) qdd + C(q, qd) qd + g(q).
-///
-/// q (rad or m), qd (rad/s or m/s), qdd (rad/s² or m/s²): shape (n,) for one state or (N, n) for
-/// N states (computed in parallel). Returns tau (N·m or N) of the same shape, into ``out`` if
-/// given (a writeable C-contiguous float64 array of that shape sharing no memory with the
-/// inputs, which is returned). Same as Pinocchio's ``pin.rnea(model, data, q, v, a)``.
-#[pyfunction]
-#[pyo3(signature = (model, q, qd, qdd, *, out=None))]
-pub fn rnea<'py>(
-    model: &Bound<'py, PyModel>,
-    q: &Bound<'py, PyAny>,
-    qd: &Bound<'py, PyAny>,
-    qdd: &Bound<'py, PyAny>,
-    out: Option<&Bound<'py, PyAny>>,
-) -> PyResult<Bound<'py, PyAny>> {
-    let m = model.get();
-    let (q, qd, qdd) = (read(q, "q", true)?, read(qd, "qd", true)?, read(qdd, "qdd", true)?);
-    let count = check_states(m.model.nv(), &[("q", &q), ("qd", &qd), ("qdd", &qdd)])?;
-    let (q, qd, qdd) = (q.values(), qd.values(), qdd.values());
+    let inputs = inputs.map(|a| a.expect("every input was read"));
+    let named: [(&str, &Input<'_, '_>); K] = std::array::from_fn(|i| (A::INPUTS[i], &inputs[i]));
+    let count = check_states(m.model.nv(), &named)?;
+    let values: [&[f64]; K] = std::array::from_fn(|i| inputs[i].values());
     compute(
         model.py(),
         m,
         count,
-        Kind::Vector,
-        &[q, qd, qdd],
+        A::KIND,
+        &values,
         out,
-        |d, r| r.copy_from_slice(alg::rnea(&m.model, d, q, qd, qdd).as_slice()),
-        |r| batch::rnea(&m.model, q, qd, qdd, r),
+        |d, r| A::single(&m.model, d, values, r),
+        |r| A::batch(&m.model, values, r),
     )
 }
 
-/// Forward dynamics by the articulated-body algorithm:
-/// qdd = M(q)⁻¹ (tau − C(q, qd) qd − g(q)).
+/// Defines an algorithm: its [`Algorithm`] (a unit struct) and its Python function.
 ///
-/// q (rad or m), qd (rad/s or m/s), tau (N·m or N): shape (n,) or (N, n). Returns qdd (rad/s² or
-/// m/s²) of the same shape (into ``out`` if given). Same as Pinocchio's ``pin.aba``.
-#[pyfunction]
-#[pyo3(signature = (model, q, qd, tau, *, out=None))]
-pub fn aba<'py>(
-    model: &Bound<'py, PyModel>,
-    q: &Bound<'py, PyAny>,
-    qd: &Bound<'py, PyAny>,
-    tau: &Bound<'py, PyAny>,
-    out: Option<&Bound<'py, PyAny>>,
-) -> PyResult<Bound<'py, PyAny>> {
-    let m = model.get();
-    let (q, qd, tau) = (read(q, "q", true)?, read(qd, "qd", true)?, read(tau, "tau", true)?);
-    let count = check_states(m.model.nv(), &[("q", &q), ("qd", &qd), ("tau", &tau)])?;
-    let (q, qd, tau) = (q.values(), qd.values(), tau.values());
-    compute(
-        model.py(),
-        m,
-        count,
-        Kind::Vector,
-        &[q, qd, tau],
-        out,
-        |d, r| r.copy_from_slice(alg::aba(&m.model, d, q, qd, tau).as_slice()),
-        |r| batch::aba(&m.model, q, qd, tau, r),
-    )
+/// `fn NAME(INPUTS...) -> KIND as STRUCT<K>;`, then `single |model, data, out| EXPR;` and
+/// `batch |model, out| EXPR;`, where the expressions see the inputs by their names.
+macro_rules! algorithm {
+    (
+        $(#[$attr:meta])*
+        fn $name:ident($($arg:ident),+) -> $kind:ident as $alg:ident<$k:literal>;
+        single |$m:ident, $d:ident, $r:ident| $single:expr;
+        batch |$bm:ident, $br:ident| $batch:expr;
+    ) => {
+        #[doc = concat!("The definition of [`", stringify!($name), "()`](", stringify!($name), ").")]
+        pub struct $alg;
+
+        impl Algorithm<$k> for $alg {
+            const NAME: &'static str = stringify!($name);
+            const INPUTS: [&'static str; $k] = [$(stringify!($arg)),+];
+            const KIND: Kind = Kind::$kind;
+            #[inline(always)]
+            fn single($m: &Model, $d: &mut Data, [$($arg),+]: [&[f64]; $k], $r: &mut [f64]) {
+                $single;
+            }
+            #[inline(always)]
+            fn batch($bm: &Model, [$($arg),+]: [&[f64]; $k], $br: &mut [f64]) -> rodyn::Result<()> {
+                $batch
+            }
+        }
+
+        $(#[$attr])*
+        #[pyfunction]
+        #[pyo3(signature = (model, $($arg),+, *, out=None))]
+        pub fn $name<'py>(
+            model: &Bound<'py, PyModel>,
+            $($arg: &Bound<'py, PyAny>,)+
+            out: Option<&Bound<'py, PyAny>>,
+        ) -> PyResult<Bound<'py, PyAny>> {
+            run::<$alg, $k>(model, [$($arg),+], out)
+        }
+    };
 }
 
-/// Forward dynamics by the mass matrix's tree-sparse LTDL (Cholesky) factorization:
-/// qdd = M(q)⁻¹ (tau − nle(q, qd)), the same result as ``aba``.
-///
-/// q, qd, tau: shape (n,) or (N, n). Returns qdd of the same shape (into ``out`` if given).
-#[pyfunction]
-#[pyo3(signature = (model, q, qd, tau, *, out=None))]
-pub fn forward_dynamics_cholesky<'py>(
-    model: &Bound<'py, PyModel>,
-    q: &Bound<'py, PyAny>,
-    qd: &Bound<'py, PyAny>,
-    tau: &Bound<'py, PyAny>,
-    out: Option<&Bound<'py, PyAny>>,
-) -> PyResult<Bound<'py, PyAny>> {
-    let m = model.get();
-    let (q, qd, tau) = (read(q, "q", true)?, read(qd, "qd", true)?, read(tau, "tau", true)?);
-    let count = check_states(m.model.nv(), &[("q", &q), ("qd", &qd), ("tau", &tau)])?;
-    let (q, qd, tau) = (q.values(), qd.values(), tau.values());
-    compute(
-        model.py(),
-        m,
-        count,
-        Kind::Vector,
-        &[q, qd, tau],
-        out,
-        |d, r| r.copy_from_slice(alg::forward_dynamics_cholesky(&m.model, d, q, qd, tau).as_slice()),
-        |r| batch::forward_dynamics_cholesky(&m.model, q, qd, tau, r),
-    )
+algorithm! {
+    /// Inverse dynamics by the recursive Newton–Euler algorithm:
+    /// tau = M(q) qdd + C(q, qd) qd + g(q).
+    ///
+    /// q (rad or m), qd (rad/s or m/s), qdd (rad/s² or m/s²): shape (n,) for one state or (N, n) for
+    /// N states (computed in parallel). Returns tau (N·m or N) of the same shape, into ``out`` if
+    /// given (a writeable C-contiguous float64 array of that shape sharing no memory with the
+    /// inputs, which is returned). Same as Pinocchio's ``pin.rnea(model, data, q, v, a)``.
+    fn rnea(q, qd, qdd) -> Vector as Rnea<3>;
+    single |m, d, r| r.copy_from_slice(alg::rnea(m, d, q, qd, qdd).as_slice());
+    batch |m, r| batch::rnea(m, q, qd, qdd, r);
 }
 
-/// The joint-space mass (inertia) matrix M(q) by the composite-rigid-body algorithm, full and
-/// symmetric (kg·m², kg·m or kg by joint types).
-///
-/// q: shape (n,) or (N, n). Returns shape (n, n) or (N, n, n) (into ``out`` if given). Same as
-/// Pinocchio's ``pin.crba`` after symmetrizing.
-#[pyfunction]
-#[pyo3(signature = (model, q, *, out=None))]
-pub fn crba<'py>(
-    model: &Bound<'py, PyModel>,
-    q: &Bound<'py, PyAny>,
-    out: Option<&Bound<'py, PyAny>>,
-) -> PyResult<Bound<'py, PyAny>> {
-    let m = model.get();
-    let q = read(q, "q", true)?;
-    let count = check_states(m.model.nv(), &[("q", &q)])?;
-    let q = q.values();
-    compute(
-        model.py(),
-        m,
-        count,
-        Kind::Matrix,
-        &[q],
-        out,
-        // M is symmetric with both triangles filled: its column-major storage is row-major.
-        |d, r| r.copy_from_slice(alg::crba(&m.model, d, q).as_slice()),
-        |r| batch::crba(&m.model, q, r),
-    )
+algorithm! {
+    /// Forward dynamics by the articulated-body algorithm:
+    /// qdd = M(q)⁻¹ (tau − C(q, qd) qd − g(q)).
+    ///
+    /// q (rad or m), qd (rad/s or m/s), tau (N·m or N): shape (n,) or (N, n). Returns qdd (rad/s² or
+    /// m/s²) of the same shape (into ``out`` if given). Same as Pinocchio's ``pin.aba``.
+    fn aba(q, qd, tau) -> Vector as Aba<3>;
+    single |m, d, r| r.copy_from_slice(alg::aba(m, d, q, qd, tau).as_slice());
+    batch |m, r| batch::aba(m, q, qd, tau, r);
 }
 
-/// The inverse mass matrix M(q)⁻¹ (symmetric), from the LTDL factorization of M.
-///
-/// q: shape (n,) or (N, n). Returns shape (n, n) or (N, n, n) (into ``out`` if given). Pinocchio:
-/// ``pin.computeMinverse``.
-#[pyfunction]
-#[pyo3(signature = (model, q, *, out=None))]
-pub fn mass_matrix_inverse<'py>(
-    model: &Bound<'py, PyModel>,
-    q: &Bound<'py, PyAny>,
-    out: Option<&Bound<'py, PyAny>>,
-) -> PyResult<Bound<'py, PyAny>> {
-    let m = model.get();
-    let q = read(q, "q", true)?;
-    let count = check_states(m.model.nv(), &[("q", &q)])?;
-    let q = q.values();
-    compute(
-        model.py(),
-        m,
-        count,
-        Kind::Matrix,
-        &[q],
-        out,
-        |d, r| row_major(alg::mass_matrix_inverse(&m.model, d, q), r),
-        |r| batch::mass_matrix_inverse(&m.model, q, r),
-    )
+algorithm! {
+    /// Forward dynamics by the mass matrix's tree-sparse LTDL (Cholesky) factorization:
+    /// qdd = M(q)⁻¹ (tau − nle(q, qd)), the same result as ``aba``.
+    ///
+    /// q, qd, tau: shape (n,) or (N, n). Returns qdd of the same shape (into ``out`` if given).
+    fn forward_dynamics_cholesky(q, qd, tau) -> Vector as ForwardDynamicsCholesky<3>;
+    single |m, d, r| r.copy_from_slice(alg::forward_dynamics_cholesky(m, d, q, qd, tau).as_slice());
+    batch |m, r| batch::forward_dynamics_cholesky(m, q, qd, tau, r);
 }
 
-/// The Coriolis matrix C(q, qd), Christoffel-consistent: C qd = nle − g and Ṁ − 2C is
-/// skew-symmetric (Pinocchio's ``pin.computeCoriolisMatrix``).
-///
-/// q, qd: shape (n,) or (N, n). Returns shape (n, n) or (N, n, n) (into ``out`` if given);
-/// C @ qd is the Coriolis and centrifugal torque (N·m or N).
-#[pyfunction]
-#[pyo3(signature = (model, q, qd, *, out=None))]
-pub fn coriolis_matrix<'py>(
-    model: &Bound<'py, PyModel>,
-    q: &Bound<'py, PyAny>,
-    qd: &Bound<'py, PyAny>,
-    out: Option<&Bound<'py, PyAny>>,
-) -> PyResult<Bound<'py, PyAny>> {
-    let m = model.get();
-    let (q, qd) = (read(q, "q", true)?, read(qd, "qd", true)?);
-    let count = check_states(m.model.nv(), &[("q", &q), ("qd", &qd)])?;
-    let (q, qd) = (q.values(), qd.values());
-    compute(
-        model.py(),
-        m,
-        count,
-        Kind::Matrix,
-        &[q, qd],
-        out,
-        |d, r| row_major(alg::coriolis_matrix(&m.model, d, q, qd), r),
-        |r| batch::coriolis_matrix(&m.model, q, qd, r),
-    )
+algorithm! {
+    /// The joint-space mass (inertia) matrix M(q) by the composite-rigid-body algorithm, full and
+    /// symmetric (kg·m², kg·m or kg by joint types).
+    ///
+    /// q: shape (n,) or (N, n). Returns shape (n, n) or (N, n, n) (into ``out`` if given). Same as
+    /// Pinocchio's ``pin.crba`` after symmetrizing.
+    fn crba(q) -> Matrix as Crba<1>;
+    // M is symmetric with both triangles filled: its column-major storage is row-major.
+    single |m, d, r| r.copy_from_slice(alg::crba(m, d, q).as_slice());
+    batch |m, r| batch::crba(m, q, r);
 }
 
-/// The gravity torques g(q) (N·m or N): the torques that hold the robot still at q
-/// (the lecture's C vector; Pinocchio's ``pin.computeGeneralizedGravity``).
-///
-/// q: shape (n,) or (N, n). Returns the same shape (into ``out`` if given).
-#[pyfunction]
-#[pyo3(signature = (model, q, *, out=None))]
-pub fn gravity<'py>(
-    model: &Bound<'py, PyModel>,
-    q: &Bound<'py, PyAny>,
-    out: Option<&Bound<'py, PyAny>>,
-) -> PyResult<Bound<'py, PyAny>> {
-    let m = model.get();
-    let q = read(q, "q", true)?;
-    let count = check_states(m.model.nv(), &[("q", &q)])?;
-    let q = q.values();
-    compute(
-        model.py(),
-        m,
-        count,
-        Kind::Vector,
-        &[q],
-        out,
-        |d, r| r.copy_from_slice(alg::gravity(&m.model, d, q).as_slice()),
-        |r| batch::gravity(&m.model, q, r),
-    )
+algorithm! {
+    /// The inverse mass matrix M(q)⁻¹ (symmetric), from the LTDL factorization of M.
+    ///
+    /// q: shape (n,) or (N, n). Returns shape (n, n) or (N, n, n) (into ``out`` if given). Pinocchio:
+    /// ``pin.computeMinverse``.
+    fn mass_matrix_inverse(q) -> Matrix as MassMatrixInverse<1>;
+    single |m, d, r| batch::copy_row_major(alg::mass_matrix_inverse(m, d, q), r);
+    batch |m, r| batch::mass_matrix_inverse(m, q, r);
 }
 
-/// The nonlinear effects C(q, qd) qd + g(q) (N·m or N): inverse dynamics at qdd = 0
-/// (Pinocchio's ``pin.nonLinearEffects``).
-///
-/// q, qd: shape (n,) or (N, n). Returns the same shape (into ``out`` if given).
-#[pyfunction]
-#[pyo3(signature = (model, q, qd, *, out=None))]
-pub fn nonlinear_effects<'py>(
-    model: &Bound<'py, PyModel>,
-    q: &Bound<'py, PyAny>,
-    qd: &Bound<'py, PyAny>,
-    out: Option<&Bound<'py, PyAny>>,
-) -> PyResult<Bound<'py, PyAny>> {
-    let m = model.get();
-    let (q, qd) = (read(q, "q", true)?, read(qd, "qd", true)?);
-    let count = check_states(m.model.nv(), &[("q", &q), ("qd", &qd)])?;
-    let (q, qd) = (q.values(), qd.values());
-    compute(
-        model.py(),
-        m,
-        count,
-        Kind::Vector,
-        &[q, qd],
-        out,
-        |d, r| r.copy_from_slice(alg::nonlinear_effects(&m.model, d, q, qd).as_slice()),
-        |r| batch::nonlinear_effects(&m.model, q, qd, r),
-    )
+algorithm! {
+    /// The Coriolis matrix C(q, qd), Christoffel-consistent: C qd = nle − g and Ṁ − 2C is
+    /// skew-symmetric (Pinocchio's ``pin.computeCoriolisMatrix``).
+    ///
+    /// q, qd: shape (n,) or (N, n). Returns shape (n, n) or (N, n, n) (into ``out`` if given);
+    /// C @ qd is the Coriolis and centrifugal torque (N·m or N).
+    fn coriolis_matrix(q, qd) -> Matrix as CoriolisMatrix<2>;
+    single |m, d, r| batch::copy_row_major(alg::coriolis_matrix(m, d, q, qd), r);
+    batch |m, r| batch::coriolis_matrix(m, q, qd, r);
 }
 
-/// The kinetic energy K = ½ qdᵀ M(q) qd, J.
-///
-/// q, qd: shape (n,) or (N, n). Returns a float for one state, shape (N,) for a batch (into
-/// ``out`` if given: shape () or (N,)).
-#[pyfunction]
-#[pyo3(signature = (model, q, qd, *, out=None))]
-pub fn kinetic_energy<'py>(
-    model: &Bound<'py, PyModel>,
-    q: &Bound<'py, PyAny>,
-    qd: &Bound<'py, PyAny>,
-    out: Option<&Bound<'py, PyAny>>,
-) -> PyResult<Bound<'py, PyAny>> {
-    let m = model.get();
-    let (q, qd) = (read(q, "q", true)?, read(qd, "qd", true)?);
-    let count = check_states(m.model.nv(), &[("q", &q), ("qd", &qd)])?;
-    let (q, qd) = (q.values(), qd.values());
-    compute(
-        model.py(),
-        m,
-        count,
-        Kind::Scalar,
-        &[q, qd],
-        out,
-        |d, r| r[0] = alg::kinetic_energy(&m.model, d, q, qd),
-        |r| batch::kinetic_energy(&m.model, q, qd, r),
-    )
+algorithm! {
+    /// The gravity torques g(q) (N·m or N): the torques that hold the robot still at q
+    /// (the lecture's C vector; Pinocchio's ``pin.computeGeneralizedGravity``).
+    ///
+    /// q: shape (n,) or (N, n). Returns the same shape (into ``out`` if given).
+    fn gravity(q) -> Vector as Gravity<1>;
+    single |m, d, r| r.copy_from_slice(alg::gravity(m, d, q).as_slice());
+    batch |m, r| batch::gravity(m, q, r);
 }
 
-/// The potential energy P = −Σ mᵢ gᵀ cᵢ (J, zero with every centre of mass at the base origin).
-///
-/// q: shape (n,) or (N, n). Returns a float for one state, shape (N,) for a batch (into ``out``
-/// if given: shape () or (N,)).
-#[pyfunction]
-#[pyo3(signature = (model, q, *, out=None))]
-pub fn potential_energy<'py>(
-    model: &Bound<'py, PyModel>,
-    q: &Bound<'py, PyAny>,
-    out: Option<&Bound<'py, PyAny>>,
-) -> PyResult<Bound<'py, PyAny>> {
-    let m = model.get();
-    let q = read(q, "q", true)?;
-    let count = check_states(m.model.nv(), &[("q", &q)])?;
-    let q = q.values();
-    compute(
-        model.py(),
-        m,
-        count,
-        Kind::Scalar,
-        &[q],
-        out,
-        |d, r| r[0] = alg::potential_energy(&m.model, d, q),
-        |r| batch::potential_energy(&m.model, q, r),
-    )
+algorithm! {
+    /// The nonlinear effects C(q, qd) qd + g(q) (N·m or N): inverse dynamics at qdd = 0
+    /// (Pinocchio's ``pin.nonLinearEffects``).
+    ///
+    /// q, qd: shape (n,) or (N, n). Returns the same shape (into ``out`` if given).
+    fn nonlinear_effects(q, qd) -> Vector as NonlinearEffects<2>;
+    single |m, d, r| r.copy_from_slice(alg::nonlinear_effects(m, d, q, qd).as_slice());
+    batch |m, r| batch::nonlinear_effects(m, q, qd, r);
+}
+
+algorithm! {
+    /// The kinetic energy K = ½ qdᵀ M(q) qd, J.
+    ///
+    /// q, qd: shape (n,) or (N, n). Returns a float for one state, shape (N,) for a batch (into
+    /// ``out`` if given: shape () or (N,)).
+    fn kinetic_energy(q, qd) -> Scalar as KineticEnergy<2>;
+    single |m, d, r| r[0] = alg::kinetic_energy(m, d, q, qd);
+    batch |m, r| batch::kinetic_energy(m, q, qd, r);
+}
+
+algorithm! {
+    /// The potential energy P = −Σ mᵢ gᵀ cᵢ (J, zero with every centre of mass at the base origin).
+    ///
+    /// q: shape (n,) or (N, n). Returns a float for one state, shape (N,) for a batch (into ``out``
+    /// if given: shape () or (N,)).
+    fn potential_energy(q) -> Scalar as PotentialEnergy<1>;
+    single |m, d, r| r[0] = alg::potential_energy(m, d, q);
+    batch |m, r| batch::potential_energy(m, q, r);
 }

@@ -12,6 +12,7 @@
 //! arguments positionally or by name, `out` by name only, `TypeError` for anything else. A panic
 //! becomes a `pyo3_runtime.PanicException` (never unwinds into Python).
 
+use crate::dynamics::{run, Aba, Algorithm, Crba, Rnea};
 use crate::model::PyModel;
 use pyo3::exceptions::PyTypeError;
 use pyo3::ffi;
@@ -162,76 +163,31 @@ pub unsafe fn entry(
     std::ptr::null_mut()
 }
 
-/// `(model, q, qd, qdd, *, out=None)`.
-fn rnea_body<'py>(
+/// The body of algorithm `A`'s fast entry point: [`run`] on the parsed arguments.
+fn body<'py, A: Algorithm<K>, const K: usize>(
     m: &Bound<'py, PyModel>,
     a: &[Bound<'py, PyAny>],
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    crate::dynamics::rnea(m, &a[0], &a[1], &a[2], out)
+    run::<A, K>(m, std::array::from_fn(|i| &a[i]), out)
 }
 
-/// `(model, q, qd, tau, *, out=None)`.
-fn aba_body<'py>(
-    m: &Bound<'py, PyModel>,
-    a: &[Bound<'py, PyAny>],
-    out: Option<&Bound<'py, PyAny>>,
-) -> PyResult<Bound<'py, PyAny>> {
-    crate::dynamics::aba(m, &a[0], &a[1], &a[2], out)
-}
-
-/// `(model, q, *, out=None)`.
-fn crba_body<'py>(
-    m: &Bound<'py, PyModel>,
-    a: &[Bound<'py, PyAny>],
-    out: Option<&Bound<'py, PyAny>>,
-) -> PyResult<Bound<'py, PyAny>> {
-    crate::dynamics::crba(m, &a[0], out)
-}
-
-/// Vectorcall entry of `rnea`.
+/// The vectorcall entry of algorithm `A` (signature `(model, A::INPUTS..., *, out=None)`).
 ///
 /// # Safety
 ///
 /// Called by CPython only (see [`entry`]).
-unsafe extern "C" fn rnea_fast(
+unsafe extern "C" fn fast<A: Algorithm<K>, const K: usize>(
     _module: *mut ffi::PyObject,
     args: *const *mut ffi::PyObject,
     nargsf: ffi::Py_ssize_t,
     kwnames: *mut ffi::PyObject,
 ) -> *mut ffi::PyObject {
+    const { assert!(K <= 4, "parse_and_run takes at most 4 arrays") };
+    let mut names = ["model"; 5];
+    names[1..=K].copy_from_slice(&A::INPUTS);
     // SAFETY: forwarded (CPython's call).
-    unsafe { entry("rnea", &["model", "q", "qd", "qdd"], rnea_body, args, nargsf, kwnames) }
-}
-
-/// Vectorcall entry of `aba`.
-///
-/// # Safety
-///
-/// Called by CPython only (see [`entry`]).
-unsafe extern "C" fn aba_fast(
-    _module: *mut ffi::PyObject,
-    args: *const *mut ffi::PyObject,
-    nargsf: ffi::Py_ssize_t,
-    kwnames: *mut ffi::PyObject,
-) -> *mut ffi::PyObject {
-    // SAFETY: forwarded (CPython's call).
-    unsafe { entry("aba", &["model", "q", "qd", "tau"], aba_body, args, nargsf, kwnames) }
-}
-
-/// Vectorcall entry of `crba`.
-///
-/// # Safety
-///
-/// Called by CPython only (see [`entry`]).
-unsafe extern "C" fn crba_fast(
-    _module: *mut ffi::PyObject,
-    args: *const *mut ffi::PyObject,
-    nargsf: ffi::Py_ssize_t,
-    kwnames: *mut ffi::PyObject,
-) -> *mut ffi::PyObject {
-    // SAFETY: forwarded (CPython's call).
-    unsafe { entry("crba", &["model", "q"], crba_body, args, nargsf, kwnames) }
+    unsafe { entry(A::NAME, &names[..=K], body::<A, K>, args, nargsf, kwnames) }
 }
 
 /// On CPython ≥ 3.10, replaces the module's `rnea`, `aba` and `crba` (already added by pyo3)
@@ -241,7 +197,11 @@ pub fn install(m: &Bound<'_, PyModule>) -> PyResult<()> {
     if py.version_info() < (3, 10) {
         return Ok(());
     }
-    let entries: [(&str, Fast); 3] = [("rnea", rnea_fast), ("aba", aba_fast), ("crba", crba_fast)];
+    let entries: [(&str, Fast); 3] = [
+        (Rnea::NAME, fast::<Rnea, 3>),
+        (Aba::NAME, fast::<Aba, 3>),
+        (Crba::NAME, fast::<Crba, 1>),
+    ];
     let module_name = m.name()?;
     for (name, fast) in entries {
         let old = m.getattr(name)?;

@@ -12,8 +12,8 @@ use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use pyo3::types::{PyString, PyTuple};
 use rodyn::simulation::{
-    sample_count, simulate as run_simulation, ComputedTorque, ConstantTorque, Controller, Integrator, Limits, Options,
-    Passive, PdGravity, Profile, Reference, Sampled, SimulationError as RunError, TorqueProfile, Trajectory,
+    sample_count, simulate as run_simulation, Controller, ControllerKind, ControllerSpec, Integrator, Limits, Options,
+    Profile, Reference, Sampled, SimulationError as RunError, Trajectory,
 };
 use rodyn::Model;
 
@@ -28,10 +28,6 @@ pyo3::create_exception!(
 
 /// The most values a run may return (q, qd, qdd, tau per joint and t, K, P per sample): 10⁹ (8 GB).
 const MAX_VALUES: f64 = 1e9;
-
-/// Gains of a computed-torque controller when not given (1/s², 1/s), as the CLI's.
-const CT_KP: f64 = 100.0;
-const CT_KD: f64 = 20.0;
 
 /// A finite array of `shape` (a vector (n,), or (rows, n) with rows ≥ 1 when `rows` is None).
 fn array(obj: &Bound<'_, PyAny>, name: &str, shape: &[Option<usize>]) -> PyResult<(Vec<f64>, Vec<usize>)> {
@@ -77,77 +73,74 @@ fn gain(obj: &Bound<'_, PyAny>, name: &str, n: usize) -> PyResult<Vec<f64>> {
     }
 }
 
-/// A controller given by name and parameters.
-enum Named {
-    Passive,
-    Constant(Vec<f64>),
-    Torque(Vec<f64>, Vec<f64>),
-    Pd(Vec<f64>, Vec<f64>, Vec<f64>),
-    ComputedTorque(Sampled, Vec<f64>, Vec<f64>),
+/// The controllers `controller=` accepts, for the messages: the library's kinds with their
+/// parameters, and a callable.
+fn controllers() -> String {
+    let named: Vec<String> = ControllerKind::ALL[1..]
+        .iter()
+        .map(|k| format!("(\"{}\", {})", k.name(), k.parameters()))
+        .collect();
+    format!(
+        "None, \"passive\", {} or a callable controller(t, q, qd) -> tau",
+        named.join(", ")
+    )
 }
 
-const CONTROLLERS: &str = "None, \"passive\", (\"constant\", tau), (\"torque\", t, tau), (\"pd\", kp, kd, q_target), \
-                           (\"computed-torque\", t, q, qd, qdd[, kp, kd]) or a callable controller(t, q, qd) -> tau";
-
 /// Reads `controller=`: `None` / a name / a tuple (name, parameters...).
-fn named(obj: &Bound<'_, PyAny>, n: usize) -> PyResult<Named> {
+fn named(obj: &Bound<'_, PyAny>, n: usize) -> PyResult<ControllerSpec> {
     if obj.is_none() {
-        return Ok(Named::Passive);
+        return Ok(ControllerSpec::Passive);
     }
     if obj.is_instance_of::<PyString>() {
         let s: String = obj.extract()?;
-        return match s.as_str() {
-            "passive" | "none" => Ok(Named::Passive),
-            other => Err(value_error(format!(
-                "controller: unknown name `{other}` (a name with parameters is a tuple); expected {CONTROLLERS}"
+        return match ControllerKind::from_name(&s) {
+            Some(ControllerKind::Passive) => Ok(ControllerSpec::Passive),
+            _ => Err(value_error(format!(
+                "controller: unknown name `{s}` (a name with parameters is a tuple); expected {}",
+                controllers()
             ))),
         };
     }
     let Ok(t) = obj.cast::<PyTuple>() else {
-        return Err(value_error(format!("controller: expected {CONTROLLERS}")));
+        return Err(value_error(format!("controller: expected {}", controllers())));
     };
     let name: String = t.get_item(0).and_then(|x| x.extract()).map_err(|_| {
         value_error(format!(
-            "controller: a tuple starts with the controller's name; expected {CONTROLLERS}"
+            "controller: a tuple starts with the controller's name; expected {}",
+            controllers()
         ))
     })?;
-    let args: Vec<Bound<'_, PyAny>> = t.iter().skip(1).collect();
-    let arity = |k: &[usize]| -> PyResult<()> {
-        if k.contains(&args.len()) {
-            Ok(())
-        } else {
-            Err(value_error(format!(
-                "controller (\"{name}\", ...): expected {} parameters, got {}; expected {CONTROLLERS}",
-                k.iter().map(|x| x.to_string()).collect::<Vec<_>>().join(" or "),
-                args.len()
-            )))
-        }
+    let Some(kind) = ControllerKind::from_name(&name) else {
+        return Err(value_error(format!(
+            "controller: unknown name `{name}`; expected {}",
+            controllers()
+        )));
     };
-    match name.as_str() {
-        "passive" | "none" => {
-            arity(&[0])?;
-            Ok(Named::Passive)
-        }
-        "constant" => {
-            arity(&[1])?;
-            Ok(Named::Constant(vector(&args[0], "controller constant: tau", n)?))
-        }
-        "torque" => {
-            arity(&[2])?;
+    let args: Vec<Bound<'_, PyAny>> = t.iter().skip(1).collect();
+    if !kind.arity().contains(&args.len()) {
+        return Err(value_error(format!(
+            "controller (\"{name}\", ...): expected {} parameters, got {}; expected {}",
+            kind.arity().iter().map(|x| x.to_string()).collect::<Vec<_>>().join(" or "),
+            args.len(),
+            controllers()
+        )));
+    }
+    Ok(match kind {
+        ControllerKind::Passive => ControllerSpec::Passive,
+        ControllerKind::Constant => ControllerSpec::Constant {
+            tau: vector(&args[0], "controller constant: tau", n)?,
+        },
+        ControllerKind::Torque => {
             let (times, shape) = array(&args[0], "controller torque: t", &[None])?;
-            let (tau, _) = array(&args[1], "controller torque: tau", &[Some(shape[0]), Some(n)])?;
-            Ok(Named::Torque(times, tau))
+            let (torques, _) = array(&args[1], "controller torque: tau", &[Some(shape[0]), Some(n)])?;
+            ControllerSpec::Torque { times, torques }
         }
-        "pd" => {
-            arity(&[3])?;
-            Ok(Named::Pd(
-                gain(&args[0], "controller pd: kp", n)?,
-                gain(&args[1], "controller pd: kd", n)?,
-                vector(&args[2], "controller pd: q_target", n)?,
-            ))
-        }
-        "computed-torque" => {
-            arity(&[4, 6])?;
+        ControllerKind::Pd => ControllerSpec::Pd {
+            kp: gain(&args[0], "controller pd: kp", n)?,
+            kd: gain(&args[1], "controller pd: kd", n)?,
+            target: vector(&args[2], "controller pd: q_target", n)?,
+        },
+        ControllerKind::ComputedTorque => {
             let (times, shape) = array(&args[0], "controller computed-torque: t", &[None])?;
             let rows = Some(shape[0]);
             let mut cols = Vec::with_capacity(3);
@@ -162,19 +155,16 @@ fn named(obj: &Bound<'_, PyAny>, n: usize) -> PyResult<Named> {
                 }
             }
             let reference = Sampled::new(n, times, flat).map_err(rodyn_err)?;
-            let (kp, kd) = match args.len() {
-                6 => (
+            let gains = match args.len() {
+                6 => Some((
                     gain(&args[4], "controller computed-torque: kp", n)?,
                     gain(&args[5], "controller computed-torque: kd", n)?,
-                ),
-                _ => (vec![CT_KP; n], vec![CT_KD; n]),
+                )),
+                _ => None,
             };
-            Ok(Named::ComputedTorque(reference, kp, kd))
+            ControllerSpec::computed_torque(reference, gains)
         }
-        other => Err(value_error(format!(
-            "controller: unknown name `{other}`; expected {CONTROLLERS}"
-        ))),
-    }
+    })
 }
 
 /// A Python callable `controller(t, q, qd) -> tau`. An exception it raises, or a result of the
@@ -433,15 +423,9 @@ pub fn simulate<'py>(
         None => {
             let spec = match controller {
                 Some(c) => named(c, n)?,
-                None => Named::Passive,
+                None => ControllerSpec::Passive,
             };
-            let mut c: Box<dyn Controller + Send + '_> = match spec {
-                Named::Passive => Box::new(Passive),
-                Named::Constant(tau) => Box::new(ConstantTorque::new(model, tau).map_err(rodyn_err)?),
-                Named::Torque(t, tau) => Box::new(TorqueProfile::new(model, t, tau).map_err(rodyn_err)?),
-                Named::Pd(kp, kd, target) => Box::new(PdGravity::new(model, kp, kd, target).map_err(rodyn_err)?),
-                Named::ComputedTorque(r, kp, kd) => Box::new(ComputedTorque::new(model, r, kp, kd).map_err(rodyn_err)?),
-            };
+            let mut c = spec.build(model).map_err(rodyn_err)?;
             let columns = &mut columns;
             py.detach(|| columns.run(model, &q0, &qd0, c.as_mut(), integrator, duration, dt, &options))
         }

@@ -1,6 +1,6 @@
 //! Joint-torque controllers τ = f(t, q, q̇) for [`simulate`](super::simulate).
 
-use super::trajectory::Reference;
+use super::trajectory::{Reference, Sampled};
 use crate::algorithms::{gravity, rnea};
 use crate::data::Data;
 use crate::error::{Error, Result};
@@ -218,5 +218,200 @@ impl<R: Reference> Controller for ComputedTorque<'_, R> {
             self.qddr[i] += self.kd[i] * (self.qdr[i] - qd[i]) + self.kp[i] * (self.qr[i] - q[i]);
         }
         tau.copy_from_slice(rnea(self.model, &mut self.data, q, qd, &self.qddr).as_slice());
+    }
+}
+
+/// The default position gain K_p of a computed-torque controller (1/s²): with
+/// [`COMPUTED_TORQUE_KD`], a critically damped error, both poles at 10 rad/s.
+pub const COMPUTED_TORQUE_KP: f64 = 100.0;
+
+/// The default velocity gain K_d of a computed-torque controller (1/s), see [`COMPUTED_TORQUE_KP`].
+pub const COMPUTED_TORQUE_KD: f64 = 20.0;
+
+/// The built-in controllers, by name: what the CLI's `--control NAME:…` and the Python
+/// `controller=("NAME", …)` choose from.
+#[derive(Copy, Clone, Debug, PartialEq, Eq)]
+pub enum ControllerKind {
+    /// [`Passive`]: `none` (or `passive`).
+    Passive,
+    /// [`ConstantTorque`]: `constant`.
+    Constant,
+    /// [`TorqueProfile`]: `torque`.
+    Torque,
+    /// [`PdGravity`]: `pd`.
+    Pd,
+    /// [`ComputedTorque`] tracking [`Sampled`] samples: `computed-torque`.
+    ComputedTorque,
+}
+
+impl ControllerKind {
+    /// Every kind, in the order of the usage strings.
+    pub const ALL: [ControllerKind; 5] = [
+        ControllerKind::Passive,
+        ControllerKind::Constant,
+        ControllerKind::Torque,
+        ControllerKind::Pd,
+        ControllerKind::ComputedTorque,
+    ];
+
+    /// The kind of a name: `none` or `passive`, `constant`, `torque`, `pd`, `computed-torque`.
+    pub fn from_name(name: &str) -> Option<ControllerKind> {
+        Some(match name {
+            "none" | "passive" => ControllerKind::Passive,
+            "constant" => ControllerKind::Constant,
+            "torque" => ControllerKind::Torque,
+            "pd" => ControllerKind::Pd,
+            "computed-torque" => ControllerKind::ComputedTorque,
+            _ => return None,
+        })
+    }
+
+    /// The name (`none` for [`ControllerKind::Passive`]).
+    pub fn name(self) -> &'static str {
+        match self {
+            ControllerKind::Passive => "none",
+            ControllerKind::Constant => "constant",
+            ControllerKind::Torque => "torque",
+            ControllerKind::Pd => "pd",
+            ControllerKind::ComputedTorque => "computed-torque",
+        }
+    }
+
+    /// The text form's usage, `NAME:PARAMETERS` (the CLI's `--control`): `none`,
+    /// `constant:TAU1,..,TAUN`, `torque:PROFILE.csv`, `pd:KP,KD,Q1*,..,QN*`,
+    /// `computed-torque:TRAJ.csv`.
+    pub fn usage(self) -> &'static str {
+        match self {
+            ControllerKind::Passive => "none",
+            ControllerKind::Constant => "constant:TAU1,..,TAUN",
+            ControllerKind::Torque => "torque:PROFILE.csv",
+            ControllerKind::Pd => "pd:KP,KD,Q1*,..,QN*",
+            ControllerKind::ComputedTorque => "computed-torque:TRAJ.csv",
+        }
+    }
+
+    /// The usage of every kind in the text form: `none, constant:TAU1,..,TAUN, …, pd:… or
+    /// computed-torque:TRAJ.csv`.
+    pub fn usages() -> String {
+        let all: Vec<&str> = ControllerKind::ALL.iter().map(|k| k.usage()).collect();
+        format!("{} or {}", all[..all.len() - 1].join(", "), all[all.len() - 1])
+    }
+
+    /// The array parameters of the kind, in order, as the Python bindings take them (`[…]`
+    /// around the optional ones): ``, `tau`, `t, tau`, `kp, kd, q_target`,
+    /// `t, q, qd, qdd[, kp, kd]`.
+    pub fn parameters(self) -> &'static str {
+        match self {
+            ControllerKind::Passive => "",
+            ControllerKind::Constant => "tau",
+            ControllerKind::Torque => "t, tau",
+            ControllerKind::Pd => "kp, kd, q_target",
+            ControllerKind::ComputedTorque => "t, q, qd, qdd[, kp, kd]",
+        }
+    }
+
+    /// The numbers of parameters the kind takes (see [`ControllerKind::parameters`]).
+    pub fn arity(self) -> &'static [usize] {
+        match self {
+            ControllerKind::Passive => &[0],
+            ControllerKind::Constant => &[1],
+            ControllerKind::Torque => &[2],
+            ControllerKind::Pd => &[3],
+            ControllerKind::ComputedTorque => &[4, 6],
+        }
+    }
+}
+
+/// A built-in controller with its numbers, before it is [built](ControllerSpec::build) for a
+/// model: the one description the CLI and the Python bindings both fill (each reading its own
+/// files or arrays) and build.
+#[derive(Clone, Debug)]
+pub enum ControllerSpec {
+    /// τ = 0.
+    Passive,
+    /// Constant τ, one value per joint.
+    Constant {
+        /// τ (N·m or N).
+        tau: Vec<f64>,
+    },
+    /// A [`TorqueProfile`].
+    Torque {
+        /// Sample times (s).
+        times: Vec<f64>,
+        /// Row after row, the torques of each sample.
+        torques: Vec<f64>,
+    },
+    /// [`PdGravity`] to a set point.
+    Pd {
+        /// K_p per joint.
+        kp: Vec<f64>,
+        /// K_d per joint.
+        kd: Vec<f64>,
+        /// The set point q*.
+        target: Vec<f64>,
+    },
+    /// [`ComputedTorque`] tracking sampled (t, q, q̇, q̈).
+    ComputedTorque {
+        /// The reference.
+        reference: Sampled,
+        /// K_p per joint.
+        kp: Vec<f64>,
+        /// K_d per joint.
+        kd: Vec<f64>,
+    },
+}
+
+impl ControllerSpec {
+    /// The kind.
+    pub fn kind(&self) -> ControllerKind {
+        match self {
+            ControllerSpec::Passive => ControllerKind::Passive,
+            ControllerSpec::Constant { .. } => ControllerKind::Constant,
+            ControllerSpec::Torque { .. } => ControllerKind::Torque,
+            ControllerSpec::Pd { .. } => ControllerKind::Pd,
+            ControllerSpec::ComputedTorque { .. } => ControllerKind::ComputedTorque,
+        }
+    }
+
+    /// PD from the text form's numbers `KP, KD, Q1*, .., QN*` for n joints: the same gains
+    /// on every joint. Any other count of numbers is an error naming the usage.
+    pub fn pd_from_values(n: usize, values: &[f64]) -> Result<ControllerSpec> {
+        if values.len() != n + 2 {
+            return Err(Error::input(
+                ControllerKind::Pd.usage(),
+                format!(
+                    "expected {} values (2 gains and {n} set-point values), got {}",
+                    n + 2,
+                    values.len()
+                ),
+            ));
+        }
+        Ok(ControllerSpec::Pd {
+            kp: vec![values[0]; n],
+            kd: vec![values[1]; n],
+            target: values[2..].to_vec(),
+        })
+    }
+
+    /// Computed torque tracking `reference` with the gains (K_p, K_d) per joint, or by default
+    /// [`COMPUTED_TORQUE_KP`] and [`COMPUTED_TORQUE_KD`] on every joint.
+    pub fn computed_torque(reference: Sampled, gains: Option<(Vec<f64>, Vec<f64>)>) -> ControllerSpec {
+        let n = reference.nv();
+        let (kp, kd) = gains.unwrap_or_else(|| (vec![COMPUTED_TORQUE_KP; n], vec![COMPUTED_TORQUE_KD; n]));
+        ControllerSpec::ComputedTorque { reference, kp, kd }
+    }
+
+    /// The controller for `model`; its checks (lengths, finite values, gains ≥ 0, increasing
+    /// times) are those of each controller's constructor.
+    pub fn build(self, model: &Model) -> Result<Box<dyn Controller + Send + '_>> {
+        Ok(match self {
+            ControllerSpec::Passive => Box::new(Passive),
+            ControllerSpec::Constant { tau } => Box::new(ConstantTorque::new(model, tau)?),
+            ControllerSpec::Torque { times, torques } => Box::new(TorqueProfile::new(model, times, torques)?),
+            ControllerSpec::Pd { kp, kd, target } => Box::new(PdGravity::new(model, kp, kd, target)?),
+            ControllerSpec::ComputedTorque { reference, kp, kd } => {
+                Box::new(ComputedTorque::new(model, reference, kp, kd)?)
+            }
+        })
     }
 }

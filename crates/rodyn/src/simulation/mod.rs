@@ -28,16 +28,16 @@ pub mod controllers;
 mod integrators;
 pub mod trajectory;
 
-pub use controllers::{ComputedTorque, ConstantTorque, Controller, Passive, PdGravity, TorqueProfile};
+pub use controllers::{
+    ComputedTorque, ConstantTorque, Controller, ControllerKind, ControllerSpec, Passive, PdGravity, TorqueProfile,
+    COMPUTED_TORQUE_KD, COMPUTED_TORQUE_KP,
+};
 pub use trajectory::{Profile, Reference, Sampled, Trajectory};
 
-use crate::algorithms::{
-    aba, crba, gravity, kinetic_energy, kinetic_energy_gradient, ltdl, ltdl_solve, mass_matrix_inverse,
-    potential_energy,
-};
+use crate::algorithms::{aba, kinetic_energy, mass_matrix_inverse, potential_energy};
 use crate::data::Data;
 use crate::model::{JointType, Model};
-use integrators::{combine, DpWork};
+use integrators::{DormandPrince, Fixed, Rk4, Scheme, SemiImplicitEuler, SymplecticEuler};
 
 /// The time-stepping scheme.
 #[derive(Copy, Clone, Debug, PartialEq)]
@@ -608,7 +608,7 @@ pub fn simulate<C, O>(
     duration: f64,
     step: f64,
     options: &Options,
-    mut observer: O,
+    observer: O,
 ) -> Result<Summary, SimulationError>
 where
     C: Controller + ?Sized,
@@ -676,7 +676,6 @@ where
         }
     }
     let count = sample_count(duration, step);
-    let every = options.every as u64;
     let mut sys = System {
         model,
         data: Data::new(model),
@@ -700,329 +699,107 @@ where
     };
     let mut x: Vec<f64> = q0.iter().chain(qd0).copied().collect();
     let mut summary = Summary::default();
+    let r = &mut summary;
     match integrator {
-        Integrator::SemiImplicitEuler | Integrator::SymplecticEuler | Integrator::Rk4 => {
-            let len = 2 * n;
-            let mut sym = (integrator == Integrator::SymplecticEuler).then(|| SymplecticWork::new(&mut sys, &x));
-            let mut k: [Vec<f64>; 4] = std::array::from_fn(|_| vec![0.0; len]);
-            let mut tmp = vec![0.0; len];
-            let mut prev = vec![0.0; len];
-            let stop = options.limits == Limits::Stop;
-            let h = step;
-            let mut power = 0.0;
-            for s in 0..=count {
-                let t = s as f64 * h;
-                let [k1, k2, k3, k4] = &mut k;
-                sys.deriv(t, &x, k1)?;
-                if s > 0 {
-                    sys.energy.work_in += 0.5 * h * (power + sys.power);
-                }
-                power = sys.power;
-                if s % every == 0 {
-                    sys.emit(s, t, &x, k1, &mut observer)?;
-                    summary.samples += 1;
-                }
-                if s == count {
-                    break;
-                }
-                if stop {
-                    prev.copy_from_slice(&x); // the state at t, for a limit crossing
-                }
-                if integrator == Integrator::SemiImplicitEuler {
-                    // Symplectic Euler: q̇ₖ₊₁ = q̇ₖ + h q̈(qₖ, q̇ₖ), then qₖ₊₁ = qₖ + h q̇ₖ₊₁.
-                    let (q, qd) = x.split_at_mut(n);
-                    for i in 0..n {
-                        qd[i] += h * k1[n + i];
-                        q[i] += h * qd[i];
-                    }
-                } else if let Some(w) = &mut sym {
-                    w.step(&mut sys, t, h, &mut x)?;
-                } else {
-                    combine(&mut tmp, &x, 0.5 * h, &[(1.0, k1)]);
-                    sys.deriv(t + 0.5 * h, &tmp, k2)?;
-                    combine(&mut tmp, &x, 0.5 * h, &[(1.0, k2)]);
-                    sys.deriv(t + 0.5 * h, &tmp, k3)?;
-                    combine(&mut tmp, &x, h, &[(1.0, k3)]);
-                    sys.deriv(t + h, &tmp, k4)?;
-                    for i in 0..len {
-                        x[i] += h / 6.0 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
-                    }
-                }
-                summary.steps += 1;
-                sys.check_state((s + 1) as f64 * h, &x)?;
-                if stop {
-                    if let Some(hit) = sys.beyond_limit(&x) {
-                        // Linear in q between the two steps.
-                        let (a, b) = (prev[hit.0], x[hit.0]);
-                        return Err(sys.limit_reached(hit, (t, t + h), |u| a + (b - a) * (u - t) / h));
-                    }
-                }
-            }
+        Integrator::SemiImplicitEuler => {
+            run(&mut sys, Fixed::new(step, SemiImplicitEuler), &mut x, step, count, observer, r)
         }
+        Integrator::SymplecticEuler => {
+            let scheme = Fixed::new(step, SymplecticEuler::new(&mut sys, &x));
+            run(&mut sys, scheme, &mut x, step, count, observer, r)
+        }
+        Integrator::Rk4 => run(&mut sys, Fixed::new(step, Rk4::new(2 * n)), &mut x, step, count, observer, r),
         Integrator::Rk45 { rtol, atol } => {
-            rk45(
-                &mut sys,
-                &mut x,
-                rtol,
-                atol,
-                step,
-                count,
-                every,
-                &mut observer,
-                &mut summary,
-            )?;
+            let scheme = DormandPrince::new(2 * n, rtol, atol, step);
+            run(&mut sys, scheme, &mut x, step, count, observer, r)
         }
-    }
+    }?;
     summary.evaluations = sys.evaluations;
     Ok(summary)
 }
 
-/// The state of [`Integrator::SymplecticEuler`]: the momentum p = M(q) q̇, the LTDL factors of
-/// M at the current q, and the iteration's buffers.
-struct SymplecticWork {
-    p: Vec<f64>,
-    p_next: Vec<f64>,
-    /// p + h (−g + τ) of the step, the constant part of the iteration.
-    base: Vec<f64>,
-    qd: Vec<f64>,
-    grad: Vec<f64>,
-    ldl: nalgebra::DMatrix<f64>,
-}
-
-impl SymplecticWork {
-    /// p₀ = M(q₀) q̇₀ and the factors of M(q₀), for x = (q₀, q̇₀).
-    fn new<C: Controller + ?Sized>(sys: &mut System<'_, C>, x: &[f64]) -> SymplecticWork {
-        let n = sys.tau.len();
-        let (q, qd) = x.split_at(n);
-        let mut w = SymplecticWork {
-            p: vec![0.0; n],
-            p_next: vec![0.0; n],
-            base: vec![0.0; n],
-            qd: vec![0.0; n],
-            grad: vec![0.0; n],
-            ldl: nalgebra::DMatrix::zeros(n, n),
-        };
-        let m = crba(sys.model, &mut sys.data, q);
-        for (i, pi) in w.p.iter_mut().enumerate() {
-            *pi = (0..n).map(|j| m[(i, j)] * qd[j]).sum();
-        }
-        w.factor(sys, q);
-        w
-    }
-
-    /// The LTDL factors of M(q) into `self.ldl`.
-    fn factor<C: Controller + ?Sized>(&mut self, sys: &mut System<'_, C>, q: &[f64]) {
-        let m = crba(sys.model, &mut sys.data, q);
-        self.ldl.copy_from(m);
-        ltdl(&sys.model.tree().joints, &mut self.ldl);
-    }
-
-    /// One step of size h from x = (qₖ, q̇ₖ) at t (the factors of M(qₖ) in `self.ldl`), with
-    /// τₖ = `sys.total` of the evaluation at (t, x) just done.
-    fn step<C: Controller + ?Sized>(
-        &mut self,
-        sys: &mut System<'_, C>,
-        t: f64,
-        h: f64,
-        x: &mut [f64],
-    ) -> Result<(), SimulationError> {
-        let n = self.p.len();
-        let joints = &sys.model.tree().joints;
-        let (q, qd) = x.split_at_mut(n);
-        let g = gravity(sys.model, &mut sys.data, q);
-        for i in 0..n {
-            self.base[i] = self.p[i] + h * (sys.total[i] - g[i]);
-        }
-        // p⁰ from q̇ₖ, then pʲ⁺¹ = base + h ∂K/∂q(qₖ, M(qₖ)⁻¹ pʲ).
-        self.qd.copy_from_slice(qd);
-        let mut iterations = 0;
-        loop {
-            kinetic_energy_gradient(sys.model, &mut sys.data, q, &self.qd, &mut self.grad);
-            let (mut change, mut size) = (0.0_f64, 0.0_f64);
-            for i in 0..n {
-                let pi = self.base[i] + h * self.grad[i];
-                let d = (pi - self.p_next[i]).abs();
-                change = if d.is_nan() || change.is_nan() {
-                    f64::NAN
-                } else {
-                    change.max(d)
-                };
-                size = size.max(pi.abs());
-                self.p_next[i] = pi;
-            }
-            self.qd.copy_from_slice(&self.p_next);
-            ltdl_solve(joints, &self.ldl, &mut self.qd);
-            let tolerance = SYMPLECTIC_TOLERANCE * (1.0 + size);
-            if iterations > 0 && change <= tolerance {
-                break;
-            }
-            if !change.is_finite() || iterations >= SYMPLECTIC_MAX_ITERATIONS {
-                return Err(SimulationError::NotConverged {
-                    time: t,
-                    iterations,
-                    residual: change,
-                    tolerance,
-                });
-            }
-            iterations += 1;
-        }
-        // qₖ₊₁ = qₖ + h M(qₖ)⁻¹ pₖ₊₁, q̇ₖ₊₁ = M(qₖ₊₁)⁻¹ pₖ₊₁.
-        for (qi, vi) in q.iter_mut().zip(&self.qd) {
-            *qi += h * vi;
-        }
-        self.p.copy_from_slice(&self.p_next);
-        if q.iter().all(|v| v.is_finite()) {
-            self.factor(sys, q);
-        }
-        qd.copy_from_slice(&self.p);
-        ltdl_solve(joints, &self.ldl, qd);
-        Ok(())
-    }
-}
-
-/// Dormand–Prince 5(4): adaptive steps (Hairer's step-size control and initial step), FSAL,
-/// samples at k·step by the dense output.
-#[allow(clippy::too_many_arguments)]
-fn rk45<C, O>(
+/// The stepping loop of every scheme: samples at t = k·step, k = 0..=count (the observer gets
+/// those with k a multiple of `options.every`), at the steps' ends (fixed-step schemes, which
+/// evaluate ẋ there for the next step) or by the dense output (adaptive ones); the work put in
+/// by the trapezoidal rule over the steps; every state checked for divergence and, with
+/// [`Limits::Stop`], for a limit crossed (before it is emitted).
+fn run<C, S, O>(
     sys: &mut System<'_, C>,
+    mut scheme: S,
     x: &mut [f64],
-    rtol: f64,
-    atol: f64,
     step: f64,
     count: u64,
-    every: u64,
-    observer: &mut O,
+    mut observer: O,
     summary: &mut Summary,
 ) -> Result<(), SimulationError>
 where
     C: Controller + ?Sized,
+    S: Scheme,
     O: FnMut(&Sample<'_>) -> Result<(), ObserverError>,
 {
-    use integrators::dp::*;
     let len = x.len();
-    let mut w = DpWork::new(len);
-    let mut xs = vec![0.0; len];
-    let mut dxs = vec![0.0; len];
+    let every = sys.options.every as u64;
+    let stop = sys.options.limits == Limits::Stop;
+    let (mut dx, mut prev) = (vec![0.0; len], vec![0.0; len]);
+    // The state and ẋ of a sample inside a step (dense schemes).
+    let (mut xs, mut dxs) = if S::DENSE {
+        (vec![0.0; len], vec![0.0; len])
+    } else {
+        (Vec::new(), Vec::new())
+    };
     let t_end = count as f64 * step;
-    let mut t = 0.0;
-    sys.deriv(0.0, x, &mut w.k[0])?;
+    sys.deriv(0.0, x, &mut dx)?;
     let mut power = sys.power;
-    sys.emit(0, 0.0, x, &w.k[0], observer)?;
+    sys.emit(0, 0.0, x, &dx, &mut observer)?;
     summary.samples += 1;
     if count == 0 {
         return Ok(());
     }
-    // Initial step (Hairer, Nørsett & Wanner, II.4).
-    let norm = |v: &[f64], x: &[f64]| -> f64 {
-        let s: f64 = v
-            .iter()
-            .zip(x)
-            .map(|(vi, xi)| {
-                let r = vi / (atol + rtol * xi.abs());
-                r * r
-            })
-            .sum();
-        (s / len as f64).sqrt()
-    };
-    let mut h = {
-        let d0 = norm(x, x);
-        let d1 = norm(&w.k[0], x);
-        let h0 = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
-        let h0 = h0.min(t_end);
-        combine(&mut w.tmp, x, h0, &[(1.0, &w.k[0])]);
-        let (k0, rest) = w.k.split_at_mut(1);
-        sys.deriv(h0, &w.tmp, &mut rest[0])?;
-        let diff: Vec<f64> = rest[0].iter().zip(&k0[0]).map(|(a, b)| a - b).collect();
-        let d2 = norm(&diff, x) / h0;
-        let m = d1.max(d2);
-        let h1 = if m <= 1e-15 {
-            (h0 * 1e-3).max(1e-6)
-        } else {
-            (0.01 / m).powf(0.2)
-        };
-        (100.0 * h0).min(h1).min(t_end)
-    };
-    let mut next = every; // next sample index to emit
-    let mut last_rejected = false;
+    scheme.start(sys, x, &dx, t_end)?;
+    let (mut t, mut next, mut index) = (0.0, every, 0); // next: the next sample index to emit
     while t < t_end {
-        let hmin = 1e-13 * t.abs().max(step);
-        if h < hmin {
-            return Err(SimulationError::StepSizeUnderflow { time: t, step: h });
+        if stop && !S::DENSE {
+            prev.copy_from_slice(x); // the state at t, for a limit crossing
         }
-        if t + h > t_end || t_end - (t + h) < 1e-12 * t_end {
-            h = t_end - t;
-        }
-        {
-            let [k1, k2, k3, k4, k5, k6, k7] = &mut w.k;
-            combine(&mut w.tmp, x, h, &[(A21, k1)]);
-            sys.deriv(t + C2 * h, &w.tmp, k2)?;
-            combine(&mut w.tmp, x, h, &[(A31, k1), (A32, k2)]);
-            sys.deriv(t + C3 * h, &w.tmp, k3)?;
-            combine(&mut w.tmp, x, h, &[(A41, k1), (A42, k2), (A43, k3)]);
-            sys.deriv(t + C4 * h, &w.tmp, k4)?;
-            combine(&mut w.tmp, x, h, &[(A51, k1), (A52, k2), (A53, k3), (A54, k4)]);
-            sys.deriv(t + C5 * h, &w.tmp, k5)?;
-            combine(
-                &mut w.tmp,
-                x,
-                h,
-                &[(A61, k1), (A62, k2), (A63, k3), (A64, k4), (A65, k5)],
-            );
-            sys.deriv(t + h, &w.tmp, k6)?;
-            combine(
-                &mut w.y1,
-                x,
-                h,
-                &[(A71, k1), (A73, k3), (A74, k4), (A75, k5), (A76, k6)],
-            );
-            sys.deriv(t + h, &w.y1, k7)?;
-        }
-        let power_end = sys.power;
-        let err = w.error_norm(x, h, rtol, atol);
-        if !err.is_finite() || err > 1.0 {
-            // Reject: shrink (by at most 10, at least 5 when not finite).
-            let fac = if err.is_finite() {
-                (0.9 * err.powf(-0.2)).max(0.1)
-            } else {
-                0.2
-            };
-            h *= fac;
-            last_rejected = true;
-            summary.rejected += 1;
-            continue;
-        }
-        // Accept. The samples inside the step count the work of the whole step (an upper bound).
-        w.prepare_dense(x, h);
-        sys.energy.work_in += 0.5 * h * (power + power_end);
-        power = power_end;
-        let t_new = if h == t_end - t { t_end } else { t + h };
-        let stop = sys.options.limits == Limits::Stop;
-        while next <= count {
-            let ts = next as f64 * step;
-            if ts > t_new {
-                break;
-            }
-            w.dense(((ts - t) / h).clamp(0.0, 1.0), &mut xs);
-            sys.check_state(ts, &xs)?;
-            if let Some(hit) = stop.then(|| sys.beyond_limit(&xs)).flatten() {
-                return Err(sys.limit_reached(hit, (t, ts), |u| w.dense_component(hit.0, (u - t) / h)));
-            }
-            sys.deriv(ts, &xs, &mut dxs)?;
-            sys.emit(next, ts, &xs, &dxs, observer)?;
-            summary.samples += 1;
-            next += every;
-        }
-        sys.check_state(t_new, &w.y1)?;
-        if let Some(hit) = stop.then(|| sys.beyond_limit(&w.y1)).flatten() {
-            return Err(sys.limit_reached(hit, (t, t_new), |u| w.dense_component(hit.0, (u - t) / h)));
-        }
-        x.copy_from_slice(&w.y1);
-        w.k.swap(0, 6); // FSAL
-        t = t_new;
+        let (h, t_new) = scheme.step(sys, t, t_end, x, &dx, &mut summary.rejected)?;
         summary.steps += 1;
-        let fac = (0.9 * err.max(1e-10).powf(-0.2)).clamp(0.2, if last_rejected { 1.0 } else { 10.0 });
-        h *= fac;
-        last_rejected = false;
+        if S::DENSE {
+            // The samples inside the step count the work of the whole step (an upper bound).
+            sys.energy.work_in += 0.5 * h * (power + sys.power);
+            power = sys.power;
+            while next <= count {
+                let ts = next as f64 * step;
+                if ts > t_new {
+                    break;
+                }
+                scheme.state_at(t, h, ts, &mut xs);
+                sys.check_state(ts, &xs)?;
+                if let Some(hit) = stop.then(|| sys.beyond_limit(&xs)).flatten() {
+                    return Err(scheme.crossing(sys, hit, t, ts, h, &prev, &xs));
+                }
+                sys.deriv(ts, &xs, &mut dxs)?;
+                sys.emit(next, ts, &xs, &dxs, &mut observer)?;
+                summary.samples += 1;
+                next += every;
+            }
+        }
+        sys.check_state(t_new, x)?;
+        if let Some(hit) = stop.then(|| sys.beyond_limit(x)).flatten() {
+            return Err(scheme.crossing(sys, hit, t, t_new, h, &prev, x));
+        }
+        if !S::DENSE {
+            // The step ends on sample `index`: ẋ there, for the sample and the next step.
+            index += 1;
+            sys.deriv(t_new, x, &mut dx)?;
+            sys.energy.work_in += 0.5 * h * (power + sys.power);
+            power = sys.power;
+            if index == next {
+                sys.emit(index, t_new, x, &dx, &mut observer)?;
+                summary.samples += 1;
+                next += every;
+            }
+        }
+        t = t_new;
     }
     Ok(())
 }
