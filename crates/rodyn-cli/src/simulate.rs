@@ -5,9 +5,7 @@ use crate::outfile::Sink;
 use anyhow::{bail, Context, Result};
 use clap::{Args, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
-use rodyn::simulation::{
-    sample_count, simulate, ControllerKind, ControllerSpec, Integrator, Limits, Options, Sampled,
-};
+use rodyn::simulation::{sample_count, simulate, ControllerKind, ControllerSpec, Integrator, Limits, Options, Sampled};
 use rodyn::Model;
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};

@@ -27,6 +27,28 @@ pub trait Algorithm<const K: usize> {
     fn batch(model: &Model, inputs: [&[f64]; K], out: &mut [f64]) -> rodyn::Result<()>;
 }
 
+/// Reads the K input arrays `args` named `names` (in order, stopping at the first error) and
+/// checks them as one state or a batch ([`check_states`]): the inputs and `None` for one
+/// state, `Some(N)` for N.
+pub fn read_states<'a, 'py, const K: usize>(
+    n: usize,
+    args: [&'a Bound<'py, PyAny>; K],
+    names: [&str; K],
+) -> PyResult<([Input<'a, 'py>; K], Option<usize>)> {
+    let mut error = None;
+    let inputs: [Option<Input<'a, 'py>>; K] = std::array::from_fn(|i| match error {
+        Some(_) => None,
+        None => read(args[i], names[i], true).map_err(|e| error = Some(e)).ok(),
+    });
+    if let Some(e) = error {
+        return Err(e);
+    }
+    let inputs = inputs.map(|a| a.expect("every input was read"));
+    let named: [(&str, &Input<'_, '_>); K] = std::array::from_fn(|i| (names[i], &inputs[i]));
+    let count = check_states(n, &named)?;
+    Ok((inputs, count))
+}
+
 /// Reads, checks and computes algorithm `A` on `args` (its inputs in signature order), into
 /// `out` if given: the body of every function of this module.
 pub fn run<'py, A: Algorithm<K>, const K: usize>(
@@ -35,18 +57,7 @@ pub fn run<'py, A: Algorithm<K>, const K: usize>(
     out: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let m = model.get();
-    // In order, stopping at the first error.
-    let mut error = None;
-    let inputs: [Option<Input<'_, 'py>>; K] = std::array::from_fn(|i| match error {
-        Some(_) => None,
-        None => read(args[i], A::INPUTS[i], true).map_err(|e| error = Some(e)).ok(),
-    });
-    if let Some(e) = error {
-        return Err(e);
-    }
-    let inputs = inputs.map(|a| a.expect("every input was read"));
-    let named: [(&str, &Input<'_, '_>); K] = std::array::from_fn(|i| (A::INPUTS[i], &inputs[i]));
-    let count = check_states(m.model.nv(), &named)?;
+    let (inputs, count) = read_states(m.model.nv(), args, A::INPUTS)?;
     let values: [&[f64]; K] = std::array::from_fn(|i| inputs[i].values());
     compute(
         model.py(),

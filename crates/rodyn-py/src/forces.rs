@@ -8,6 +8,7 @@
 //! every state, or (N, n, 6), one per state of a batch.
 
 use crate::arrays::{check_states, compute, read, Kind};
+use crate::dynamics::read_states;
 use crate::errors::value_error;
 use crate::model::PyModel;
 use nalgebra::{DVector, Vector3};
@@ -124,7 +125,7 @@ pub fn aba_with_forces<'py>(
 type WithForces = for<'d> fn(&Model, &'d mut Data, &[f64], &[f64], &[f64], &[Force]) -> &'d DVector<f64>;
 
 /// The algorithm with external forces `algo(model, data, q, qd, x, fext)` (x = qdd or tau) on
-/// one state or a batch, read, checked and dispatched like `dynamics.rs`.
+/// one state or a batch, read and checked by [`read_states`] and dispatched like `dynamics.rs`.
 fn with_forces<'py>(
     model: &Bound<'py, PyModel>,
     inputs: [(&Bound<'py, PyAny>, &str); 3],
@@ -134,9 +135,7 @@ fn with_forces<'py>(
 ) -> PyResult<Bound<'py, PyAny>> {
     let m = model.get();
     let n = m.model.nv();
-    let [(a, an), (b, bn), (c, cn)] = inputs;
-    let (a, b, c) = (read(a, an, true)?, read(b, bn, true)?, read(c, cn, true)?);
-    let count = check_states(n, &[(an, &a), (bn, &b), (cn, &c)])?;
+    let ([a, b, c], count) = read_states(n, inputs.map(|i| i.0), inputs.map(|i| i.1))?;
     let f = ExtForces::read(fext, n, count)?;
     let (a, b, c) = (a.values(), b.values(), c.values());
     let model_ref = &m.model;

@@ -120,7 +120,11 @@ fn named(obj: &Bound<'_, PyAny>, n: usize) -> PyResult<ControllerSpec> {
     if !kind.arity().contains(&args.len()) {
         return Err(value_error(format!(
             "controller (\"{name}\", ...): expected {} parameters, got {}; expected {}",
-            kind.arity().iter().map(|x| x.to_string()).collect::<Vec<_>>().join(" or "),
+            kind.arity()
+                .iter()
+                .map(|x| x.to_string())
+                .collect::<Vec<_>>()
+                .join(" or "),
             args.len(),
             controllers()
         )));

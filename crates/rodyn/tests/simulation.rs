@@ -1406,3 +1406,89 @@ fn short_runs_are_pinned_bit_for_bit_per_integrator() {
         "limits: stop crossing times"
     );
 }
+
+// ------------------------------------------------------------------ the controller parser
+
+/// Every kind by its names; the usage line the CLI prints; PD from the text form's numbers and
+/// its count error; each spec builds the controller its constructor makes (the same torques at
+/// a few states), the computed torque with the default gains 100 1/s² and 20 1/s.
+#[test]
+fn controller_specs_build_the_named_controllers() {
+    use rodyn::simulation::{ControllerKind, ControllerSpec, COMPUTED_TORQUE_KD, COMPUTED_TORQUE_KP};
+    for kind in ControllerKind::ALL {
+        assert_eq!(ControllerKind::from_name(kind.name()), Some(kind));
+        assert_eq!(kind.usage().split(':').next(), Some(kind.name()));
+    }
+    assert_eq!(ControllerKind::from_name("passive"), Some(ControllerKind::Passive));
+    assert_eq!(ControllerKind::from_name("magic"), None);
+    assert_eq!(
+        ControllerKind::usages(),
+        "none, constant:TAU1,..,TAUN, torque:PROFILE.csv, pd:KP,KD,Q1*,..,QN* or computed-torque:TRAJ.csv"
+    );
+    assert_eq!((COMPUTED_TORQUE_KP, COMPUTED_TORQUE_KD), (100.0, 20.0));
+
+    let model = load_model("ur5").unwrap();
+    let n = model.nv();
+    let e = ControllerSpec::pd_from_values(n, &[1.0, 2.0, 3.0]).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "pd:KP,KD,Q1*,..,QN*: expected 8 values (2 gains and 6 set-point values), got 3"
+    );
+    let target = [0.1, -0.2, 0.3, -0.4, 0.5, -0.6];
+    let pd_values: Vec<f64> = [30.0, 4.0].iter().chain(&target).copied().collect();
+    let pd = ControllerSpec::pd_from_values(n, &pd_values).unwrap();
+    let (_, traj) = ur5_trajectory(Profile::Quintic);
+    let times: Vec<f64> = (0..=20).map(|k| 0.1 * k as f64).collect();
+    let mut rows = Vec::new();
+    for &t in &times {
+        let (mut q, mut qd, mut qdd) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        traj.eval(t, &mut q, &mut qd, &mut qdd);
+        rows.extend(q.into_iter().chain(qd).chain(qdd));
+    }
+    let sampled = Sampled::new(n, times, rows).unwrap();
+    let profile = (vec![0.0, 0.5], (0..2 * n).map(|i| i as f64 - 3.0).collect::<Vec<f64>>());
+    let tau = vec![1.0, -2.0, 3.0, -4.0, 5.0, -6.0];
+    let mut cases: Vec<(ControllerSpec, Box<dyn Controller>)> = vec![
+        (ControllerSpec::Passive, Box::new(Passive)),
+        (
+            ControllerSpec::Constant { tau: tau.clone() },
+            Box::new(ConstantTorque::new(&model, tau).unwrap()),
+        ),
+        (
+            ControllerSpec::Torque {
+                times: profile.0.clone(),
+                torques: profile.1.clone(),
+            },
+            Box::new(TorqueProfile::new(&model, profile.0, profile.1).unwrap()),
+        ),
+        (
+            pd,
+            Box::new(PdGravity::new(&model, vec![30.0; n], vec![4.0; n], target.to_vec()).unwrap()),
+        ),
+        (
+            ControllerSpec::computed_torque(sampled.clone(), None),
+            Box::new(ComputedTorque::new(&model, sampled.clone(), vec![100.0; n], vec![20.0; n]).unwrap()),
+        ),
+        (
+            ControllerSpec::computed_torque(sampled.clone(), Some((vec![9.0; n], vec![6.0; n]))),
+            Box::new(ComputedTorque::new(&model, sampled, vec![9.0; n], vec![6.0; n]).unwrap()),
+        ),
+    ];
+    let kinds = [0, 1, 2, 3, 4, 4].map(|k| ControllerKind::ALL[k]);
+    for ((spec, direct), kind) in cases.iter_mut().zip(kinds) {
+        assert_eq!(spec.kind(), kind);
+        let mut built = spec.clone().build(&model).unwrap();
+        for (k, t) in [0.0, 0.25, 0.7, 1.3].into_iter().enumerate() {
+            let q: Vec<f64> = (0..n).map(|i| 0.1 * (i + k) as f64).collect();
+            let qd: Vec<f64> = (0..n).map(|i| 0.2 - 0.05 * (i * k) as f64).collect();
+            let (mut a, mut b) = (vec![f64::NAN; n], vec![f64::NAN; n]);
+            built.torque(t, &q, &qd, &mut a);
+            direct.torque(t, &q, &qd, &mut b);
+            assert_eq!(a, b, "{kind:?} at t = {t}");
+        }
+    }
+    // Bad numbers are refused by the controller's own checks.
+    let bad = ControllerSpec::Constant { tau: vec![1.0] };
+    let e = bad.build(&model).err().expect("one torque for six joints");
+    assert!(e.to_string().contains("expected 6 values"), "{e}");
+}

@@ -701,14 +701,28 @@ where
     let mut summary = Summary::default();
     let r = &mut summary;
     match integrator {
-        Integrator::SemiImplicitEuler => {
-            run(&mut sys, Fixed::new(step, SemiImplicitEuler), &mut x, step, count, observer, r)
-        }
+        Integrator::SemiImplicitEuler => run(
+            &mut sys,
+            Fixed::new(step, SemiImplicitEuler),
+            &mut x,
+            step,
+            count,
+            observer,
+            r,
+        ),
         Integrator::SymplecticEuler => {
             let scheme = Fixed::new(step, SymplecticEuler::new(&mut sys, &x));
             run(&mut sys, scheme, &mut x, step, count, observer, r)
         }
-        Integrator::Rk4 => run(&mut sys, Fixed::new(step, Rk4::new(2 * n)), &mut x, step, count, observer, r),
+        Integrator::Rk4 => run(
+            &mut sys,
+            Fixed::new(step, Rk4::new(2 * n)),
+            &mut x,
+            step,
+            count,
+            observer,
+            r,
+        ),
         Integrator::Rk45 { rtol, atol } => {
             let scheme = DormandPrince::new(2 * n, rtol, atol, step);
             run(&mut sys, scheme, &mut x, step, count, observer, r)
