@@ -2,7 +2,7 @@
 //!
 //! An algorithm is an [`Algorithm`]: its input names, the shape of its result, and its
 //! computation on one state (the model's workspace) and on a batch (`rodyn::batch`). The
-//! [`algorithm!`] macro writes both that definition and the Python function (docstring,
+//! `algorithm!` macro writes both that definition and the Python function (docstring,
 //! signature `(model, inputs..., *, out=None)`), whose body is the one generic [`run`]: read
 //! the inputs with [`read`], check them with [`check_states`] (GIL held), then compute with
 //! [`compute`] (one state with the GIL held, a batch with it released). The vectorcall entry

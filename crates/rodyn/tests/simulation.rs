@@ -1252,6 +1252,9 @@ fn normal_runs_never_trip_the_energy_criterion() {
 
 // ------------------------------------------------------------------ pinned runs
 
+/// A pinned run: (hash, final q bits, final q̇ bits, [samples, steps, rejected, evaluations]).
+type Pin = (u64, &'static [u64], &'static [u64], [u64; 4]);
+
 /// A short run's record pinned bit for bit: every sample's (t, q, q̇, q̈, τ, K, P) folded into
 /// one FNV-1a hash of the bit patterns, the last sample's q and q̇, and the counts.
 struct Pinned {
@@ -1365,7 +1368,7 @@ fn short_runs_are_pinned_bit_for_bit_per_integrator() {
     // Per integrator: passive UR5, PD with friction etc., computed torque, pendulum on its limit spring.
     // (hash, final q bits, final q̇ bits, [samples, steps, rejected, evaluations])
     #[rustfmt::skip]
-    let want: [(u64, &[u64], &[u64], [u64; 4]); 16] = [
+    let want: [Pin; 16] = [
         (0xae377c02eaadca72, &[4597331627820288075, 13830193090882422427, 4608244093794711419, 13824264828433619445, 4605620906109626394, 4599554585284349986], &[4603221944834617021, 4607690156385874369, 4606142102180457710, 13826011729053243785, 4603237300344033042, 4603260812943783190], [51, 50, 0, 51]),
         (0x3aa5837aec048335, &[4596668510832893261, 13830015903727018338, 4607696854853320145, 13821777790095776264, 4604225442478692997, 4596118302123864279], &[13810383351677595154, 4610883845718496223, 13838109966963830893, 4615516258334410233, 13840215432880343824, 13834262794233686423], [17, 50, 0, 51]),
         (0xe29d46531edc648a, &[4596280187383067972, 13830567205648406398, 4608070388731878324, 13823329428157147111, 4605271235272459943, 4598854350208120677], &[13824356162903197603, 13824597140464119904, 13824597140464119895, 4608638436482323782, 13828130768225680290, 13828191012615910864], [51, 50, 0, 51]),

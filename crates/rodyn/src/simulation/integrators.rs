@@ -43,10 +43,9 @@ pub(super) trait Scheme {
         rejected: &mut u64,
     ) -> Result<(f64, f64), SimulationError>;
 
-    /// The state at time `ts` inside the last step (from t, of size h), into `out` (dense schemes).
-    fn state_at(&self, _t: f64, _h: f64, _ts: f64, _out: &mut [f64]) {
-        unreachable!("only dense schemes sample inside a step")
-    }
+    /// The state at time `ts` inside the last step (from t, of size h, ending at the state
+    /// `end`), into `out`.
+    fn state_at(&self, t: f64, h: f64, ts: f64, end: &[f64], out: &mut [f64]);
 
     /// The [`SimulationError::LimitReached`] of `hit`, found beyond its limit at `t1` inside the
     /// last step (from t, of size h, from the state `prev` to `x`): the crossing time by
@@ -105,6 +104,11 @@ impl<S: FixedStep> Scheme for Fixed<S> {
         self.scheme.advance(sys, t, self.h, x, dx)?;
         self.steps += 1;
         Ok((self.h, self.steps as f64 * self.h))
+    }
+
+    /// A fixed step has no sample inside it but its end: that state.
+    fn state_at(&self, _t: f64, _h: f64, _ts: f64, end: &[f64], out: &mut [f64]) {
+        out.copy_from_slice(end);
     }
 
     /// On (t, t + h), linear in q between the two ends of the step.
@@ -539,7 +543,8 @@ impl Scheme for DormandPrince {
         }
     }
 
-    fn state_at(&self, t: f64, h: f64, ts: f64, out: &mut [f64]) {
+    /// By the dense output.
+    fn state_at(&self, t: f64, h: f64, ts: f64, _end: &[f64], out: &mut [f64]) {
         self.dense(((ts - t) / h).clamp(0.0, 1.0), out);
     }
 

@@ -5,11 +5,15 @@
 //!
 //! * Integrators ([`Integrator`]): semi-implicit Euler (velocity form), symplectic Euler in
 //!   (q, p = M q̇), and classic RK4 with the fixed step h; Dormand–Prince 5(4) with error control (rtol, atol), free steps, and its
-//!   dense output at the sample times k·h.
+//!   dense output at the sample times k·h. Each scheme is one step function (the module
+//!   `integrators`); the stepping loop around them (time, samples, observer, divergence, energy
+//!   and limit checks) is written once, and [`simulate`] checks the input and picks the scheme.
 //! * Controllers ([`controllers`]): [`Passive`], [`ConstantTorque`], [`TorqueProfile`] (τ(t)
 //!   interpolated between samples), [`PdGravity`] (PD with gravity compensation to a set point),
 //!   [`ComputedTorque`] tracking a [`Reference`] ([`Trajectory`] through way points, [`Sampled`]
-//!   interpolated samples), or your own.
+//!   interpolated samples), or your own. The built-in ones by name ([`ControllerKind`]) with
+//!   their numbers ([`ControllerSpec`], the default gains [`COMPUTED_TORQUE_KP`],
+//!   [`COMPUTED_TORQUE_KD`]): what the CLI's `--control` and the Python `controller=` build.
 //! * [`Options`]: joint viscous damping b and Coulomb friction c (per joint; the model's with
 //!   [`Options::from_model`]), effort-limit saturation of τ, joint position limits ([`Limits`]:
 //!   ignore, stop, or a stiff spring-damper), and keeping one sample in K.
@@ -402,6 +406,45 @@ struct EnergyMonitor {
     work_in: f64,
 }
 
+impl<'a, C: Controller + ?Sized> System<'a, C> {
+    /// The right-hand side of a run with the fixed or sample step `step`.
+    fn new(model: &'a Model, controller: &'a mut C, options: &'a Options, step: f64) -> Self {
+        let n = model.nv();
+        let lower: Vec<f64> = model
+            .joints()
+            .iter()
+            .map(|j| j.limits.map_or(f64::NEG_INFINITY, |l| l.0))
+            .collect();
+        let upper: Vec<f64> = model
+            .joints()
+            .iter()
+            .map(|j| j.limits.map_or(f64::INFINITY, |l| l.1))
+            .collect();
+        let omega = 1.0 / LIMIT_TIME_CONSTANT.max(2.0 * step);
+        System {
+            model,
+            data: Data::new(model),
+            controller,
+            options,
+            lower,
+            upper,
+            clamp: (omega, 2.0 * omega),
+            tau: vec![0.0; n],
+            total: vec![0.0; n],
+            power: 0.0,
+            evaluations: 0,
+            energy: {
+                let range = potential_range(model);
+                EnergyMonitor {
+                    dp: if range.is_finite() { range } else { 0.0 },
+                    bounded: range.is_finite(),
+                    ..EnergyMonitor::default()
+                }
+            },
+        }
+    }
+}
+
 impl<C: Controller + ?Sized> System<'_, C> {
     /// ẋ = (q̇, q̈) at (t, x); τ of the evaluation in `self.tau`. A non-finite τ or q̈ is
     /// [`SimulationError::Diverged`] at t.
@@ -590,30 +633,17 @@ impl<C: Controller + ?Sized> System<'_, C> {
     }
 }
 
-/// Simulates `model` from (q0, q̇0) at t = 0 for `duration` (s) with τ from `controller`.
-///
-/// `step` (s) is the integration step of the fixed-step integrators and the sample interval of
-/// all: samples at t = k·step, k = 0..=N ([`sample_count`]), of which the observer gets every
-/// `options.every`-th, in order. The observer may stop the run by returning an error.
-///
-/// Errors: bad input ([`SimulationError::Input`]: lengths, non-finite or negative values,
-/// step ≤ 0, duration < 0, tolerances ≤ 0), divergence, step underflow, the observer's error.
+/// The checks of [`simulate`]'s input, in order.
 #[allow(clippy::too_many_arguments)]
-pub fn simulate<C, O>(
+fn check_input(
     model: &Model,
     q0: &[f64],
     qd0: &[f64],
-    controller: &mut C,
     integrator: Integrator,
     duration: f64,
     step: f64,
     options: &Options,
-    observer: O,
-) -> Result<Summary, SimulationError>
-where
-    C: Controller + ?Sized,
-    O: FnMut(&Sample<'_>) -> Result<(), ObserverError>,
-{
+) -> Result<(), SimulationError> {
     let n = model.nv();
     model.check_vector("q0", q0)?;
     model.check_vector("qd0", qd0)?;
@@ -642,32 +672,23 @@ where
     if options.every == 0 {
         return Err(input("every", "must be ≥ 1, got 0".into()));
     }
-    let lower: Vec<f64> = model
-        .joints()
-        .iter()
-        .map(|j| j.limits.map_or(f64::NEG_INFINITY, |l| l.0))
-        .collect();
-    let upper: Vec<f64> = model
-        .joints()
-        .iter()
-        .map(|j| j.limits.map_or(f64::INFINITY, |l| l.1))
-        .collect();
     if options.limits == Limits::Stop {
-        if let Some(i) = (0..n).find(|&i| !(lower[i]..=upper[i]).contains(&q0[i])) {
+        let outside = |i: usize| {
+            let (lo, hi) = model.joints()[i].limits?;
+            (!(lo..=hi).contains(&q0[i])).then_some((lo, hi))
+        };
+        if let Some((i, (lo, hi))) = (0..n).find_map(|i| outside(i).map(|l| (i, l))) {
             return Err(input(
                 "q0",
                 format!(
-                    "value {} ({}, joint `{}`) is outside the joint's limits [{}, {}] (limits: stop)",
+                    "value {} ({}, joint `{}`) is outside the joint's limits [{lo}, {hi}] (limits: stop)",
                     i + 1,
                     q0[i],
                     model.joints()[i].name,
-                    lower[i],
-                    upper[i]
                 ),
             ));
         }
     }
-    let omega = 1.0 / LIMIT_TIME_CONSTANT.max(2.0 * step);
     if let Integrator::Rk45 { rtol, atol } = integrator {
         for (what, v) in [("rtol", rtol), ("atol", atol)] {
             if !(v.is_finite() && v > 0.0) {
@@ -675,28 +696,37 @@ where
             }
         }
     }
+    Ok(())
+}
+
+/// Simulates `model` from (q0, q̇0) at t = 0 for `duration` (s) with τ from `controller`.
+///
+/// `step` (s) is the integration step of the fixed-step integrators and the sample interval of
+/// all: samples at t = k·step, k = 0..=N ([`sample_count`]), of which the observer gets every
+/// `options.every`-th, in order. The observer may stop the run by returning an error.
+///
+/// Errors: bad input ([`SimulationError::Input`]: lengths, non-finite or negative values,
+/// step ≤ 0, duration < 0, tolerances ≤ 0), divergence, step underflow, the observer's error.
+#[allow(clippy::too_many_arguments)]
+pub fn simulate<C, O>(
+    model: &Model,
+    q0: &[f64],
+    qd0: &[f64],
+    controller: &mut C,
+    integrator: Integrator,
+    duration: f64,
+    step: f64,
+    options: &Options,
+    observer: O,
+) -> Result<Summary, SimulationError>
+where
+    C: Controller + ?Sized,
+    O: FnMut(&Sample<'_>) -> Result<(), ObserverError>,
+{
+    check_input(model, q0, qd0, integrator, duration, step, options)?;
+    let n = model.nv();
     let count = sample_count(duration, step);
-    let mut sys = System {
-        model,
-        data: Data::new(model),
-        controller,
-        options,
-        lower,
-        upper,
-        clamp: (omega, 2.0 * omega),
-        tau: vec![0.0; n],
-        total: vec![0.0; n],
-        power: 0.0,
-        evaluations: 0,
-        energy: {
-            let range = potential_range(model);
-            EnergyMonitor {
-                dp: if range.is_finite() { range } else { 0.0 },
-                bounded: range.is_finite(),
-                ..EnergyMonitor::default()
-            }
-        },
-    };
+    let mut sys = System::new(model, controller, options, step);
     let mut x: Vec<f64> = q0.iter().chain(qd0).copied().collect();
     let mut summary = Summary::default();
     let r = &mut summary;
@@ -786,7 +816,7 @@ where
                 if ts > t_new {
                     break;
                 }
-                scheme.state_at(t, h, ts, &mut xs);
+                scheme.state_at(t, h, ts, x, &mut xs);
                 sys.check_state(ts, &xs)?;
                 if let Some(hit) = stop.then(|| sys.beyond_limit(&xs)).flatten() {
                     return Err(scheme.crossing(sys, hit, t, ts, h, &prev, &xs));
