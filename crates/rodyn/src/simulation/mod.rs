@@ -61,7 +61,7 @@ pub enum Integrator {
     /// |Δp|∞ ≤ [`SYMPLECTIC_TOLERANCE`] (1 + |p|∞), at most [`SYMPLECTIC_MAX_ITERATIONS`]
     /// ([`SimulationError::NotConverged`] otherwise). Per step: one ABA (the sample's q̈), one
     /// CRBA with its LTDL factorization, one gravity, and per iteration one ∂K/∂q
-    /// ([`kinetic_energy_gradient`]) and one solve.
+    /// ([`kinetic_energy_gradient`](crate::algorithms::kinetic_energy_gradient)) and one solve.
     SymplecticEuler,
     /// Classic 4th-order Runge–Kutta. Four ABAs per step.
     Rk4,
