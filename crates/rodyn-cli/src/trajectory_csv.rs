@@ -5,7 +5,7 @@
 use crate::output::short;
 use crate::text::clean;
 use anyhow::{bail, Context, Result};
-use rodyn::simulation::{Sampled, TorqueProfile};
+use rodyn::simulation::Sampled;
 use rodyn::Model;
 use std::fs::File;
 use std::path::{Display, Path};
@@ -122,8 +122,9 @@ pub fn read_trajectory(path: &Path, n: usize) -> Result<Sampled> {
 }
 
 /// Reads a torque profile CSV: the columns t and tau1..taun (exactly these; extra columns are
-/// refused so that a misnamed one is not silently ignored).
-pub fn read_torque_profile(path: &Path, model: &Model) -> Result<TorqueProfile> {
+/// refused so that a misnamed one is not silently ignored). Returns the times and, row after
+/// row, the torques (finite, times increasing) of a `ControllerSpec::Torque`.
+pub fn read_torque_profile(path: &Path, model: &Model) -> Result<(Vec<f64>, Vec<f64>)> {
     let n = model.nv();
     let shown = path.display();
     let (mut reader, headers) = open(path, "the torque profile")?;
@@ -168,5 +169,5 @@ pub fn read_torque_profile(path: &Path, model: &Model) -> Result<TorqueProfile> 
     if times.is_empty() {
         bail!("{shown}: no samples after the header");
     }
-    TorqueProfile::new(model, times, torques).with_context(|| format!("{shown}"))
+    Ok((times, torques))
 }
