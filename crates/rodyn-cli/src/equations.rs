@@ -34,6 +34,12 @@ pub struct EquationsArgs {
     /// Newton–Euler recursion on the model's numbers, or from whichever needs fewer operations
     #[arg(long, value_enum, default_value = "best")]
     form: CodeForm,
+    /// The work the closed form may take (a term times a term counts 1 + the factors of both
+    /// monomials + the product of their coefficients' sizes in 64-bit words). Over it, generated
+    /// code with --form best comes from the Newton–Euler form (with a note); anything else that
+    /// needs the closed form fails
+    #[arg(long, value_name = "WORK", default_value_t = doc::CLOSED_FORM_BUDGET)]
+    budget: u64,
 }
 
 #[derive(Copy, Clone, ValueEnum, PartialEq, Eq, Debug)]
@@ -143,7 +149,7 @@ pub fn run(w: &mut dyn Write, a: &EquationsArgs) -> Result<()> {
             CodeForm::NewtonEuler => Form::NewtonEuler,
         },
     };
-    let eq = doc::derive_for(&model, dh, &req)?;
+    let eq = doc::derive_for_within(&model, dh, &req, a.budget)?;
     for note in &eq.setup.notes {
         let _ = writeln!(std::io::stderr(), "note: {}", crate::text::clean_line(note));
     }

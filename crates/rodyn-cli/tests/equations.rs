@@ -278,7 +278,6 @@ fn bad_input_fails_cleanly() {
 /// and the two Puma 560 tables.
 #[test]
 fn generated_rust_and_c_match_the_numeric_engines() {
-    use rodyn::algorithms as alg;
     let dir = tempfile::tempdir().expect("tempdir");
     let root = format!("{}/../..", env!("CARGO_MANIFEST_DIR"));
     let models = [
@@ -291,22 +290,11 @@ fn generated_rust_and_c_match_the_numeric_engines() {
         format!("{root}/models/puma560.toml"),
         format!("{root}/models/puma560-akb.toml"),
     ];
-    let cc = Command::new("cc")
-        .arg("--version")
-        .output()
-        .map(|o| o.status.success())
-        .unwrap_or(false);
     let mut rng = StdRng::seed_from_u64(9);
     for spec in &models {
         let model = rodyn::bundled::load_model(spec).expect("model");
         let n = model.nv();
-        let states: Vec<Vec<f64>> = (0..5)
-            .map(|_| (0..3 * n).map(|_| rng.gen_range(-2.0..2.0)).collect())
-            .collect();
-        let input: String = states
-            .iter()
-            .map(|s| s.iter().map(|x| format!("{x:.17e}")).collect::<Vec<_>>().join(" ") + "\n")
-            .collect();
+        let (states, input) = random_states(&mut rng, n);
         let mut outputs = vec![];
         for form in ["closed", "newton-euler"] {
             // Rust
@@ -318,97 +306,268 @@ fn generated_rust_and_c_match_the_numeric_engines() {
                 "from the Newton–Euler"
             };
             assert_eq!(code.matches(from).count(), 4, "{spec}: every function {from}");
-            let main = format!(
-            "{code}\nfn main() {{\n    use std::io::BufRead;\n    for line in std::io::stdin().lock().lines() {{\n        \
-             let v: Vec<f64> = line.unwrap().split_whitespace().map(|x| x.parse().unwrap()).collect();\n        \
-             let q: [f64; {n}] = v[0..{n}].try_into().unwrap();\n        let qd: [f64; {n}] = v[{n}..{n2}].try_into().unwrap();\n        \
-             let qdd: [f64; {n}] = v[{n2}..{n3}].try_into().unwrap();\n        \
-             let mut out: Vec<f64> = tau(&q, &qd, &qdd).to_vec();\n        out.extend(mass_matrix(&q));\n        out.extend(h(&q, &qd));\n        out.extend(gravity(&q));\n        \
-             println!(\"{{}}\", out.iter().map(|x| format!(\"{{x:e}}\")).collect::<Vec<_>>().join(\" \"));\n    }}\n}}\n",
-            n2 = 2 * n,
-            n3 = 3 * n
-        );
-            let src = dir.path().join("gen.rs");
-            std::fs::write(&src, main).unwrap();
-            let bin = dir.path().join("gen_rs");
-            let o = Command::new("rustc")
-                .args(["--edition", "2021", "-C", "opt-level=1", "-o"])
-                .arg(&bin)
-                .arg(&src)
-                .output()
-                .expect("rustc");
-            assert!(
-                o.status.success(),
-                "{spec}: rustc failed: {}",
-                String::from_utf8_lossy(&o.stderr)
-            );
+            let bin = compile_rust(dir.path(), &code, n);
             outputs.push((format!("rust {form}"), run_with_input(&bin, &input)));
             // C
-            if cc {
-                let code = ok(&["equations", spec, "--format", "c", "--what", "all", "--form", form]);
-                let main = format!(
-                "#include <stdio.h>\n{code}\nint main(void) {{\n    double v[{n3}], out[{len}];\n    for (;;) {{\n        \
-                 for (int k = 0; k < {n3}; k++) if (scanf(\"%lf\", &v[k]) != 1) return 0;\n        \
-                 rodyn_tau(v, v + {n}, v + {n2}, out);\n        rodyn_mass_matrix(v, out + {n});\n        \
-                 rodyn_h(v, v + {n}, out + {n} + {nn});\n        rodyn_gravity(v, out + {n2} + {nn});\n        \
-                 for (int k = 0; k < {len}; k++) printf(\"%.17g \", out[k]);\n        printf(\"\\n\");\n    }}\n}}\n",
-                n2 = 2 * n,
-                n3 = 3 * n,
-                nn = n * n,
-                len = 3 * n + n * n
-            );
-                let src = dir.path().join("gen.c");
-                std::fs::write(&src, main).unwrap();
-                let bin = dir.path().join("gen_c");
-                let o = Command::new("cc")
-                    .args(["-O1", "-std=c99", "-o"])
-                    .arg(&bin)
-                    .arg(&src)
-                    .arg("-lm")
-                    .output()
-                    .expect("cc");
-                assert!(
-                    o.status.success(),
-                    "{spec}: cc failed: {}",
-                    String::from_utf8_lossy(&o.stderr)
-                );
+            let code = ok(&["equations", spec, "--format", "c", "--what", "all", "--form", form]);
+            if let Some(bin) = compile_c(dir.path(), &code, n) {
                 outputs.push((format!("c {form}"), run_with_input(&bin, &input)));
             }
         }
-        // The reference: the model as the derivation reads it (rotation entries within 1e-9 of
-        // 0 or ±1 exact, which `rodyn equations` notes; UR5 and Kinova change by < 5e-12).
-        let model = snapped(&model);
-        let mut data = rodyn::Data::new(&model);
-        for (lang, out) in outputs {
-            let rows: Vec<Vec<f64>> = out
-                .lines()
-                .map(|l| l.split_whitespace().map(|x| x.parse().unwrap()).collect())
+        check_against_engines(spec, &model, &states, &outputs);
+    }
+}
+
+/// Defect 1 of issue 15: `rodyn equations --format c` did not finish on real robots (the xArm7
+/// with its rounded π/2 rotations over 10 minutes, Baxter's 19-DOF tree over 60 s). From the
+/// Newton–Euler form the C of τ, M, h and g of the xArm7, Baxter, the dual Panda (19 DOF) and a
+/// random 30-DOF tree with arbitrary rpy origins and axes (9 prismatic joints) is generated,
+/// compiled with cc and agrees with RNEA, CRBA, nonlinear_effects − gravity and gravity to
+/// 1e-12 relative; so does the Rust of τ of the 30-DOF tree (compiled with rustc).
+#[test]
+fn generated_code_of_large_robots_matches_the_numeric_engines() {
+    let dir = tempfile::tempdir().expect("tempdir");
+    let root = format!("{}/../..", env!("CARGO_MANIFEST_DIR"));
+    let fixtures = format!("{root}/crates/rodyn/tests/fixtures/robots");
+    let mut rng = StdRng::seed_from_u64(15);
+    for (spec, dof) in [
+        (format!("{fixtures}/random30.urdf"), 30),
+        (format!("{fixtures}/xarm7.urdf"), 7),
+        (format!("{fixtures}/baxter.urdf"), 19),
+        (format!("{root}/models/urdf/dual_panda.urdf"), 19),
+    ] {
+        let model = rodyn::bundled::load_model(&spec).expect("model");
+        assert_eq!(model.nv(), dof, "{spec}");
+        let (states, input) = random_states(&mut rng, dof);
+        let o = rodyn(&[
+            "equations",
+            &spec,
+            "--format",
+            "c",
+            "--what",
+            "all",
+            "--form",
+            "newton-euler",
+        ]);
+        assert!(o.status.success(), "{spec}: {}", String::from_utf8_lossy(&o.stderr));
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(
+            err.matches("(from the Newton–Euler; closed form not derived;").count(),
+            4,
+            "{spec}: no closed form is derived for the Newton–Euler form: {err}"
+        );
+        let code = String::from_utf8(o.stdout).expect("utf-8");
+        let Some(bin) = compile_c(dir.path(), &code, dof) else {
+            continue;
+        };
+        let mut outputs = vec![("c".to_string(), run_with_input(&bin, &input))];
+        if dof == 30 {
+            let code = ok(&["equations", &spec, "--format", "rust", "--form", "newton-euler"]);
+            let bin = compile_rust_tau(dir.path(), &code, dof);
+            outputs.push(("rust tau".to_string(), run_with_input(&bin, &input)));
+        }
+        check_against_engines(&spec, &model, &states, &outputs);
+    }
+}
+
+/// The closed form is tried within a budget of term products (`--budget`): over it, generated code
+/// with `--form best` (the default) comes from the Newton–Euler form and says so, and whatever
+/// needs the closed form (text, `--form closed`) fails with a message naming the budget. The
+/// xArm7 (its URDF names it UF_ROBOT) with a budget of 10⁶.
+#[test]
+fn the_closed_form_is_tried_within_its_budget() {
+    let root = format!("{}/../..", env!("CARGO_MANIFEST_DIR"));
+    let xarm = format!("{root}/crates/rodyn/tests/fixtures/robots/xarm7.urdf");
+    let budget = ["--budget", "1000000"];
+    let over = "needs more work than its budget (1000000)";
+    let o = rodyn(&[&["equations", &xarm, "--format", "c", "--what", "all"], &budget[..]].concat());
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains(&format!("note: the closed form (Lagrange–Euler) of UF_ROBOT {over}: every function is generated from the Newton–Euler form")),
+        "{err}"
+    );
+    assert_eq!(
+        err.matches("(from the Newton–Euler; closed form not derived;").count(),
+        4,
+        "{err}"
+    );
+    let code = String::from_utf8(o.stdout).expect("utf-8");
+    assert!(
+        code.contains("void rodyn_mass_matrix(const double *q, double *m)"),
+        "{code}"
+    );
+    // The same code as the Newton–Euler form asked for.
+    let ne = ok(&[
+        "equations",
+        &xarm,
+        "--format",
+        "c",
+        "--what",
+        "all",
+        "--form",
+        "newton-euler",
+    ]);
+    assert_eq!(code, ne);
+    for args in [
+        vec!["--format", "c", "--form", "closed"],
+        vec!["--format", "text"],
+        vec!["--format", "json", "--what", "D"],
+        vec!["--steps"],
+    ] {
+        let o = rodyn(&[&["equations", xarm.as_str()], &args[..], &budget[..]].concat());
+        assert_eq!(o.status.code(), Some(1), "{args:?}");
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(err.contains(over) && !err.contains("panicked"), "{args:?}: {err}");
+        assert!(o.stdout.is_empty(), "{args:?}");
+    }
+    // Within the budget (the default one) the closed form is still derived and compared.
+    let err = String::from_utf8_lossy(&rodyn(&["equations", "ur5", "--format", "c"]).stderr).into_owned();
+    assert!(
+        !err.contains("closed form not derived") && !err.contains("budget"),
+        "{err}"
+    );
+    let o = rodyn(&["equations", "two-link", "--budget", "-1"]);
+    assert_eq!(o.status.code(), Some(2), "a budget is a non-negative integer");
+}
+
+/// Five random states (q, q̇, q̈ in [−2, 2]) of `n` joints, and the same as input lines.
+fn random_states(rng: &mut StdRng, n: usize) -> (Vec<Vec<f64>>, String) {
+    let states: Vec<Vec<f64>> = (0..5)
+        .map(|_| (0..3 * n).map(|_| rng.gen_range(-2.0..2.0)).collect())
+        .collect();
+    let input: String = states
+        .iter()
+        .map(|s| s.iter().map(|x| format!("{x:.17e}")).collect::<Vec<_>>().join(" ") + "\n")
+        .collect();
+    (states, input)
+}
+
+/// Compiles generated Rust (`tau`, `mass_matrix`, `h`, `gravity` of `n` joints) into a program
+/// printing τ, M, h, g for each input line of q, q̇, q̈.
+fn compile_rust(dir: &std::path::Path, code: &str, n: usize) -> std::path::PathBuf {
+    rustc(
+        dir,
+        code,
+        n,
+        "let mut out: Vec<f64> = tau(&q, &qd, &qdd).to_vec();\n        out.extend(mass_matrix(&q));\n        \
+         out.extend(h(&q, &qd));\n        out.extend(gravity(&q));",
+    )
+}
+
+/// As [`compile_rust`], τ alone.
+fn compile_rust_tau(dir: &std::path::Path, code: &str, n: usize) -> std::path::PathBuf {
+    rustc(dir, code, n, "let out: Vec<f64> = tau(&q, &qd, &qdd).to_vec();")
+}
+
+fn rustc(dir: &std::path::Path, code: &str, n: usize, outputs: &str) -> std::path::PathBuf {
+    let main = format!(
+        "{code}\nfn main() {{\n    use std::io::BufRead;\n    for line in std::io::stdin().lock().lines() {{\n        \
+         let v: Vec<f64> = line.unwrap().split_whitespace().map(|x| x.parse().unwrap()).collect();\n        \
+         let q: [f64; {n}] = v[0..{n}].try_into().unwrap();\n        let qd: [f64; {n}] = v[{n}..{n2}].try_into().unwrap();\n        \
+         let qdd: [f64; {n}] = v[{n2}..{n3}].try_into().unwrap();\n        \
+         {outputs}\n        \
+         println!(\"{{}}\", out.iter().map(|x| format!(\"{{x:e}}\")).collect::<Vec<_>>().join(\" \"));\n    }}\n}}\n",
+        n2 = 2 * n,
+        n3 = 3 * n
+    );
+    let src = dir.join("gen.rs");
+    std::fs::write(&src, main).unwrap();
+    let bin = dir.join("gen_rs");
+    let o = Command::new("rustc")
+        .args(["--edition", "2021", "-C", "opt-level=1", "-o"])
+        .arg(&bin)
+        .arg(&src)
+        .output()
+        .expect("rustc");
+    assert!(
+        o.status.success(),
+        "rustc failed: {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    bin
+}
+
+/// Compiles generated C (`rodyn_tau`, `rodyn_mass_matrix`, `rodyn_h`, `rodyn_gravity` of `n`
+/// joints) into a program like [`compile_rust`]'s; `None` without a C compiler.
+fn compile_c(dir: &std::path::Path, code: &str, n: usize) -> Option<std::path::PathBuf> {
+    let cc = Command::new("cc")
+        .arg("--version")
+        .output()
+        .map(|o| o.status.success())
+        .unwrap_or(false);
+    if !cc {
+        return None;
+    }
+    let main = format!(
+        "#include <stdio.h>\n{code}\nint main(void) {{\n    double v[{n3}], out[{len}];\n    for (;;) {{\n        \
+         for (int k = 0; k < {n3}; k++) if (scanf(\"%lf\", &v[k]) != 1) return 0;\n        \
+         rodyn_tau(v, v + {n}, v + {n2}, out);\n        rodyn_mass_matrix(v, out + {n});\n        \
+         rodyn_h(v, v + {n}, out + {n} + {nn});\n        rodyn_gravity(v, out + {n2} + {nn});\n        \
+         for (int k = 0; k < {len}; k++) printf(\"%.17g \", out[k]);\n        printf(\"\\n\");\n    }}\n}}\n",
+        n2 = 2 * n,
+        n3 = 3 * n,
+        nn = n * n,
+        len = 3 * n + n * n
+    );
+    let src = dir.join("gen.c");
+    std::fs::write(&src, main).unwrap();
+    let bin = dir.join("gen_c");
+    let o = Command::new("cc")
+        .args(["-O1", "-std=c99", "-o"])
+        .arg(&bin)
+        .arg(&src)
+        .arg("-lm")
+        .output()
+        .expect("cc");
+    assert!(o.status.success(), "cc failed: {}", String::from_utf8_lossy(&o.stderr));
+    Some(bin)
+}
+
+/// Each output line (τ, then M row-major, h, g; or τ alone) of each program against RNEA, CRBA,
+/// nonlinear_effects − gravity and gravity at its state, to 1e-12 relative to the largest value.
+fn check_against_engines(spec: &str, model: &rodyn::Model, states: &[Vec<f64>], outputs: &[(String, String)]) {
+    use rodyn::algorithms as alg;
+    let n = model.nv();
+    // The reference: the model as the derivation reads it (rotations whose entries are all
+    // within 1e-9 of 0 or ±1 exact, which `rodyn equations` notes; UR5 and Kinova change by
+    // < 5e-12).
+    let model = snapped(model);
+    let mut data = rodyn::Data::new(&model);
+    for (lang, out) in outputs {
+        let rows: Vec<Vec<f64>> = out
+            .lines()
+            .map(|l| l.split_whitespace().map(|x| x.parse().unwrap()).collect())
+            .collect();
+        assert_eq!(rows.len(), states.len(), "{spec} {lang}: one output line per state");
+        for (s, row) in states.iter().zip(&rows) {
+            let (q, qd, qdd) = (&s[..n], &s[n..2 * n], &s[2 * n..]);
+            let mut expect: Vec<f64> = alg::rnea(&model, &mut data, q, qd, qdd).iter().copied().collect();
+            let m = alg::crba(&model, &mut data, q).clone();
+            for i in 0..n {
+                for c in 0..n {
+                    expect.push(m[(i, c)]);
+                }
+            }
+            let g: Vec<f64> = alg::gravity(&model, &mut data, q).iter().copied().collect();
+            let nle: Vec<f64> = alg::nonlinear_effects(&model, &mut data, q, qd)
+                .iter()
+                .copied()
                 .collect();
-            assert_eq!(rows.len(), states.len(), "{spec} {lang}: one output line per state");
-            for (s, row) in states.iter().zip(&rows) {
-                let (q, qd, qdd) = (&s[..n], &s[n..2 * n], &s[2 * n..]);
-                let mut expect: Vec<f64> = alg::rnea(&model, &mut data, q, qd, qdd).iter().copied().collect();
-                let m = alg::crba(&model, &mut data, q).clone();
-                for i in 0..n {
-                    for c in 0..n {
-                        expect.push(m[(i, c)]);
-                    }
-                }
-                let g: Vec<f64> = alg::gravity(&model, &mut data, q).iter().copied().collect();
-                let nle: Vec<f64> = alg::nonlinear_effects(&model, &mut data, q, qd)
-                    .iter()
-                    .copied()
-                    .collect();
-                expect.extend(nle.iter().zip(&g).map(|(a, b)| a - b));
-                expect.extend(g);
-                let scale = expect.iter().fold(1e-9f64, |a, x| a.max(x.abs()));
-                for (k, (x, y)) in row.iter().zip(&expect).enumerate() {
-                    let e = (x - y).abs() / scale;
-                    assert!(
-                        e < 1e-12,
-                        "{spec} {lang}: output {k}: generated {x} vs engine {y} ({e:.1e})"
-                    );
-                }
+            expect.extend(nle.iter().zip(&g).map(|(a, b)| a - b));
+            expect.extend(g);
+            assert!(
+                row.len() == n || row.len() == expect.len(),
+                "{spec} {lang}: {} outputs",
+                row.len()
+            );
+            let scale = expect.iter().fold(1e-9f64, |a, x| a.max(x.abs()));
+            for (k, (x, y)) in row.iter().zip(&expect).enumerate() {
+                let e = (x - y).abs() / scale;
+                assert!(
+                    e < 1e-12,
+                    "{spec} {lang}: output {k}: generated {x} vs engine {y} ({e:.1e})"
+                );
             }
         }
     }
@@ -417,12 +576,8 @@ fn generated_rust_and_c_match_the_numeric_engines() {
 fn snapped(model: &rodyn::Model) -> rodyn::Model {
     let mut joints = model.joints().to_vec();
     for j in &mut joints {
-        for x in j.placement.rot.iter_mut() {
-            for t in [0.0, 1.0, -1.0] {
-                if (*x - t).abs() < rodyn::symbolic::params::SNAP {
-                    *x = t;
-                }
-            }
+        if let Some(exact) = rodyn::symbolic::params::snapped_rotation(&j.placement.rot) {
+            j.placement.rot = exact;
         }
     }
     rodyn::Model::new(model.name(), joints, model.bodies().to_vec(), model.gravity()).expect("snapped model")

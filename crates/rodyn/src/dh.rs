@@ -505,10 +505,34 @@ fn build_at(
     Model::with_findings_at(name.to_string(), location, joints, bodies, gravity, Findings::default())
 }
 
-/// The table as written, for the symbolic engine's named parameters
-/// ([`crate::symbolic::params`]): this module's own parser, its errors and checks.
-pub(crate) fn written_table(text: &str, location: &str) -> Result<crate::symbolic::params::WrittenTable> {
-    use crate::symbolic::params::{WrittenLink, WrittenTable};
+/// A DH table as written (this module's own parser, its errors and checks), for a reader that
+/// names its entries rather than builds a [`Model`] from them (the symbolic engine, whose named
+/// parameters are these entries). A loader-level type: the symbolic engine reads it, this
+/// module imports nothing of the symbolic engine.
+pub(crate) struct WrittenTable {
+    /// `convention = "standard"`?
+    pub standard: bool,
+    /// `gravity`, m/s², if given.
+    pub gravity: Option<[f64; 3]>,
+    /// The `[[links]]` entries.
+    pub links: Vec<WrittenLink>,
+}
+
+/// One `[[links]]` entry as written (SI units).
+pub(crate) struct WrittenLink {
+    pub a: f64,
+    pub alpha: f64,
+    pub d: f64,
+    pub theta: f64,
+    pub mass: f64,
+    pub com: Option<[f64; 3]>,
+    /// The inertia tensor about the centre of mass.
+    pub inertia: Option<Matrix3<f64>>,
+    pub shape: Option<Shape>,
+}
+
+/// The table `text` as written (errors name `location`).
+pub(crate) fn written_table(text: &str, location: &str) -> Result<WrittenTable> {
     let file = parse(text, location)?;
     Ok(WrittenTable {
         standard: file.convention == Convention::Standard,

@@ -11,8 +11,9 @@
 //! (common-subexpression elimination) is computed once — and sin q_j, cos q_j are computed once
 //! at the top. The model's numbers are used (the generated functions have no parameter inputs).
 
+use super::dag::{Dag, Node};
 use super::derive::Equations;
-use super::expr::{Expr, Var, VarKind};
+use super::expr::{Expr, Var, VarKind, Q};
 use super::params::Role;
 use num_traits::ToPrimitive;
 use std::collections::HashMap;
@@ -47,176 +48,6 @@ impl OpCount {
             add: self.add + o.add,
             neg: self.neg + o.neg,
             trig: self.trig + o.trig,
-        }
-    }
-}
-
-#[derive(Clone, Debug, PartialEq, Eq, Hash)]
-pub(super) enum Node {
-    Const(u64),
-    /// An input array element: 0 q, 1 qd, 2 qdd; index.
-    Input(u8, usize),
-    Sin(usize),
-    Cos(usize),
-    Add(usize, usize),
-    Sub(usize, usize),
-    Mul(usize, usize),
-    Neg(usize),
-}
-
-/// The expression graph of one generated function: hash-consed nodes (a repeated subexpression
-/// is one node: common-subexpression elimination), with constants folded and the operations
-/// with 0 and ±1 simplified as they are built (x·0 = 0, x·1 = x, x·(−1) = −x, x + 0 = x,
-/// −(a − b) = b − a, a + (−b) = a − b, ...), so code written for the general case costs only
-/// what the model's numbers need.
-#[derive(Default)]
-pub(super) struct Dag {
-    nodes: Vec<Node>,
-    index: HashMap<Node, usize>,
-}
-
-impl Dag {
-    fn intern(&mut self, n: Node) -> usize {
-        // Commutative operations are stored in one order, so a·b and b·a are one node.
-        let n = match n {
-            Node::Add(a, b) if a > b => Node::Add(b, a),
-            Node::Mul(a, b) if a > b => Node::Mul(b, a),
-            n => n,
-        };
-        if let Some(&k) = self.index.get(&n) {
-            return k;
-        }
-        self.nodes.push(n.clone());
-        self.index.insert(n, self.nodes.len() - 1);
-        self.nodes.len() - 1
-    }
-    /// The constant `x` (−0 is 0).
-    pub(super) fn constant(&mut self, x: f64) -> usize {
-        let x = if x == 0.0 { 0.0 } else { x };
-        self.intern(Node::Const(x.to_bits()))
-    }
-    /// An input: `array` 0 q, 1 q̇, 2 q̈; element `j`.
-    pub(super) fn input(&mut self, array: u8, j: usize) -> usize {
-        self.intern(Node::Input(array, j))
-    }
-    /// sin q_j.
-    pub(super) fn sin(&mut self, j: usize) -> usize {
-        self.intern(Node::Sin(j))
-    }
-    /// cos q_j.
-    pub(super) fn cos(&mut self, j: usize) -> usize {
-        self.intern(Node::Cos(j))
-    }
-    fn value(&self, k: usize) -> Option<f64> {
-        match self.nodes[k] {
-            Node::Const(b) => Some(f64::from_bits(b)),
-            _ => None,
-        }
-    }
-    fn negated(&self, k: usize) -> Option<usize> {
-        match self.nodes[k] {
-            Node::Neg(x) => Some(x),
-            _ => None,
-        }
-    }
-    /// Evaluates node `k` (and what it needs) at (q, q̇, q̈): a check of the graph itself.
-    #[cfg(test)]
-    pub(super) fn eval(&self, k: usize, x: [&[f64]; 3], memo: &mut HashMap<usize, f64>) -> f64 {
-        if let Some(&v) = memo.get(&k) {
-            return v;
-        }
-        let v = match self.nodes[k] {
-            Node::Const(b) => f64::from_bits(b),
-            Node::Input(a, j) => x[a as usize][j],
-            Node::Sin(j) => x[0][j].sin(),
-            Node::Cos(j) => x[0][j].cos(),
-            Node::Add(a, b) => self.eval(a, x, memo) + self.eval(b, x, memo),
-            Node::Sub(a, b) => self.eval(a, x, memo) - self.eval(b, x, memo),
-            Node::Mul(a, b) => self.eval(a, x, memo) * self.eval(b, x, memo),
-            Node::Neg(a) => -self.eval(a, x, memo),
-        };
-        memo.insert(k, v);
-        v
-    }
-    /// −a.
-    pub(super) fn neg(&mut self, a: usize) -> usize {
-        if let Some(x) = self.value(a) {
-            return self.constant(-x);
-        }
-        match self.nodes[a] {
-            Node::Neg(x) => x,
-            Node::Sub(x, y) => self.intern(Node::Sub(y, x)),
-            _ => self.intern(Node::Neg(a)),
-        }
-    }
-    /// a·b.
-    pub(super) fn mul(&mut self, a: usize, b: usize) -> usize {
-        match (self.value(a), self.value(b)) {
-            (Some(x), Some(y)) => return self.constant(x * y),
-            (Some(0.0), _) | (_, Some(0.0)) => return self.constant(0.0),
-            (Some(1.0), _) => return b,
-            (_, Some(1.0)) => return a,
-            (Some(x), _) if x < 0.0 => {
-                let k = self.constant(-x);
-                let p = self.mul(k, b);
-                return self.neg(p);
-            }
-            (_, Some(y)) if y < 0.0 => {
-                let k = self.constant(-y);
-                let p = self.mul(a, k);
-                return self.neg(p);
-            }
-            _ => {}
-        }
-        match (self.negated(a), self.negated(b)) {
-            (Some(x), Some(y)) => self.mul(x, y),
-            (Some(x), None) => {
-                let p = self.mul(x, b);
-                self.neg(p)
-            }
-            (None, Some(y)) => {
-                let p = self.mul(a, y);
-                self.neg(p)
-            }
-            (None, None) => self.intern(Node::Mul(a, b)),
-        }
-    }
-    /// a + b.
-    pub(super) fn add(&mut self, a: usize, b: usize) -> usize {
-        match (self.value(a), self.value(b)) {
-            (Some(x), Some(y)) => return self.constant(x + y),
-            (Some(0.0), _) => return b,
-            (_, Some(0.0)) => return a,
-            _ => {}
-        }
-        match (self.negated(a), self.negated(b)) {
-            (Some(x), Some(y)) => {
-                let s = self.add(x, y);
-                self.neg(s)
-            }
-            (None, Some(y)) => self.sub(a, y),
-            (Some(x), None) => self.sub(b, x),
-            (None, None) => self.intern(Node::Add(a, b)),
-        }
-    }
-    /// a − b.
-    pub(super) fn sub(&mut self, a: usize, b: usize) -> usize {
-        match (self.value(a), self.value(b)) {
-            (Some(x), Some(y)) => return self.constant(x - y),
-            (Some(0.0), _) => return self.neg(b),
-            (_, Some(0.0)) => return a,
-            _ => {}
-        }
-        if a == b {
-            return self.constant(0.0);
-        }
-        match (self.negated(a), self.negated(b)) {
-            (_, Some(y)) => self.add(a, y),
-            (Some(x), None) => {
-                let s = self.add(x, b);
-                self.neg(s)
-            }
-            (None, None) => self.intern(Node::Sub(a, b)),
         }
     }
 }
@@ -294,7 +125,7 @@ fn literal(x: f64) -> String {
 }
 
 /// The graph of the closed-form expressions `exprs`, one root each.
-fn closed_form(eq: &Equations, exprs: &[Expr]) -> (Dag, Vec<usize>) {
+fn closed_form_graph(eq: &Equations, exprs: &[Expr]) -> (Dag, Vec<usize>) {
     let mut dag = Dag::default();
     let roots: Vec<usize> = exprs.iter().map(|e| build(&mut dag, eq, e)).collect();
     (dag, roots)
@@ -318,7 +149,7 @@ fn structured_tau(eq: &Equations) -> (Dag, Vec<usize>) {
             }
         }
     }
-    let two = super::Q::from_integer(2.into());
+    let two = Q::from_integer(2.into());
     let mut roots = vec![];
     for i in 0..n {
         let mut acc: Option<usize> = (!eq.c[i].is_zero()).then(|| build(&mut dag, eq, &eq.c[i]));
@@ -495,8 +326,8 @@ pub struct Function {
     pub form: Form,
     /// Operations of the emitted function.
     pub ops: OpCount,
-    /// Operations from the closed form.
-    pub closed_form: OpCount,
+    /// Operations from the closed form (`None`: not derived, see [`Equations::closed_form`]).
+    pub closed_form: Option<OpCount>,
     /// Operations from the customized Newton–Euler recursion.
     pub newton_euler: OpCount,
 }
@@ -521,8 +352,11 @@ fn cost(o: &OpCount) -> usize {
     o.mul + o.add + o.neg
 }
 
-/// Generates τ (and with `all`, M row-major, h = C(q, q̇) q̇ and g) for `eq` (everything
-/// derived) of `model`, each function from `form` (with [`Form::Best`], the cheaper one).
+/// Generates τ (and with `all`, M row-major, h = C(q, q̇) q̇ and g) for `eq` of `model`, each
+/// function from `form` (with [`Form::Best`], the cheaper one). The closed form is used only if
+/// `eq` holds it ([`Equations::closed_form`]: everything derived); without it every function is
+/// generated from the Newton–Euler form, whose size grows linearly with the number of bodies
+/// (τ, h, g; M, n columns, at most quadratically).
 pub fn generate(eq: &Equations, model: &crate::Model, lang: Lang, all: bool, form: Form) -> Generated {
     use super::newton_euler::{newton_euler, Accel};
     let n = eq.n();
@@ -533,49 +367,54 @@ pub fn generate(eq: &Equations, model: &crate::Model, lang: Lang, all: bool, for
     if lang == Lang::C {
         code += "#include <math.h>\n";
     }
+    let closed_form = eq.closed_form;
     let mut functions = vec![];
-    let mut push = |name: &str, inputs: &[&str], out: &str, closed: Vec<(Dag, Vec<usize>)>, ne: (Dag, Vec<usize>)| {
-        let closed = closed
-            .into_iter()
-            .map(|(dag, roots)| emit(n, lang, name, inputs, out, dag, roots))
-            .min_by_key(|(_, o)| cost(o))
-            .expect("a closed form");
-        let ne = emit(n, lang, name, inputs, out, ne.0, ne.1);
-        let use_ne = match form {
-            Form::Best => cost(&ne.1) < cost(&closed.1),
-            Form::ClosedForm => false,
-            Form::NewtonEuler => true,
+    let mut push =
+        |name: &str, inputs: &[&str], out: &str, closed: &dyn Fn() -> Vec<(Dag, Vec<usize>)>, ne: (Dag, Vec<usize>)| {
+            let closed = closed_form.then(|| {
+                closed()
+                    .into_iter()
+                    .map(|(dag, roots)| emit(n, lang, name, inputs, out, dag, roots))
+                    .min_by_key(|(_, o)| cost(o))
+                    .expect("a closed form")
+            });
+            let ne = emit(n, lang, name, inputs, out, ne.0, ne.1);
+            let use_ne = match (&closed, form) {
+                (None, _) | (_, Form::NewtonEuler) => true,
+                (Some(c), Form::Best) => cost(&ne.1) < cost(&c.1),
+                (Some(_), Form::ClosedForm) => false,
+            };
+            let closed_ops = closed.as_ref().map(|c| c.1);
+            let (chosen, (text, ops)) = match closed {
+                Some(c) if !use_ne => (Form::ClosedForm, c),
+                _ => (Form::NewtonEuler, (ne.0, ne.1)),
+            };
+            code.push('\n');
+            code += &text;
+            functions.push(Function {
+                name: name.to_string(),
+                form: chosen,
+                ops,
+                closed_form: closed_ops,
+                newton_euler: ne.1,
+            });
         };
-        let (chosen, ops) = if use_ne {
-            (Form::NewtonEuler, ne.1)
-        } else {
-            (Form::ClosedForm, closed.1)
-        };
-        code.push('\n');
-        code += if use_ne { &ne.0 } else { &closed.0 };
-        functions.push(Function {
-            name: name.to_string(),
-            form: chosen,
-            ops,
-            closed_form: closed.1,
-            newton_euler: ne.1,
-        });
-    };
     let ne = |rates: bool, accel: Accel, gravity: bool| {
         let mut dag = Dag::default();
         let roots = newton_euler(&mut dag, model, rates, accel, gravity);
         (dag, roots)
     };
-    let tau: Vec<Expr> = (0..n).map(|i| eq.tau(i)).collect();
     push(
         "tau",
         &["q", "qd", "qdd"],
         "tau",
-        vec![closed_form(eq, &tau), structured_tau(eq)],
+        &|| {
+            let tau: Vec<Expr> = (0..n).map(|i| eq.tau(i)).collect();
+            vec![closed_form_graph(eq, &tau), structured_tau(eq)]
+        },
         ne(true, Accel::Input, true),
     );
     if all {
-        let m: Vec<Expr> = (0..n * n).map(|k| eq.d[k / n][k % n].clone()).collect();
         // M by columns: column k is the Newton–Euler pass with q̈ = e_k; entry (i, c) is read
         // from column max(i, c) (the rows of a column above its index need only the ancestors).
         let mut dag = Dag::default();
@@ -586,28 +425,39 @@ pub fn generate(eq: &Equations, model: &crate::Model, lang: Lang, all: bool, for
             .map(|k| (k / n, k % n))
             .map(|(i, c)| cols[i.max(c)][i.min(c)])
             .collect();
-        push("mass_matrix", &["q"], "m", vec![closed_form(eq, &m)], (dag, roots));
-        let h: Vec<Expr> = (0..n)
-            .map(|i| {
-                let mut s = Expr::zero();
-                for c in 0..n {
-                    s += &eq.coriolis(i, c) * &eq.symbols.qd(c);
-                }
-                s
-            })
-            .collect();
+        push(
+            "mass_matrix",
+            &["q"],
+            "m",
+            &|| {
+                let m: Vec<Expr> = (0..n * n).map(|k| eq.d[k / n][k % n].clone()).collect();
+                vec![closed_form_graph(eq, &m)]
+            },
+            (dag, roots),
+        );
         push(
             "h",
             &["q", "qd"],
             "h",
-            vec![closed_form(eq, &h)],
+            &|| {
+                let h: Vec<Expr> = (0..n)
+                    .map(|i| {
+                        let mut s = Expr::zero();
+                        for c in 0..n {
+                            s += &eq.coriolis(i, c) * &eq.symbols.qd(c);
+                        }
+                        s
+                    })
+                    .collect();
+                vec![closed_form_graph(eq, &h)]
+            },
             ne(true, Accel::Zero, false),
         );
         push(
             "gravity",
             &["q"],
             "g",
-            vec![closed_form(eq, &eq.c)],
+            &|| vec![closed_form_graph(eq, &eq.c)],
             ne(false, Accel::Zero, true),
         );
     }

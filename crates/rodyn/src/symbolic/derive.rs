@@ -5,7 +5,7 @@
 //! gravity term) functions of q and the parameters only; the Coriolis matrix is
 //! C(q, q̇)_ic = Σ_d h_icd q̇_d (h_icd are the Christoffel symbols of D).
 
-use super::expr::Expr;
+use super::expr::{within_budget, Expr, Q};
 use super::params::{setup, ParamMode, Setup, Symbols};
 use crate::error::Result;
 use crate::lagrange_euler::{self as le, LeData};
@@ -50,9 +50,30 @@ pub struct Equations {
     pub le: LeData<Expr>,
     /// The model's constants and symbols.
     pub setup: Setup,
+    /// Was the closed form derived? `false` for [`Equations::none`] (generated code from the
+    /// Newton–Euler form only): `d`, `h`, `c` are then empty and `le` holds no kinematics.
+    pub closed_form: bool,
 }
 
 impl Equations {
+    /// No closed form, only what generated code from the Newton–Euler form needs (the model's
+    /// name, joints and symbols), with `notes` for the reader.
+    pub fn none(model: &Model, notes: Vec<String>) -> Result<Equations> {
+        let mut setup = setup(model, ParamMode::Numeric, None)?;
+        setup.notes.extend(notes);
+        Ok(Equations {
+            model: model.name().to_string(),
+            symbols: setup.symbols.clone(),
+            kinds: model.joints().iter().map(|j| j.kind).collect(),
+            d: vec![],
+            h: vec![],
+            c: vec![],
+            le: LeData::with_parameters(model, setup.params.clone()),
+            setup,
+            closed_form: false,
+        })
+    }
+
     /// Number of joints.
     pub fn n(&self) -> usize {
         self.kinds.len()
@@ -130,7 +151,7 @@ pub fn derive_with(
         } else {
             vec![]
         };
-        let half = crate::symbolic::Q::new(1.into(), 2.into());
+        let half = Q::new(1.into(), 2.into());
         for i in 0..n {
             for c in 0..n {
                 for dd in c..n {
@@ -163,5 +184,21 @@ pub fn derive_with(
         c,
         le: data,
         setup,
+        closed_form: true,
     })
+}
+
+/// [`derive_with`] within a budget of `work` units of work (see [`within_budget`]):
+/// `Ok(None)` when the closed form needs more — it is then abandoned after about that much work
+/// instead of running on for minutes or hours (a model with general joint rotations: a URDF's
+/// rounded π/2, arbitrary axes).
+pub fn derive_within(
+    model: &Model,
+    mode: ParamMode,
+    dh_toml: Option<&str>,
+    wanted: Wanted,
+    method: HMethod,
+    work: u64,
+) -> Result<Option<Equations>> {
+    within_budget(work, || derive_with(model, mode, dh_toml, wanted, method)).transpose()
 }

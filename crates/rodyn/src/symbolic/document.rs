@@ -4,7 +4,7 @@
 //! builds on [`entries`] and [`header`]).
 
 use super::codegen::{generate, Form, Lang, OpCount};
-use super::derive::{derive_with, Equations, HMethod, Wanted};
+use super::derive::{derive_within, Equations, HMethod, Wanted};
 use super::expr::Expr;
 use super::params::ParamMode;
 use super::print::{Printer, Style};
@@ -99,13 +99,36 @@ pub fn check(req: &Request) -> Result<()> {
     Ok(())
 }
 
+/// The work a derivation of the closed form may take (see [`super::expr::within_budget`]): a few
+/// seconds of a release build. The Panda (9 joints) needs between 6·10⁶ and 10⁷, the UR5 and
+/// the Puma 560 far less. Beyond it the expanded expressions are too large to print or to make
+/// fast code from anyway, and a model whose joint rotations are general (a URDF's rounded π/2,
+/// arbitrary axes: the xArm7) would need minutes to hours. The count is of work, not time, so a
+/// model is over or within the budget on every machine alike.
+pub const CLOSED_FORM_BUDGET: u64 = 12_000_000;
+
 /// Derives what `req` needs: every quantity for τ, code or steps; h as the lecture's traces
-/// for the steps, else as the (identical, faster) Christoffel symbols of D.
+/// for the steps, else as the (identical, faster) Christoffel symbols of D. The closed form is
+/// derived within [`CLOSED_FORM_BUDGET`] ([`derive_for_within`]).
 pub fn derive_for(model: &Model, dh_toml: Option<&str>, req: &Request) -> Result<Equations> {
+    derive_for_within(model, dh_toml, req, CLOSED_FORM_BUDGET)
+}
+
+/// [`derive_for`] with a budget of `work` for the closed form (see [`CLOSED_FORM_BUDGET`]). Generated code
+/// from the Newton–Euler form ([`Form::NewtonEuler`]) derives no closed form at all
+/// ([`Equations::none`]). Over the budget, generated code with [`Form::Best`] falls back to the
+/// Newton–Euler form for every function, with a note saying so; anything else needs the closed
+/// form (text, LaTeX, Python, the steps, generated code with [`Form::ClosedForm`]) and is an
+/// error naming the budget.
+pub fn derive_for_within(model: &Model, dh_toml: Option<&str>, req: &Request, work: u64) -> Result<Equations> {
     check(req)?;
+    let code = is_code(req.format);
+    if code && req.form == Form::NewtonEuler {
+        return Equations::none(model, vec![]);
+    }
     let only = |d, h, c| Wanted { d, h, c };
     let wanted = match req.what {
-        _ if is_code(req.format) || req.steps => Wanted::ALL,
+        _ if code || req.steps => Wanted::ALL,
         What::Tau | What::All => Wanted::ALL,
         What::D => only(true, false, false),
         What::H => only(false, true, false),
@@ -116,7 +139,27 @@ pub fn derive_for(model: &Model, dh_toml: Option<&str>, req: &Request) -> Result
     } else {
         HMethod::Christoffel
     };
-    derive_with(model, req.params, dh_toml, wanted, method)
+    if let Some(eq) = derive_within(model, req.params, dh_toml, wanted, method, work)? {
+        return Ok(eq);
+    }
+    let over = format!(
+        "the closed form (Lagrange–Euler) of {} needs more work than its budget ({work})",
+        model.name()
+    );
+    if code && req.form == Form::Best {
+        return Equations::none(
+            model,
+            vec![format!(
+                "{over}: every function is generated from the Newton–Euler form"
+            )],
+        );
+    }
+    let hint = if code {
+        "generate the code from the Newton–Euler form (form newton-euler, or best to choose)"
+    } else {
+        "its expressions are too large to print; generated code (rust, c) can use the Newton–Euler form"
+    };
+    Err(Error::input("equations", format!("{over}: {hint}")))
 }
 
 /// Derives and prints the equations of `model` (`dh_toml`: its DH table, for named parameters).
@@ -149,7 +192,7 @@ pub fn render(eq: &Equations, model: &Model, req: &Request) -> Document {
                         f.name,
                         count(&f.ops),
                         f.form.name(),
-                        count(&f.closed_form),
+                        f.closed_form.as_ref().map_or_else(|| "not derived".to_string(), count),
                         count(&f.newton_euler)
                     ));
                 }

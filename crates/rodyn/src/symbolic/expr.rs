@@ -18,6 +18,7 @@
 use num_bigint::BigInt;
 use num_rational::BigRational;
 use num_traits::{One, Signed, ToPrimitive, Zero};
+use std::cell::Cell;
 use std::collections::hash_map::Entry;
 use std::collections::HashMap;
 use std::fmt;
@@ -38,7 +39,7 @@ pub enum VarKind {
     Cos,
 }
 
-/// A polynomial variable: a symbol (an index into a [`crate::symbolic::Symbols`] table) and
+/// A polynomial variable: a symbol (an index into a [`crate::symbolic::params::Symbols`] table) and
 /// whether the variable is the symbol itself or its sine or cosine.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct Var(u32);
@@ -233,6 +234,18 @@ impl Expr {
     pub fn len(&self) -> usize {
         self.0.len()
     }
+    /// What work on this expression is counted in (see [`within_budget`]): its number of terms,
+    /// the factors of their monomials, and the 64-bit words of their coefficients (numerator
+    /// and denominator, at least 1 per term), summed.
+    fn size(&self) -> (u64, u64, u64) {
+        self.0.iter().fold((0, 0, 0), |(t, f, w), (m, c)| {
+            (
+                t + 1,
+                f + m.0.len() as u64,
+                w + (c.numer().bits() + c.denom().bits()) / 64 + 1,
+            )
+        })
+    }
     /// Is this 0?
     pub fn is_zero(&self) -> bool {
         self.0.is_empty()
@@ -290,6 +303,10 @@ impl Expr {
     }
     /// ∂/∂x of the expression, x the symbol `sym` (d sin x = cos x dx, d cos x = −sin x dx).
     pub fn diff(&self, sym: usize) -> Expr {
+        let (t, f, w) = self.size();
+        if !spend(t + f + w) {
+            return Expr::zero();
+        }
         let (p, sv, cv) = (Var::plain(sym), Var::sin(sym), Var::cos(sym));
         let mut acc: HashMap<Mono, Q> = HashMap::new();
         for (m, c) in self.0.iter() {
@@ -385,8 +402,62 @@ fn merge(a: &[(Mono, Q)], b: &[(Mono, Q)], negate_b: bool) -> Vec<(Mono, Q)> {
     out
 }
 
+thread_local! {
+    /// The work this thread may still do in [`within_budget`] (`None`: no budget), and whether
+    /// some was refused.
+    static BUDGET: Cell<(Option<u64>, bool)> = const { Cell::new((None, false)) };
+}
+
+/// Runs `f` with at most `work` units of work on expressions: `Some` of its result if they
+/// sufficed, `None` if not. In every product of expressions this thread forms, one term of a
+/// factor times one term of the other counts 1, plus the factors of both monomials, plus the
+/// product of their coefficients' sizes in 64-bit words (numerator and denominator, at least 1
+/// each): what the product costs (allocating and hashing the monomial, multiplying big
+/// integers). A derivative counts as much per term of the expression. Past the budget every product is 0 at
+/// once, so `f` runs to its end quickly and its result, meaningless, is dropped. This is what
+/// keeps the closed form from running unbounded: on a model whose joint rotations are general
+/// (a URDF's rounded π/2, arbitrary axes) the expanded expressions grow exponentially with the
+/// number of joints. The count is of work, not time: the same model gives the same answer on
+/// every machine. Nested budgets: the inner one is the one counted, the outer one is restored.
+pub fn within_budget<T>(work: u64, f: impl FnOnce() -> T) -> Option<T> {
+    struct Restore((Option<u64>, bool));
+    impl Drop for Restore {
+        fn drop(&mut self) {
+            BUDGET.with(|b| b.set(self.0));
+        }
+    }
+    let _restore = Restore(BUDGET.with(|b| b.replace((Some(work), false))));
+    let out = f();
+    let (_, over) = BUDGET.with(|b| b.get());
+    (!over).then_some(out)
+}
+
+/// Takes `work` from the budget, if there is one: false (and every later call false) when it
+/// does not hold it.
+fn spend(work: u64) -> bool {
+    BUDGET.with(|b| match b.get() {
+        (None, _) => true,
+        (Some(_), true) => false,
+        (Some(left), false) => match left.checked_sub(work) {
+            Some(rest) => {
+                b.set((Some(rest), false));
+                true
+            }
+            None => {
+                b.set((Some(0), true));
+                false
+            }
+        },
+    })
+}
+
 fn mul(a: &Expr, b: &Expr) -> Expr {
     if a.is_zero() || b.is_zero() {
+        return Expr::zero();
+    }
+    // Σ over term pairs of (1 + factors of both + coefficient words multiplied).
+    let ((ta, fa, wa), (tb, fb, wb)) = (a.size(), b.size());
+    if !spend(ta * tb + fa * tb + fb * ta + wa * wb) {
         return Expr::zero();
     }
     if let Some(k) = a.as_constant() {

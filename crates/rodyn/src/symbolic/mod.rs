@@ -17,6 +17,7 @@
 //!   expects: collected coefficients, common factors pulled out, angle sums (c1 c2 − s1 s2 = c12).
 
 pub mod codegen;
+mod dag;
 pub mod derive;
 pub mod document;
 pub mod expr;
@@ -24,6 +25,6 @@ pub mod newton_euler;
 pub mod params;
 pub mod print;
 
-pub use derive::{derive, derive_with, Equations, HMethod, Wanted};
-pub use expr::{rational_from_f64, Expr, Mono, Var, VarKind, Q};
+pub use derive::{derive, derive_with, derive_within, Equations, HMethod, Wanted};
+pub use expr::{rational_from_f64, within_budget, Expr, Mono, Var, VarKind, Q};
 pub use params::{ParamMode, Role, Setup, Symbol, Symbols};

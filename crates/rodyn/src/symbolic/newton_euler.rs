@@ -27,8 +27,8 @@
 //! The same routine gives τ (everything on), h = C(q, q̇) q̇ (q̈ = 0, no gravity), g (q̇ = q̈ = 0)
 //! and column k of M (q̇ = 0, q̈ = e_k, no gravity).
 
-use super::codegen::Dag;
-use super::params::SNAP;
+use super::dag::Dag;
+use super::params::snapped_rotation;
 use crate::model::{JointType, Model};
 
 type V = [usize; 3];
@@ -45,23 +45,13 @@ pub(super) enum Accel {
 }
 
 /// A model number as the closed form reads it: magnitudes below 1e-15 are rounding residue
-/// (see [`super::rational_from_f64`]) and read as 0.
+/// (see [`super::expr::rational_from_f64`]) and read as 0.
 fn number(x: f64) -> f64 {
     if x.abs() < 1e-15 {
         0.0
     } else {
         x
     }
-}
-
-/// A rotation entry: within [`SNAP`] of 0 or ±1 taken as exact (as the closed form does).
-fn rotation_entry(x: f64) -> f64 {
-    for t in [0.0, 1.0, -1.0] {
-        if (x - t).abs() < SNAP {
-            return t;
-        }
-    }
-    x
 }
 
 fn cross(g: &mut Dag, a: V, b: V) -> V {
@@ -144,9 +134,10 @@ pub(super) fn newton_euler(g: &mut Dag, model: &Model, rates: bool, accel: Accel
     };
     for i in 0..n {
         let j = &tree.joints[i + 1];
+        let e = snapped_rotation(&j.placement.rot).unwrap_or(j.placement.rot);
         for (r, row) in rot[i].iter_mut().enumerate() {
             for (c, x) in row.iter_mut().enumerate() {
-                *x = rotation_entry(j.placement.rot[(r, c)]);
+                *x = e[(r, c)];
             }
             origin[i][r] = number(j.placement.trans[r]);
         }
@@ -248,12 +239,33 @@ pub(super) fn newton_euler(g: &mut Dag, model: &Model, rates: bool, accel: Accel
 mod tests {
     use super::*;
     use crate::algorithms as alg;
-    use std::collections::HashMap;
 
-    /// The unrolled recursion, evaluated node by node, against the numeric RNEA, CRBA,
-    /// nonlinear effects and gravity on every bundled model (the Panda and a prismatic joint,
-    /// SCARA's, included), to 1e-12 relative — of the model with rotation entries within
-    /// [`SNAP`] of 0 or ±1 made exact, as the generator reads it.
+    /// The models the generator is checked on beyond the bundled ones: the xArm7 (general joint
+    /// rotations: rpy = −1.5708, a rounded π/2), Baxter (a 19-DOF tree with prismatic fingers),
+    /// the dual Panda (19 DOF, two arms) and a random 30-DOF tree with arbitrary rpy and axes.
+    pub(crate) fn large_models() -> Vec<Model> {
+        [
+            ("xarm7.urdf", include_str!("../../tests/fixtures/robots/xarm7.urdf")),
+            ("baxter.urdf", include_str!("../../tests/fixtures/robots/baxter.urdf")),
+            (
+                "random30.urdf",
+                include_str!("../../tests/fixtures/robots/random30.urdf"),
+            ),
+            (
+                "dual_panda.urdf",
+                include_str!("../../../../models/urdf/dual_panda.urdf"),
+            ),
+        ]
+        .iter()
+        .map(|(name, text)| crate::urdf::load_urdf_str(text, name).unwrap())
+        .collect()
+    }
+
+    /// The unrolled recursion, evaluated node by node (the graph's interpreter), against the
+    /// numeric RNEA, CRBA, nonlinear effects and gravity on every bundled model (the Panda and a
+    /// prismatic joint, SCARA's, included) and on [`large_models`], to 1e-12 relative — of the
+    /// model with rotations within [`super::super::params::SNAP`] of 0 or ±1 made exact
+    /// ([`snapped_rotation`]), as the generator reads it.
     #[test]
     fn unrolled_recursion_matches_the_numeric_engines() {
         let mut x: u64 = 0x9e3779b97f4a7c15;
@@ -263,30 +275,38 @@ mod tests {
             x ^= x << 17;
             (x >> 11) as f64 / (1u64 << 53) as f64 * 4.0 - 2.0
         };
-        for b in crate::bundled::MODELS {
-            let model = crate::bundled::load_model(b.name).unwrap();
+        let bundled = crate::bundled::MODELS
+            .iter()
+            .map(|b| crate::bundled::load_model(b.name).unwrap());
+        let models: Vec<Model> = bundled.chain(large_models()).collect();
+        assert_eq!(
+            models.iter().rev().take(4).map(|m| m.nv()).collect::<Vec<_>>(),
+            [19, 30, 19, 7],
+            "dual Panda, random tree, Baxter, xArm7"
+        );
+        for model in &models {
             let mut joints = model.joints().to_vec();
             for j in &mut joints {
-                for r in j.placement.rot.iter_mut() {
-                    *r = rotation_entry(*r);
+                if let Some(exact) = snapped_rotation(&j.placement.rot) {
+                    j.placement.rot = exact;
                 }
             }
             let snapped = Model::new(model.name(), joints, model.bodies().to_vec(), model.gravity()).unwrap();
             let n = model.nv();
             let mut g = Dag::default();
-            let tau = newton_euler(&mut g, &model, true, Accel::Input, true);
-            let h = newton_euler(&mut g, &model, true, Accel::Zero, false);
-            let grav = newton_euler(&mut g, &model, false, Accel::Zero, true);
+            let tau = newton_euler(&mut g, model, true, Accel::Input, true);
+            let h = newton_euler(&mut g, model, true, Accel::Zero, false);
+            let grav = newton_euler(&mut g, model, false, Accel::Zero, true);
             let cols: Vec<Vec<usize>> = (0..n)
-                .map(|k| newton_euler(&mut g, &model, false, Accel::Unit(k), false))
+                .map(|k| newton_euler(&mut g, model, false, Accel::Unit(k), false))
                 .collect();
             let mut data = crate::Data::new(&snapped);
             for _ in 0..5 {
                 let q: Vec<f64> = (0..n).map(|_| next()).collect();
                 let qd: Vec<f64> = (0..n).map(|_| next()).collect();
                 let qdd: Vec<f64> = (0..n).map(|_| next()).collect();
-                let mut memo = HashMap::new();
-                let mut ev = |k: usize| g.eval(k, [&q, &qd, &qdd], &mut memo);
+                let values = g.eval_all([&q, &qd, &qdd]);
+                let ev = |k: usize| values[k];
                 let t = alg::rnea(&snapped, &mut data, &q, &qd, &qdd).clone();
                 let m = alg::crba(&snapped, &mut data, &q).clone();
                 let nle = alg::nonlinear_effects(&snapped, &mut data, &q, &qd).clone();
@@ -305,5 +325,71 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// Operations (nodes other than inputs, constants, sin, cos) that `roots` need.
+    fn operations(g: &Dag, roots: &[usize]) -> usize {
+        use super::super::dag::Node;
+        let mut seen = vec![false; g.nodes.len()];
+        let mut stack = roots.to_vec();
+        let mut count = 0;
+        while let Some(k) = stack.pop() {
+            if std::mem::replace(&mut seen[k], true) {
+                continue;
+            }
+            match g.nodes[k] {
+                Node::Add(a, b) | Node::Sub(a, b) | Node::Mul(a, b) => {
+                    count += 1;
+                    stack.extend([a, b]);
+                }
+                Node::Neg(a) => {
+                    count += 1;
+                    stack.push(a);
+                }
+                _ => {}
+            }
+        }
+        count
+    }
+
+    /// The size of τ grows linearly with the number of bodies: on serial chains of general
+    /// joints (every joint rotation and axis arbitrary, every inertia full) of 10, 20 and 40
+    /// revolute joints, every body past the first ten costs the same number of operations (within
+    /// 2 %), the first ten no more, and that number is bounded.
+    #[test]
+    fn tau_grows_linearly_with_the_number_of_bodies() {
+        use crate::spatial::Transform;
+        use crate::{Inertia, Joint};
+        use nalgebra::{Matrix3, Vector3};
+        let chain = |n: usize| {
+            let joints: Vec<Joint> = (0..n)
+                .map(|i| {
+                    let x = i as f64;
+                    let placement = Transform::from_xyz_rpy([0.1, 0.02 * x, 0.3], [0.3 + 0.1 * x, -0.7, 1.1]);
+                    let axis = Vector3::new(0.2, -0.5, 0.8 + 0.01 * x).normalize();
+                    Joint::revolute(format!("j{i}"), i.checked_sub(1), placement, axis)
+                })
+                .collect();
+            let tensor = Matrix3::new(0.3, 0.01, 0.02, 0.01, 0.25, 0.03, 0.02, 0.03, 0.2);
+            let bodies = vec![Inertia::new(1.5, Vector3::new(0.05, -0.02, 0.1), tensor); n];
+            Model::new("chain", joints, bodies, Vector3::new(0.0, 0.0, -9.81)).unwrap()
+        };
+        let ops = |n: usize| {
+            let mut g = Dag::default();
+            let tau = newton_euler(&mut g, &chain(n), true, Accel::Input, true);
+            operations(&g, &tau)
+        };
+        let (a, b, c) = (ops(10), ops(20), ops(40));
+        // Per body: links 11..20, then 21..40.
+        let (per10, per20) = ((b - a) as f64 / 10.0, (c - b) as f64 / 20.0);
+        assert!(
+            (per10 - per20).abs() <= 0.02 * per20,
+            "10, 20, 40 bodies: {a}, {b}, {c} operations (per body {per10}, {per20})"
+        );
+        assert!(
+            a as f64 <= 10.0 * per20 * 1.02,
+            "the first ten bodies cost no more: {a}, {b}, {c}"
+        );
+        assert!(per20 <= 300.0, "at most 300 operations per body: {a}, {b}, {c}");
     }
 }

@@ -1,7 +1,7 @@
 //! The symbols of a derivation and the model's constants as expressions.
 //!
 //! Joint j (0-based) has the symbols `q{j+1}`, `qd{j+1}`, `qdd{j+1}` at indices j, n + j, 2n + j.
-//! With [`ParamMode::Numeric`] the model's numbers are exact rationals ([`super::rational_from_f64`]).
+//! With [`ParamMode::Numeric`] the model's numbers are exact rationals ([`super::expr::rational_from_f64`]).
 //! With [`ParamMode::Symbolic`] on a DH table, every non-zero parameter is named, per link i:
 //! `m{i}`, `a{i}`, `d{i}`, `alpha{i}` and `theta{i}` (offsets that are not multiples of π/2, which
 //! stay exact), the centre of mass `cx{i}`, `cy{i}`, `cz{i}` and inertia about it `Ixx{i}` ..
@@ -11,7 +11,8 @@
 //! `gz` when gravity is not along one axis). A parameter that is 0 in the model is taken as 0: it
 //! is structure, not a value to vary (as SYMORO exploits the zeros of a model).
 
-use super::expr::{Expr, Var};
+use super::expr::{Expr, Var, Q};
+use crate::dh::{written_table, WrittenLink};
 use crate::error::{Error, Result};
 use crate::inertia::Shape;
 use crate::lagrange_euler::LeParameters;
@@ -172,29 +173,6 @@ pub struct Setup {
     pub notes: Vec<String>,
 }
 
-/// A DH table as written (read by [`crate::dh`]'s own parser), for naming its entries.
-pub(crate) struct WrittenTable {
-    /// `convention = "standard"`?
-    pub standard: bool,
-    /// `gravity`, m/s², if given.
-    pub gravity: Option<[f64; 3]>,
-    /// The `[[links]]` entries.
-    pub links: Vec<WrittenLink>,
-}
-
-/// One `[[links]]` entry as written (SI units).
-pub(crate) struct WrittenLink {
-    pub a: f64,
-    pub alpha: f64,
-    pub d: f64,
-    pub theta: f64,
-    pub mass: f64,
-    pub com: Option<[f64; 3]>,
-    /// The inertia tensor about the centre of mass.
-    pub inertia: Option<Matrix3<f64>>,
-    pub shape: Option<Shape>,
-}
-
 /// The constants of `model` in mode `mode`. `dh_toml` is the model's DH table (TOML text), if it
 /// has one; symbolic parameters need it.
 pub fn setup(model: &Model, mode: ParamMode, dh_toml: Option<&str>) -> Result<Setup> {
@@ -217,7 +195,7 @@ pub fn setup(model: &Model, mode: ParamMode, dh_toml: Option<&str>) -> Result<Se
             })
         }
         (ParamMode::Symbolic, Some(text)) => {
-            let file = crate::dh::written_table(text, model.name())?;
+            let file = written_table(text, model.name())?;
             if file.links.len() != n {
                 return Err(Error::invalid(
                     model.name(),
@@ -291,26 +269,38 @@ pub fn setup(model: &Model, mode: ParamMode, dh_toml: Option<&str>) -> Result<Se
 /// Rotation entries this close to 0 or ±1 are taken as exactly that (see `numeric_params`).
 pub const SNAP: f64 = 1e-9;
 
+/// `r` with every entry made exactly 0 or ±1, if every entry is within [`SNAP`] of one of
+/// them (a rotation by a multiple of π/2 about the axes, written with rounded angles): `None`
+/// otherwise, the rotation then being kept as it is. The whole matrix or nothing: a general
+/// rotation with one entry close to ±1 (the xArm7's rpy = −1.5708, whose cosine −3.7e-6 is not
+/// rounding residue and whose sine is 1 − 6.7e-12) keeps its entries, so it stays a rotation.
+pub fn snapped_rotation(r: &Matrix3<f64>) -> Option<Matrix3<f64>> {
+    let mut out = *r;
+    for x in out.iter_mut() {
+        *x = [0.0, 1.0, -1.0].into_iter().find(|t| (*x - t).abs() < SNAP)?;
+    }
+    Some(out)
+}
+
 /// The model's numbers as exact rationals, and a note if rotations were snapped.
 ///
 /// The pseudo-inertia is formed exactly from the body's mass, centre of mass and inertia (each
-/// read by [`super::rational_from_f64`]) rather than read from [`crate::Inertia::pseudo_inertia`],
-/// whose ½ tr(I) − I cancels digits in floating point. Joint-placement rotation entries within
-/// [`SNAP`] of 0 or ±1 are taken as exactly that: URDFs write π/2 as 1.570796325, whose
+/// read by [`super::expr::rational_from_f64`]) rather than read from [`crate::Inertia::pseudo_inertia`],
+/// whose ½ tr(I) − I cancels digits in floating point. Joint-placement rotations whose entries
+/// are all within [`SNAP`] of 0 or ±1 are taken as exactly that ([`snapped_rotation`]): URDFs write π/2 as 1.570796325, whose
 /// cos = 4.5e-10 would otherwise survive as a spurious term in every product (and make the
 /// exact coefficients hundreds of digits long).
 fn numeric_params(model: &Model) -> (LeParameters<Expr>, Option<String>) {
     let mut p = LeParameters::<Expr>::from_model(model);
     let mut worst: f64 = 0.0;
     for (k, jt) in model.joints().iter().enumerate() {
-        let h = jt.placement.to_homogeneous();
-        for r in 0..3 {
-            for c in 0..3 {
-                let x = h[(r, c)];
-                for target in [0.0, 1.0, -1.0] {
-                    if (x - target).abs() < SNAP && x != target {
-                        worst = worst.max((x - target).abs());
-                        p.placement[k][(r, c)] = Expr::from_f64(target);
+        if let Some(exact) = snapped_rotation(&jt.placement.rot) {
+            for r in 0..3 {
+                for c in 0..3 {
+                    let x = jt.placement.rot[(r, c)];
+                    if x != exact[(r, c)] {
+                        worst = worst.max((x - exact[(r, c)]).abs());
+                        p.placement[k][(r, c)] = Expr::from_f64(exact[(r, c)]);
                     }
                 }
             }
@@ -384,7 +374,7 @@ fn pseudo(m: &Expr, com: &Vector3<Expr>, ic: &Matrix3<Expr>) -> Matrix4<Expr> {
         let delta = if r == k { c2.clone() } else { Expr::zero() };
         &ic[(r, k)] + &(m * &(&delta - &(&com[r] * &com[k])))
     });
-    let half_tr = (&(&io[(0, 0)] + &io[(1, 1)]) + &io[(2, 2)]).scale(&super::Q::new(1.into(), 2.into()));
+    let half_tr = (&(&io[(0, 0)] + &io[(1, 1)]) + &io[(2, 2)]).scale(&Q::new(1.into(), 2.into()));
     let mut j = Matrix4::zeros();
     for r in 0..3 {
         for k in 0..3 {
@@ -428,8 +418,8 @@ fn link_inertia(
                 false,
             ),
         };
-        let twelfth = super::Q::new(1.into(), 12.into());
-        let quarter = super::Q::new(1.into(), 4.into());
+        let twelfth = Q::new(1.into(), 12.into());
+        let quarter = Q::new(1.into(), 4.into());
         let (ax, sign) = axis.index_sign();
         let others: [usize; 2] = match ax {
             0 => [1, 2],
@@ -467,7 +457,7 @@ fn link_inertia(
             Shape::Rod { .. } => {}
         }
         let mut com = Vector3::<Expr>::zeros();
-        com[ax] = len.scale(&super::Q::new((sign as i64).into(), 2.into()));
+        com[ax] = len.scale(&Q::new((sign as i64).into(), 2.into()));
         let ic = Matrix3::from_fn(|r, c| {
             if r == c {
                 let [o1, o2] = match r {
