@@ -2,6 +2,7 @@
 # equations.sh — derivation time and peak memory of `rodyn equations` (closed-form D, h, C, τ).
 #
 #   bench/equations.sh [OUT.md]
+#   bench/equations.sh --generation     # only the code-generation times (the last table)
 #
 # Builds rodyn once (`cargo build --release -p rodyn-cli`), then for each model and parameter
 # mode runs `/usr/bin/time -v rodyn equations MODEL --params MODE --what all --format text`
@@ -19,6 +20,13 @@
 # the median thread CPU time per call; next to it RNEA's median per call from
 # `rodyn bench MODEL --only rnea` (thread CPU time, 1000 random states). ROUNDS (3) interleaved
 # rounds (every model's generated τ, then its RNEA, per round); best and median over the rounds.
+# Then the time to generate code (defect 1 of issue 15): `/usr/bin/time -v rodyn equations MODEL
+# --format c --what tau|all --form best|newton-euler` (output to /dev/null), wall time and max RSS,
+# on the Panda (9 DOF), the dual Panda (19 DOF, models/urdf/dual_panda.urdf), the xArm7 and Baxter
+# (19 DOF) of example-robot-data and a random 30-DOF tree with arbitrary rpy origins and axes
+# (crates/rodyn/tests/fixtures/robots/). With --form best the closed form is tried within its
+# budget (`--budget`, default `rodyn::symbolic::document::CLOSED_FORM_BUDGET`), then every function
+# comes from the Newton–Euler form if it is over.
 # Markdown to stdout, or to OUT.md.
 #
 # Env: CARGO_TARGET_DIR, ROUNDS.
@@ -166,8 +174,39 @@ best_median() {
   sort -g "$1" | awk -v d="$2" '{ v[NR] = $1 } END { m = (NR % 2) ? v[(NR + 1) / 2] : (v[NR / 2] + v[NR / 2 + 1]) / 2; printf "%.*f / %.*f", d, v[1], d, m }'
 }
 
+generation_report() {
+  local fx="$REPO/crates/rodyn/tests/fixtures/robots" spec name what form
+  echo "Time to generate C (\`rodyn equations MODEL --format c --what W --form F\`, /usr/bin/time -v):"
+  echo "wall time, user CPU and max RSS; \"closed form\" says whether it was derived (within the budget)."
+  echo
+  echo "| model | dof | what | form | wall (s) | user (s) | max RSS (MB) | closed form |"
+  echo "|---|---:|---|---|---:|---:|---:|---|"
+  for spec in panda "$REPO/models/urdf/dual_panda.urdf" "$fx/xarm7.urdf" "$fx/baxter.urdf" "$fx/random30.urdf"; do
+    name="$(basename "$spec" .urdf)"
+    for what in tau all; do
+      for form in best newton-euler; do
+        say "generate: $name --what $what --form $form"
+        /usr/bin/time -v "$BIN" equations "$spec" --format c --what "$what" --form "$form" \
+          >"$TMP/gen.c" 2>"$TMP/time.txt" || die "rodyn equations $name failed: $(cat "$TMP/time.txt")"
+        wall="$(grep 'Elapsed (wall clock)' "$TMP/time.txt" | awk '{print $NF}' | awk -F: '{ if (NF == 3) print $1*3600 + $2*60 + $3; else print $1*60 + $2 }')"
+        user="$(grep 'User time' "$TMP/time.txt" | awk '{print $NF}')"
+        rss="$(grep 'Maximum resident' "$TMP/time.txt" | awk '{print $NF}')"
+        dof="$(grep -o '([0-9]* joints)' "$TMP/gen.c" | head -1 | tr -dc 0-9)"
+        if grep -q 'closed form not derived' "$TMP/time.txt"; then cf=no; else cf=yes; fi
+        printf '| %s | %s | %s | %s | %.2f | %.2f | %.1f | %s |\n' "$name" "$dof" "$what" "$form" "$wall" "$user" \
+          "$(echo "$rss / 1024" | bc -l)" "$cf"
+      done
+    done
+  done
+}
+
+if [ "${1:-}" = "--generation" ]; then
+  generation_report
+  exit 0
+fi
+
 if [ -n "$OUT" ]; then
-  { echo "# rodyn equations: derivation time and memory, generated code"; echo; echo "\`bench/equations.sh\` on $(date -u +%Y-%m-%d), $(nproc) cores."; echo; report; echo; ops_report; echo; codegen_report; } >"$OUT"
+  { echo "# rodyn equations: derivation time and memory, generated code"; echo; echo "\`bench/equations.sh\` on $(date -u +%Y-%m-%d), $(nproc) cores."; echo; report; echo; ops_report; echo; codegen_report; echo; generation_report; } >"$OUT"
   say "wrote $OUT"
 else
   report
@@ -175,4 +214,6 @@ else
   ops_report
   echo
   codegen_report
+  echo
+  generation_report
 fi
