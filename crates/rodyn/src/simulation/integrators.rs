@@ -5,7 +5,10 @@
 //! (time, samples, observer, divergence, energy and limit checks) is
 //! [`run`](super::run), written once. Workspaces are allocated once per run.
 
-use super::{Controller, SimulationError, System, SYMPLECTIC_MAX_ITERATIONS, SYMPLECTIC_TOLERANCE};
+use super::controllers::Controller;
+use super::options::{SYMPLECTIC_MAX_ITERATIONS, SYMPLECTIC_TOLERANCE};
+use super::outcome::SimulationError;
+use super::system::System;
 use crate::algorithms::{crba, gravity, kinetic_energy_gradient, ltdl, ltdl_solve};
 
 /// A joint beyond one of its limits: (joint index, `lower`/`upper`, the limit).
