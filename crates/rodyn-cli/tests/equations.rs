@@ -603,3 +603,44 @@ fn run_with_input(bin: &std::path::Path, input: &str) -> String {
     assert!(o.status.success());
     String::from_utf8(o.stdout).unwrap()
 }
+
+/// By default, generated code with `--form best` tries the closed form only within 2000 units of
+/// work per operation of the Newton–Euler τ: the Panda's (16 times Newton–Euler's size for τ) is
+/// not derived, and the code is the Newton–Euler form's, with a note naming the work; an explicit
+/// `--budget` is taken as given. The defaults in `--help` are the library's.
+#[test]
+fn best_code_does_not_derive_a_closed_form_it_cannot_pay_back() {
+    use rodyn::symbolic::document::{BEST_WORK_PER_NEWTON_EULER_OP, CLOSED_FORM_BUDGET};
+    let o = rodyn(&["equations", "panda", "--format", "c", "--what", "all"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains(&format!(
+            "note: the closed form (Lagrange–Euler) of panda needs more work than {} ({BEST_WORK_PER_NEWTON_EULER_OP} \
+             per operation of the Newton–Euler τ's 993,",
+            993 * BEST_WORK_PER_NEWTON_EULER_OP
+        )),
+        "{err}"
+    );
+    assert_eq!(err.matches("closed form not derived").count(), 4, "{err}");
+    let ne = ok(&[
+        "equations",
+        "panda",
+        "--format",
+        "c",
+        "--what",
+        "all",
+        "--form",
+        "newton-euler",
+    ]);
+    assert_eq!(String::from_utf8(o.stdout).expect("utf-8"), ne);
+    // Within the payback (the UR5): the closed form is derived, and M and g come from it.
+    let ur5 = ok(&["equations", "ur5", "--format", "c", "--what", "all"]);
+    assert_eq!(ur5.matches("(from the closed form;").count(), 2, "{ur5}");
+    let help = ok(&["equations", "--help"]);
+    assert!(
+        help.contains(&format!("Default: {CLOSED_FORM_BUDGET}"))
+            && help.contains(&format!("no more than {BEST_WORK_PER_NEWTON_EULER_OP} per")),
+        "{help}"
+    );
+}

@@ -40,9 +40,11 @@ pub struct EquationsArgs {
     /// The work the closed form may take (a term times a term counts 1 + the factors of both
     /// monomials + the product of their coefficients' sizes in 64-bit words). Over it, generated
     /// code with --form best comes from the Newton–Euler form (with a note); anything else that
-    /// needs the closed form fails
-    #[arg(long, value_name = "WORK", default_value_t = doc::CLOSED_FORM_BUDGET)]
-    budget: u64,
+    /// needs the closed form fails. Default: 12000000, and for generated code with --form best
+    /// no more than 2000 per operation of the Newton–Euler τ (beyond which the closed form is
+    /// rarely the cheaper code)
+    #[arg(long, value_name = "WORK")]
+    budget: Option<u64>,
 }
 
 #[derive(Copy, Clone, ValueEnum, PartialEq, Eq, Debug)]
@@ -152,7 +154,10 @@ pub fn run(w: &mut dyn Write, a: &EquationsArgs) -> Result<()> {
             CodeForm::NewtonEuler => Form::NewtonEuler,
         },
     };
-    let eq = doc::derive_for_within(&model, dh, &req, a.budget)?;
+    let eq = match a.budget {
+        Some(work) => doc::derive_for_within(&model, dh, &req, work)?,
+        None => doc::derive_for(&model, dh, &req)?,
+    };
     for note in &eq.setup.notes {
         let _ = writeln!(std::io::stderr(), "note: {}", clean_line(note));
     }

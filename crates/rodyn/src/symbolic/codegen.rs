@@ -352,6 +352,15 @@ fn cost(o: &OpCount) -> usize {
     o.mul + o.add + o.neg
 }
 
+/// The operations (mul + add + neg) of τ generated from the Newton–Euler form, the cost any
+/// closed form must beat to be chosen by [`Form::Best`]. Linear in the number of bodies.
+pub fn newton_euler_tau_cost(model: &crate::Model) -> usize {
+    use super::newton_euler::{newton_euler, Accel};
+    let mut dag = Dag::default();
+    let roots = newton_euler(&mut dag, model, true, Accel::Input, true);
+    cost(&emit(model.nv(), Lang::C, "tau", &["q", "qd", "qdd"], "tau", dag, roots).1)
+}
+
 /// Generates τ (and with `all`, M row-major, h = C(q, q̇) q̇ and g) for `eq` of `model`, each
 /// function from `form` (with [`Form::Best`], the cheaper one). The closed form is used only if
 /// `eq` holds it ([`Equations::closed_form`]: everything derived); without it every function is

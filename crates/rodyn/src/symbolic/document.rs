@@ -3,7 +3,7 @@
 //! lecture's derivation step by step ("show your work"). JSON is the command line's own (it
 //! builds on [`entries`] and [`header`]).
 
-use super::codegen::{generate, Form, Lang, OpCount};
+use super::codegen::{generate, newton_euler_tau_cost, Form, Lang, OpCount};
 use super::derive::{derive_within, Equations, HMethod, Wanted};
 use super::expr::Expr;
 use super::params::ParamMode;
@@ -107,11 +107,29 @@ pub fn check(req: &Request) -> Result<()> {
 /// model is over or within the budget on every machine alike.
 pub const CLOSED_FORM_BUDGET: u64 = 12_000_000;
 
+/// By default ([`derive_for`]), generated code with [`Form::Best`] tries the closed form only
+/// within this much work per operation of the Newton–Euler τ ([`newton_euler_tau_cost`]), when
+/// that is less than [`CLOSED_FORM_BUDGET`]. Measured per model (release build): the closed forms
+/// whose τ or h win (the SCARA's, finger_edu's) need under 600 per operation; the UR5's and the
+/// Kinova's (M and g win, τ and h lose) about 700; the Panda's over 6000, and then only its g
+/// is cheaper (189 operations instead of 253), for 5 s of derivation. Past this the closed form
+/// is not derived and every function comes from the Newton–Euler form (with a note); an explicit
+/// budget ([`derive_for_within`]) is taken as given.
+pub const BEST_WORK_PER_NEWTON_EULER_OP: u64 = 2_000;
+
 /// Derives what `req` needs: every quantity for τ, code or steps; h as the lecture's traces
 /// for the steps, else as the (identical, faster) Christoffel symbols of D. The closed form is
-/// derived within [`CLOSED_FORM_BUDGET`] ([`derive_for_within`]).
+/// derived within [`CLOSED_FORM_BUDGET`] ([`derive_for_within`]), and for generated code with
+/// [`Form::Best`] within [`BEST_WORK_PER_NEWTON_EULER_OP`] per operation of the Newton–Euler τ.
 pub fn derive_for(model: &Model, dh_toml: Option<&str>, req: &Request) -> Result<Equations> {
-    derive_for_within(model, dh_toml, req, CLOSED_FORM_BUDGET)
+    let payback = (is_code(req.format) && req.form == Form::Best).then(|| {
+        let ops = newton_euler_tau_cost(model) as u64;
+        (ops, ops.saturating_mul(BEST_WORK_PER_NEWTON_EULER_OP))
+    });
+    match payback.filter(|&(_, w)| w < CLOSED_FORM_BUDGET) {
+        Some((ops, work)) => derive_budgeted(model, dh_toml, req, work, Some(ops)),
+        None => derive_for_within(model, dh_toml, req, CLOSED_FORM_BUDGET),
+    }
 }
 
 /// [`derive_for`] with a budget of `work` for the closed form (see [`CLOSED_FORM_BUDGET`]). Generated code
@@ -121,6 +139,18 @@ pub fn derive_for(model: &Model, dh_toml: Option<&str>, req: &Request) -> Result
 /// form (text, LaTeX, Python, the steps, generated code with [`Form::ClosedForm`]) and is an
 /// error naming the budget.
 pub fn derive_for_within(model: &Model, dh_toml: Option<&str>, req: &Request, work: u64) -> Result<Equations> {
+    derive_budgeted(model, dh_toml, req, work, None)
+}
+
+/// [`derive_for_within`]; `payback`: the work is [`BEST_WORK_PER_NEWTON_EULER_OP`] times these
+/// operations of the Newton–Euler τ (for the note).
+fn derive_budgeted(
+    model: &Model,
+    dh_toml: Option<&str>,
+    req: &Request,
+    work: u64,
+    payback: Option<u64>,
+) -> Result<Equations> {
     check(req)?;
     let code = is_code(req.format);
     if code && req.form == Form::NewtonEuler {
@@ -142,10 +172,15 @@ pub fn derive_for_within(model: &Model, dh_toml: Option<&str>, req: &Request, wo
     if let Some(eq) = derive_within(model, req.params, dh_toml, wanted, method, work)? {
         return Ok(eq);
     }
-    let over = format!(
-        "the closed form (Lagrange–Euler) of {} needs more work than its budget ({work})",
-        model.name()
-    );
+    let name = model.name();
+    let over = match payback {
+        Some(ops) => format!(
+            "the closed form (Lagrange–Euler) of {name} needs more work than {work} \
+             ({BEST_WORK_PER_NEWTON_EULER_OP} per operation of the Newton–Euler τ's {ops}, beyond which it \
+             is rarely the cheaper code; --budget sets the work)"
+        ),
+        None => format!("the closed form (Lagrange–Euler) of {name} needs more work than its budget ({work})"),
+    };
     if code && req.form == Form::Best {
         return Equations::none(
             model,
